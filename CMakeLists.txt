@@ -24,6 +24,7 @@ find_package(CLI11 REQUIRED CONFIG)
 find_package(nlohmann_json REQUIRED CONFIG)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
 
 # SUNDIALS 6.4 exports only *_shared / *_static targets: give them plain names.
 foreach(comp cvode kinsol nvecserial sunlinsolspgmr sunlinsoldense sunmatrixdense
@@ -53,7 +54,9 @@ configure_file(core/Version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/core/Ve
 
 add_subdirectory(core)
 add_subdirectory(io)
+add_subdirectory(stats)
 add_subdirectory(solver)
+add_subdirectory(dem)
 add_subdirectory(calibration)
 add_subdirectory(cli)
 

@@ -5,10 +5,11 @@
 #include <numbers>
 #include <string>
 
-#include "calibration/NonlinearLeastSquares.hpp"
+#include "stats/NonlinearLeastSquares.hpp"
 #include "core/Error.hpp"
 
 namespace granlc::calibration {
+using stats::NonlinearLeastSquares;
 namespace {
 
 const char* kContext = "tube-model fit";

@@ -6,10 +6,11 @@
 #include <set>
 #include <string>
 
-#include "calibration/NonlinearLeastSquares.hpp"
+#include "stats/NonlinearLeastSquares.hpp"
 #include "core/Error.hpp"
 
 namespace granlc::calibration {
+using stats::NonlinearLeastSquares;
 namespace {
 
 const char* kContext = "two-state fit";

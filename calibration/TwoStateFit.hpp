@@ -14,9 +14,10 @@
 #include <optional>
 #include <vector>
 
-#include "calibration/FitResult.hpp"
+#include "stats/FitResult.hpp"
 
 namespace granlc::calibration {
+using stats::FitResult;
 
 class TwoStateFit {
  public:

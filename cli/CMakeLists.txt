@@ -13,7 +13,7 @@ target_link_libraries(granlc_cli_driver
 # linker never drops their registrars.
 file(GLOB GRANLC_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(granlc ${GRANLC_CLI_SOURCES})
-target_link_libraries(granlc PRIVATE granlc_cli_driver granlc_solver granlc_io granlc_core
+target_link_libraries(granlc PRIVATE granlc_cli_driver granlc_solver granlc_dem granlc_stats granlc_io granlc_core
                       CLI11::CLI11 tomlplusplus::tomlplusplus fmt::fmt granlc_warnings)
 # build/granlc, not build/cli/granlc (the README and scripts use that path).
 set_target_properties(granlc PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

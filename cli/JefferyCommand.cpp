@@ -64,7 +64,7 @@ class JefferyCommand : public Command {
     const solver::JefferyReference ref(cfg_);
     const solver::JefferyStatistics st = ref.steady();
     const solver::JefferyInPlane ip = ref.inPlane();
-    const solver::NematicOrder& o = st.order;
+    const granlc::stats::NematicOrder& o = st.order;
 
     io::H5Output& out = ctx.out;
     out.write("jeffery/S2", o.S2);

@@ -192,7 +192,7 @@ JefferyStatistics JefferyReference::steady() const {
   st.strain = period();
   st.second_moment = second.asDiagonal();
   st.second_moment /= st.second_moment.trace();  // 1 up to quadrature round-off
-  st.order = nematicOrder(st.second_moment);
+  st.order = stats::nematicOrder(st.second_moment);
   const int k = argMax(second);
   st.S4 = p4FromMoments(fourth(k), second(k));
   st.omega_tilde = -2.0 * omega_z;
@@ -226,7 +226,7 @@ JefferyStatistics JefferyReference::transient(double strain) const {
   st.second_moment = U * m.asDiagonal() * U.transpose();
   st.second_moment = 0.5 * (st.second_moment + st.second_moment.transpose());
   st.second_moment /= st.second_moment.trace();
-  st.order = nematicOrder(st.second_moment);
+  st.order = stats::nematicOrder(st.second_moment);
   const int k = argMax(m);
   st.S4 = p4FromMoments(acgFourthMoment(lambda, k), m(k) / m.sum());
   st.omega_tilde = omegaTildeFromMoments(st.second_moment);
@@ -248,7 +248,7 @@ JefferyInPlane JefferyReference::inPlane() const {
   ip.omega_tilde = 2.0 * a / (a * a + 1.0);
   ip.order_2d = (a - 1.0) / (a + 1.0);
   ip.second_moment = Eigen::Vector3d(a / (a + 1.0), 1.0 / (a + 1.0), 0.0).asDiagonal();
-  ip.order = nematicOrder(ip.second_moment);
+  ip.order = stats::nematicOrder(ip.second_moment);
   const double m4 = a * (2.0 * a + 1.0) / (2.0 * (a + 1.0) * (a + 1.0));
   ip.S4 = p4FromMoments(m4, a / (a + 1.0));
   return ip;

@@ -74,7 +74,7 @@
 #include <vector>
 
 #include "solver/JefferyConfig.hpp"
-#include "solver/NematicTensor.hpp"
+#include "stats/NematicTensor.hpp"
 #include "solver/PolarHistogram.hpp"
 
 namespace granlc::solver {
@@ -91,7 +91,7 @@ struct JefferyOrbitMoments {
 struct JefferyStatistics {
   double strain = 0.0;  // transient: the strain γ; steady(): the averaging period T
   Eigen::Matrix3d second_moment = Eigen::Matrix3d::Identity() / 3.0;  // ⟨uu⟩
-  NematicOrder order;          // from Q = ⟨uu⟩ − I/3
+  stats::NematicOrder order;          // from Q = ⟨uu⟩ − I/3
   double S4 = 0.0;             // ⟨P4(u·n)⟩ about order.director
   double omega_tilde = 0.0;       // −2⟨(u × u̇)_z⟩
   double omega_tilde_body = 0.0;  // −2⟨ω_z⟩, spin included
@@ -103,7 +103,7 @@ struct JefferyInPlane {
   double omega_tilde = 0.0;  // 2α/(α²+1)
   double order_2d = 0.0;     // ⟨cos 2ϑ⟩ = (α − 1)/(α + 1)
   Eigen::Matrix3d second_moment = Eigen::Matrix3d::Zero();  // diag(α, 1, 0)/(α + 1)
-  NematicOrder order;        // S2 = (2α − 1)/(2(α + 1)), η = 0, r = 1/(α + 1)
+  stats::NematicOrder order;        // S2 = (2α − 1)/(2(α + 1)), η = 0, r = 1/(α + 1)
   double S4 = 0.0;           // ⟨P4(u_x)⟩ = (16α² − 13α + 6)/(16(α + 1)²)
 };
 

@@ -58,7 +58,7 @@ Observables computeObservables(SmoluchowskiProblem& problem, const std::vector<d
   Observables o;
   const auto& b = problem.basis();
   SphericalTransform& t = problem.transform();
-  o.order = nematicOrder(problem.secondMoment(coeffs.data()));
+  o.order = stats::nematicOrder(problem.secondMoment(coeffs.data()));
   // S4 = (4π/9) Σ_m f_4m Y_4m(n).
   if (b.lmax() >= 4) {
     const auto y = b.evaluate({o.order.director.x(), o.order.director.y(), o.order.director.z()});

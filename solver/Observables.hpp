@@ -4,13 +4,13 @@
 #include <string>
 #include <vector>
 
-#include "solver/NematicTensor.hpp"
+#include "stats/NematicTensor.hpp"
 #include "solver/SmoluchowskiProblem.hpp"
 
 namespace granlc::solver {
 
 struct Observables {
-  NematicOrder order;            // Q, eigenvalues, director, S2, η, r
+  stats::NematicOrder order;            // Q, eigenvalues, director, S2, η, r
   double S4 = 0.0;               // ⟨P4(u·n)⟩
   double omega_tilde = 0.0;      // −2⟨(u × J̃)_z⟩ (the drift carries all net rotation)
   double omega_tilde_total = 0.0;  // the same from the total current (equal up to round-off)

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "solver/NematicTensor.hpp"
+#include "stats/NematicTensor.hpp"
 #include "solver/StabilityCheck.hpp"
 #include "solver/SteadyResidual.hpp"
 
@@ -88,9 +88,9 @@ SteadyResult SteadyStateSolver::run(SmoluchowskiProblem& problem, const std::vec
   {
     SteadyResult direct;
     std::vector<double> y = y0;
-    const double s2Start = nematicOrder(problem.secondMoment(y0.data())).S2;
+    const double s2Start = stats::nematicOrder(problem.secondMoment(y0.data())).S2;
     if (solveKinsol(problem, y, direct)) {
-      const NematicOrder q = nematicOrder(problem.secondMoment(y.data()));
+      const stats::NematicOrder q = stats::nematicOrder(problem.secondMoment(y.data()));
       if (!(s2Start > 1e-2 && q.S2 < 1e-6) && acceptable(problem, y, direct)) {
         direct.method = "kinsol";
         direct.history_strain = {options_.strain_offset};
@@ -199,7 +199,7 @@ SteadyResult SteadyStateSolver::integrate(SmoluchowskiProblem& problem, const st
   long checks = 0;
   DirectorWatch watch;
   auto sample = [&](double gamma) {
-    const NematicOrder q = nematicOrder(problem.secondMoment(y.data()));
+    const stats::NematicOrder q = stats::nematicOrder(problem.secondMoment(y.data()));
     out.history_strain.push_back(t0 + gamma);
     out.history_S2.push_back(q.S2);
     out.history_eta.push_back(q.eta_deg);

@@ -6,7 +6,7 @@ file(GLOB GRANLC_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test
 foreach(src ${GRANLC_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE granlc_cli_driver granlc_solver granlc_io granlc_core
+  target_link_libraries(${name} PRIVATE granlc_cli_driver granlc_solver granlc_dem granlc_stats granlc_io granlc_core
                         tomlplusplus::tomlplusplus GTest::gtest_main GTest::gmock
                         granlc_warnings)
   if(TARGET granlc_calibration)

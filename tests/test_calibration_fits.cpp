@@ -13,9 +13,9 @@
 #include <string>
 #include <vector>
 
-#include "calibration/AutocorrelationFit.hpp"
-#include "calibration/FitResult.hpp"
-#include "calibration/NonlinearLeastSquares.hpp"
+#include "stats/AutocorrelationFit.hpp"
+#include "stats/FitResult.hpp"
+#include "stats/NonlinearLeastSquares.hpp"
 #include "calibration/TubeModelFit.hpp"
 #include "calibration/TwoStateFit.hpp"
 #include "core/Error.hpp"
@@ -25,6 +25,7 @@
 namespace {
 
 using namespace granlc::calibration;
+using namespace granlc::stats;
 using granlc::InputError;
 using ::testing::HasSubstr;
 

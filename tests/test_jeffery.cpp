@@ -20,7 +20,7 @@
 #include "io/H5Input.hpp"
 #include "solver/JefferyConfig.hpp"
 #include "solver/JefferyReference.hpp"
-#include "solver/NematicTensor.hpp"
+#include "stats/NematicTensor.hpp"
 
 namespace {
 
@@ -284,7 +284,7 @@ TEST(Jeffery, TransientMatchesBruteForceEnsemble) {
         EXPECT_NEAR(mean, tr.second_moment(i, j), 4.0 * sigma) << gamma << " " << i << j;
       }
     }
-    const double s4 = granlc::solver::orderParameterS4(us, tr.order.director);
+    const double s4 = granlc::stats::orderParameterS4(us, tr.order.director);
     EXPECT_NEAR(s4, tr.S4, 0.03) << gamma;
   }
   // Half a period maps the isotropic state onto itself.

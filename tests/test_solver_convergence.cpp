@@ -21,7 +21,7 @@
 #include "solver/EquilibriumSolver.hpp"
 #include "solver/ExcludedVolumeKernel.hpp"
 #include "solver/InitialState.hpp"
-#include "solver/NematicTensor.hpp"
+#include "stats/NematicTensor.hpp"
 #include "solver/Observables.hpp"
 #include "solver/SmoluchowskiProblem.hpp"
 #include "solver/SteadyStateSolver.hpp"
@@ -73,7 +73,7 @@ TEST(SolverConvergence, SteadyStateConvergesGeometricallyToMaierSaupe) {
                               : nematicState(p.transform(), 5.0, {1.0, 0.0, 0.0});
     const auto r = SteadyStateSolver(tightOptions()).run(p, y0);
     ASSERT_EQ(r.status, "steady") << "L = " << L;
-    const NematicOrder q = nematicOrder(p.secondMoment(r.coeffs.data()));
+    const granlc::stats::NematicOrder q = granlc::stats::nematicOrder(p.secondMoment(r.coeffs.data()));
     ASSERT_GT(q.director.x(), 1.0 - 1e-12);  // the director stays along x (symmetry)
     auto& t = p.transform();
     std::vector<double> f(t.gridSize()), d2(t.gridSize()), e2(t.gridSize());

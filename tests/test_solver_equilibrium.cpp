@@ -18,7 +18,7 @@
 #include "solver/EquilibriumSolver.hpp"
 #include "solver/ExcludedVolumeKernel.hpp"
 #include "solver/InitialState.hpp"
-#include "solver/NematicTensor.hpp"
+#include "stats/NematicTensor.hpp"
 #include "solver/Observables.hpp"
 #include "solver/SmoluchowskiProblem.hpp"
 #include "solver/SteadyStateSolver.hpp"

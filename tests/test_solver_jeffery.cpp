@@ -25,7 +25,7 @@
 #include "solver/ExcludedVolumeKernel.hpp"
 #include "solver/InitialState.hpp"
 #include "solver/JefferyReference.hpp"
-#include "solver/NematicTensor.hpp"
+#include "stats/NematicTensor.hpp"
 #include "solver/SmoluchowskiProblem.hpp"
 #include "solver/SphericalGrid.hpp"
 #include "solver/SteadyStateSolver.hpp"
@@ -229,7 +229,7 @@ TEST(SolverJeffery, DiluteSteadyStateConvergesWithL) {
     for (int L : c.Ls) {
       SmoluchowskiProblem p(diluteJeffery(c.dr), L, Symmetry::Reflection);
       const auto y = directSteadyState(p);
-      const NematicOrder q = nematicOrder(p.secondMoment(y.data()));
+      const granlc::stats::NematicOrder q = granlc::stats::nematicOrder(p.secondMoment(y.data()));
       S2.push_back(q.S2);
       eta = q.eta_deg;
       if (prevBasis) {
@@ -275,8 +275,8 @@ TEST(SolverJeffery, DiluteCvodeSteadyStateMatchesDirectSolve) {
     ASSERT_EQ(r.status, "steady") << "Pe = " << 1.0 / c.dr;
     double d = 0.0;
     for (std::size_t k = 0; k < direct.size(); ++k) d = std::max(d, std::abs(direct[k] - r.coeffs[k]));
-    const double S2c = nematicOrder(p.secondMoment(r.coeffs.data())).S2;
-    const double S2d = nematicOrder(p.secondMoment(direct.data())).S2;
+    const double S2c = granlc::stats::nematicOrder(p.secondMoment(r.coeffs.data())).S2;
+    const double S2d = granlc::stats::nematicOrder(p.secondMoment(direct.data())).S2;
     std::printf("[ jeffery ] dilute Pe = %g, L = %d: CVODE steady at strain %.4g, S2 %.12f vs direct %.12f, max |dc|/f00 %.2e (%.2f s)\n",
                 1.0 / c.dr, c.L, r.strain, S2c, S2d, d / direct[0],
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
@@ -285,7 +285,7 @@ TEST(SolverJeffery, DiluteCvodeSteadyStateMatchesDirectSolve) {
     // The director settled at the steady angle: its distance from the final η shrinks from
     // one tenth of the history to the next (no sustained wagging), and it ends at the
     // direct solution's angle.
-    const double etaDirect = nematicOrder(p.secondMoment(direct.data())).eta_deg;
+    const double etaDirect = granlc::stats::nematicOrder(p.secondMoment(direct.data())).eta_deg;
     EXPECT_NEAR(r.history_eta.back(), etaDirect, 1e-6);
     const auto& h = r.history_eta;
     ASSERT_GT(h.size(), 20u);

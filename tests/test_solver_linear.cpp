@@ -21,7 +21,7 @@
 #include "solver/DrivingFlux.hpp"
 #include "solver/EquilibriumSolver.hpp"
 #include "solver/InitialState.hpp"
-#include "solver/NematicTensor.hpp"
+#include "stats/NematicTensor.hpp"
 #include "solver/Observables.hpp"
 #include "solver/SmoluchowskiProblem.hpp"
 #include "solver/SphericalGrid.hpp"
@@ -45,7 +45,7 @@ SmoluchowskiModel pureModel(int l, double Ul, double dr) {
 
 double analyticRate(int l, double Ul, double dr) { return l * (l + 1.0) * dr * (1.0 - Ul / (2.0 * l + 1.0)); }
 
-double S2of(SmoluchowskiProblem& p, const std::vector<double>& c) { return nematicOrder(p.secondMoment(c.data())).S2; }
+double S2of(SmoluchowskiProblem& p, const std::vector<double>& c) { return granlc::stats::nematicOrder(p.secondMoment(c.data())).S2; }
 
 }  // namespace
 
@@ -266,5 +266,5 @@ TEST(SolverLinear, NormalisationConservedWithDrift) {
     }
   EXPECT_NEAR(fine.integrate(fg.data()), 1.0, 1e-12);
   // Something did happen: the director moved from 30° and the distribution changed.
-  EXPECT_GT(std::abs(nematicOrder(p.secondMoment(r.coeffs.data())).eta_deg - 30.0), 1.0);
+  EXPECT_GT(std::abs(granlc::stats::nematicOrder(p.secondMoment(r.coeffs.data())).eta_deg - 30.0), 1.0);
 }

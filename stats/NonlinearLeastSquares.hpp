@@ -21,9 +21,9 @@
 
 #include <Eigen/Dense>
 
-#include "calibration/FitResult.hpp"
+#include "stats/FitResult.hpp"
 
-namespace granlc::calibration {
+namespace granlc::stats {
 
 class NonlinearLeastSquares {
  public:
@@ -66,4 +66,4 @@ class NonlinearLeastSquares {
   Options options_;
 };
 
-}  // namespace granlc::calibration
+}  // namespace granlc::stats

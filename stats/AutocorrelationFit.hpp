@@ -16,9 +16,9 @@
 #include <optional>
 #include <vector>
 
-#include "calibration/FitResult.hpp"
+#include "stats/FitResult.hpp"
 
-namespace granlc::calibration {
+namespace granlc::stats {
 
 class AutocorrelationFit {
  public:
@@ -38,4 +38,4 @@ class AutocorrelationFit {
   static Guess initialGuess(const std::vector<double>& dgamma, const std::vector<double>& c);
 };
 
-}  // namespace granlc::calibration
+}  // namespace granlc::stats

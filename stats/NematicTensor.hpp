@@ -28,7 +28,7 @@
 
 #include <vector>
 
-namespace granlc::solver {
+namespace granlc::stats {
 
 struct NematicOrder {
   Eigen::Matrix3d Q = Eigen::Matrix3d::Zero();            // ⟨uu⟩ − I/3
@@ -63,4 +63,4 @@ inline double legendreP4(double x) {
   return (35.0 * x2 * x2 - 30.0 * x2 + 3.0) / 8.0;
 }
 
-}  // namespace granlc::solver
+}  // namespace granlc::stats

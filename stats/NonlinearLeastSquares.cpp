@@ -1,4 +1,4 @@
-#include "calibration/NonlinearLeastSquares.hpp"
+#include "stats/NonlinearLeastSquares.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -14,7 +14,7 @@
 
 #include "core/Error.hpp"
 
-namespace granlc::calibration {
+namespace granlc::stats {
 namespace {
 
 std::string fmtValue(double v) {
@@ -239,4 +239,4 @@ FitResult NonlinearLeastSquares::fit(const std::vector<double>& x, const std::ve
   return r;
 }
 
-}  // namespace granlc::calibration
+}  // namespace granlc::stats

@@ -1,4 +1,4 @@
-#include "calibration/FitResult.hpp"
+#include "stats/FitResult.hpp"
 
 #include <cmath>
 #include <limits>
@@ -7,7 +7,7 @@
 
 #include "core/Error.hpp"
 
-namespace granlc::calibration {
+namespace granlc::stats {
 
 std::size_t FitResult::index(const std::string& name) const {
   for (std::size_t i = 0; i < names.size(); ++i)
@@ -51,4 +51,4 @@ FitResult FitResult::transformed(std::vector<std::string> newNames, const Eigen:
   return r;
 }
 
-}  // namespace granlc::calibration
+}  // namespace granlc::stats

@@ -1,4 +1,4 @@
-#include "calibration/AutocorrelationFit.hpp"
+#include "stats/AutocorrelationFit.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,10 +6,10 @@
 #include <set>
 #include <string>
 
-#include "calibration/NonlinearLeastSquares.hpp"
+#include "stats/NonlinearLeastSquares.hpp"
 #include "core/Error.hpp"
 
-namespace granlc::calibration {
+namespace granlc::stats {
 namespace {
 
 const char* kContext = "autocorrelation fit";
@@ -94,4 +94,4 @@ FitResult AutocorrelationFit::fit(const std::vector<double>& dgamma, const std::
   return raw.transformed({"A_inf", "gamma_r", "D_r"}, values, jac);
 }
 
-}  // namespace granlc::calibration
+}  // namespace granlc::stats

@@ -21,7 +21,7 @@
 
 #include <Eigen/Dense>
 
-namespace granlc::calibration {
+namespace granlc::stats {
 
 struct FitResult {
   std::vector<std::string> names;  // parameter names, in order
@@ -57,4 +57,4 @@ struct FitResult {
                         const Eigen::MatrixXd& jacobian) const;
 };
 
-}  // namespace granlc::calibration
+}  // namespace granlc::stats

@@ -1,4 +1,4 @@
-#include "solver/NematicTensor.hpp"
+#include "stats/NematicTensor.hpp"
 
 #include <cmath>
 #include <numbers>
@@ -8,7 +8,7 @@
 
 #include "core/Error.hpp"
 
-namespace granlc::solver {
+namespace granlc::stats {
 namespace {
 
 // First non-zero component (x, then y, then z) made positive.
@@ -117,4 +117,4 @@ double orderParameterS4(const std::vector<Eigen::Vector3d>& u, const Eigen::Vect
   return sum / wsum;
 }
 
-}  // namespace granlc::solver
+}  // namespace granlc::stats

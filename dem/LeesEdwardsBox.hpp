@@ -1,0 +1,57 @@
+#pragma once
+// The periodic simulation box with Lees–Edwards boundaries in y (DESIGN.md §2, §4).
+//
+// One object owns the box lengths L = (Lx, Ly, Lz), the shear rate γ̇, the image offset
+// and the velocity jump, and is used both to wrap grains into the primary box and to
+// form minimum-image separations — so images and contacts can never disagree.
+//
+// Convention: the image of the box above (y + Ly) is displaced by +offset in x and moves
+// with +γ̇ Ly in x (v = γ̇ y x̂). offset = ∫ γ̇ Ly dt, kept in [0, Lx). Periodic in x and z.
+// Velocities are total (lab) velocities, so the jump is applied to them on crossing.
+#include "dem/Vec3.hpp"
+
+namespace granlc::dem {
+
+struct Particles;
+
+class LeesEdwardsBox {
+ public:
+  // lengths > 0; shearRate may be 0 (plain periodic box). Throws InputError otherwise.
+  LeesEdwardsBox(const Vec3& lengths, double shearRate, double offset = 0.0);
+
+  const Vec3& lengths() const { return L_; }
+  double volume() const { return L_.x() * L_.y() * L_.z(); }
+  double shearRate() const { return shearRate_; }
+  double offset() const { return offset_; }
+  // Velocity of the image above relative to the primary box: γ̇ Ly.
+  double velocityJump() const { return shearRate_ * L_.y(); }
+  // Streaming velocity at height y: γ̇ (y − Ly/2) x̂ (zero mean over the box).
+  double streamingVelocity(double y) const { return shearRate_ * (y - 0.5 * L_.y()); }
+
+  void setShearRate(double rate) { shearRate_ = rate; }
+  // Advance the offset by γ̇ Ly dt (modulo Lx).
+  void advance(double dt);
+
+  // Minimum image of the separation d = x_j − x_i (in place); returns the number of
+  // y images crossed, n (d was shifted by −n (offset, Ly, 0)); the relative velocity
+  // v_j − v_i of the image pair is then (v_j − v_i) − n γ̇ Ly x̂ (see velocityCorrection).
+  int minimumImage(Vec3& d) const;
+  double velocityCorrection(int n) const { return -n * velocityJump(); }
+
+  // Wrap a grain into [0, L): crossing y applies the offset to x and the jump to v_x.
+  void wrap(Vec3& x, Vec3& v) const;
+  void wrapAll(Particles& p) const;
+
+  // Change Ly to newLy by an affine remap y → y newLy/Ly of every grain, keeping each
+  // grain's velocity relative to the local streaming flow (the barostat's move).
+  void remapHeight(double newLy, Particles& p);
+  // Change all lengths by an affine remap (compression stage); same velocity rule.
+  void remapLengths(const Vec3& newL, Particles& p);
+
+ private:
+  Vec3 L_;
+  double shearRate_;
+  double offset_;
+};
+
+}  // namespace granlc::dem

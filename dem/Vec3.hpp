@@ -1,0 +1,13 @@
+#pragma once
+// Small fixed-size types of the DEM engine. Frame and units: DESIGN.md §2 (x flow,
+// y gradient, z vorticity; d = 1, ρ = 1, P = 1).
+#include <Eigen/Geometry>
+
+namespace granlc::dem {
+
+using Vec3 = Eigen::Vector3d;
+using Mat3 = Eigen::Matrix3d;
+// Body → lab rotation of a grain; its body z axis is the symmetry axis u.
+using Quat = Eigen::Quaterniond;
+
+}  // namespace granlc::dem
