@@ -8,14 +8,16 @@
 namespace granlc::dem {
 
 LeesEdwardsBox::LeesEdwardsBox(const Vec3& lengths, double shearRate, double offset)
-    : L_(lengths), shearRate_(shearRate), offset_(0.0) {
+    : L_(lengths), shearRate_(shearRate), offset_(0.0), shift_(0.0) {
   if (!(L_.minCoeff() > 0.0) || !L_.allFinite()) throw InputError("box lengths must be finite and > 0");
   if (!std::isfinite(shearRate)) throw InputError("shear rate must be finite");
   offset_ = std::fmod(offset, L_.x());
   if (offset_ < 0.0) offset_ += L_.x();
+  shift_ = offset_;
 }
 
 void LeesEdwardsBox::advance(double dt) {
+  shift_ += velocityJump() * dt;
   offset_ = std::fmod(offset_ + velocityJump() * dt, L_.x());
   if (offset_ < 0.0) offset_ += L_.x();
 }
@@ -67,6 +69,7 @@ void LeesEdwardsBox::remapLengths(const Vec3& newL, Particles& p) {
     p.v[i].x() += shearRate_ * (p.x[i].y() - 0.5 * newL.y()) - oldStream;
   }
   offset_ *= s.x();
+  shift_ *= s.x();
   L_ = newL;
 }
 

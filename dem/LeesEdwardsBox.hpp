@@ -23,6 +23,10 @@ class LeesEdwardsBox {
   double volume() const { return L_.x() * L_.y() * L_.z(); }
   double shearRate() const { return shearRate_; }
   double offset() const { return offset_; }
+  // The unwrapped accumulated shift ∫ γ̇ Ly dt (offset = shift mod Lx); the neighbour list
+  // uses its change since a build to predict the streaming displacement of the grains.
+  double shift() const { return shift_; }
+  void setShift(double shift) { shift_ = shift; }  // checkpoint restore
   // Velocity of the image above relative to the primary box: γ̇ Ly.
   double velocityJump() const { return shearRate_ * L_.y(); }
   // Streaming velocity at height y: γ̇ (y − Ly/2) x̂ (zero mean over the box).
@@ -52,6 +56,7 @@ class LeesEdwardsBox {
   Vec3 L_;
   double shearRate_;
   double offset_;
+  double shift_;
 };
 
 }  // namespace granlc::dem

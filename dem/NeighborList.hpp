@@ -2,12 +2,27 @@
 // Verlet neighbour list with a skin, built from a cell list, correct across the
 // Lees–Edwards boundary (every pair distance is a LeesEdwardsBox minimum image).
 //
-// Half list in CSR form: for grain i, its partners j > i... are
+// Half list in CSR form: for grain i, its partners j > i (ascending) are
 // neighbors()[offsets()[i] … offsets()[i+1]). A pair (i, j) is listed when the bounding
-// spheres are within radius_i + radius_j + skin. The list is valid until some grain has
-// moved (relative to the streaming flow and the changing offset) more than skin/2 since
-// the build; needsRebuild() checks that. Every build increments version(), so users that
-// keep per-pair data (ContactHistory) know to remap it.
+// spheres are within radius_i + radius_j + skin. Every build increments version(), so
+// users that keep per-pair data (ContactHistory) know to remap it.
+//
+// Cells: a grid of at least the cutoff 2 r_max + skin per side. Across the y boundary the
+// partner row is searched over the x range shifted by the current Lees–Edwards offset
+// (4 cells instead of 3), so the stencil is exact for any offset. Every box length must be
+// at least twice the cutoff (one image per pair); a smaller box is an InputError.
+//
+// Validity (needsRebuild): between builds the grains are compared with the affine
+// streaming motion predicted from the build — y scaled by Ly/Ly_build, x displaced by
+// (y_build/Ly_build − 1/2) ΔS with ΔS the change of the unwrapped LE shift
+// (LeesEdwardsBox::shift) — and the list is rebuilt when
+//     2 max|peculiar displacement| + ε (2 r_max + skin) > skin,
+// ε = |ΔS|/Ly_build + |Ly/Ly_build − 1| bounding the affine strain since the build. That
+// bound guarantees that no pair outside the list can have come into contact (the affine
+// strain changes a distance r by at most ε r). A change of Lx, Lz or N forces a rebuild.
+//
+// Determinism: the list is a function of the positions, radii and box at the build only
+// (each row sorted), and buildState()/restore() reproduce it exactly (bitwise resume).
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -21,7 +36,7 @@ class LeesEdwardsBox;
 
 class NeighborList {
  public:
-  explicit NeighborList(double skin);
+  explicit NeighborList(double skin);  // skin > 0, else InputError
 
   void build(const Particles& p, const LeesEdwardsBox& box);
   bool needsRebuild(const Particles& p, const LeesEdwardsBox& box) const;
@@ -31,13 +46,31 @@ class NeighborList {
   std::size_t pairCount() const { return neighbors_.size(); }
   std::uint64_t version() const { return version_; }
   double skin() const { return skin_; }
+  bool built() const { return !offsets_.empty(); }
+
+  // Everything the last build depended on (for checkpoints).
+  struct BuildState {
+    std::vector<Vec3> x;           // positions at the build
+    Vec3 lengths = Vec3::Ones();   // box lengths at the build
+    double offset = 0.0, shift = 0.0, shearRate = 0.0;
+    std::uint64_t version = 0;
+  };
+  BuildState buildState() const;
+  // Rebuild exactly the list of that build (radii from p), and take its version.
+  void restore(const Particles& p, const BuildState& state);
 
  private:
+  void buildFrom(const std::vector<Vec3>& x, const std::vector<double>& radius, const LeesEdwardsBox& box);
+
   double skin_;
   std::vector<std::uint32_t> offsets_, neighbors_;
   std::vector<Vec3> xAtBuild_;
-  double offsetAtBuild_ = 0.0;
+  Vec3 lengthsAtBuild_ = Vec3::Ones();
+  double offsetAtBuild_ = 0.0, shiftAtBuild_ = 0.0, shearRateAtBuild_ = 0.0;
+  double maxRadius_ = 0.0;
   std::uint64_t version_ = 0;
+  // Scratch of the cell search (kept to avoid allocations per build).
+  std::vector<std::uint32_t> cellStart_, cellItems_, cellOf_;
 };
 
 }  // namespace granlc::dem

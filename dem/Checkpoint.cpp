@@ -1,0 +1,180 @@
+#include "dem/Checkpoint.hpp"
+
+#include <fmt/format.h>
+
+#include "core/Error.hpp"
+#include "core/Version.hpp"
+#include "io/H5Input.hpp"
+#include "io/H5Output.hpp"
+
+namespace granlc::dem {
+
+namespace {
+
+std::vector<double> flatten(const std::vector<Vec3>& v) {
+  std::vector<double> out(3 * v.size());
+  for (std::size_t i = 0; i < v.size(); ++i)
+    for (int c = 0; c < 3; ++c) out[3 * i + static_cast<std::size_t>(c)] = v[i][c];
+  return out;
+}
+
+std::vector<Vec3> unflatten(const std::vector<double>& d, std::size_t n, const std::string& what,
+                            const std::string& file) {
+  if (d.size() != 3 * n) throw InputError(file + ": checkpoint dataset " + what + " has the wrong size");
+  std::vector<Vec3> out(n);
+  for (std::size_t i = 0; i < n; ++i) out[i] = Vec3(d[3 * i], d[3 * i + 1], d[3 * i + 2]);
+  return out;
+}
+
+void writeVec3(io::H5Output& out, const std::string& name, const std::vector<Vec3>& v) {
+  out.write(name, flatten(v), {v.size(), 3});
+}
+
+}  // namespace
+
+void Checkpoint::write(const std::string& path, const CheckpointData& d) {
+  io::H5Output out(path);
+  out.attribute("/checkpoint", "format", std::string(kFormat));
+  out.attribute("/checkpoint", "format_version", kFormatVersion);
+  out.attribute("/checkpoint", "granlc_version", std::string(kVersion));
+  for (const auto& [k, v] : d.config) out.attribute("/checkpoint/config", k, v);
+
+  const Particles& p = d.particles;
+  const std::size_t n = p.size();
+  out.write("particles/id", std::vector<std::int64_t>(p.id.begin(), p.id.end()));
+  writeVec3(out, "particles/x", p.x);
+  writeVec3(out, "particles/v", p.v);
+  writeVec3(out, "particles/omega", p.omega);
+  std::vector<double> q(4 * n);
+  for (std::size_t i = 0; i < n; ++i) {
+    q[4 * i] = p.q[i].w();
+    q[4 * i + 1] = p.q[i].x();
+    q[4 * i + 2] = p.q[i].y();
+    q[4 * i + 3] = p.q[i].z();
+  }
+  out.write("particles/q", q, {n, 4});
+  writeVec3(out, "particles/semi_axes", p.semiAxes);
+  out.write("particles/radius", p.radius);
+  out.write("particles/mass", p.mass);
+  writeVec3(out, "particles/inertia", p.inertia);
+  writeVec3(out, "particles/force", p.force);
+  writeVec3(out, "particles/torque", p.torque);
+
+  out.write("box/lengths", std::vector<double>{d.lengths.x(), d.lengths.y(), d.lengths.z()});
+  out.write("box/offset", d.offset);
+  out.write("box/shift", d.shift);
+  out.write("box/shear_rate", d.shearRate);
+
+  writeVec3(out, "neighbor/x", d.neighbor.x);
+  out.write("neighbor/lengths", std::vector<double>{d.neighbor.lengths.x(), d.neighbor.lengths.y(), d.neighbor.lengths.z()});
+  out.write("neighbor/offset", d.neighbor.offset);
+  out.write("neighbor/shift", d.neighbor.shift);
+  out.write("neighbor/shear_rate", d.neighbor.shearRate);
+  out.write("neighbor/version", static_cast<std::int64_t>(d.neighbor.version));
+
+  std::vector<std::int64_t> idI, idJ;
+  std::vector<Vec3> spring;
+  for (const auto& e : d.contacts) {
+    idI.push_back(static_cast<std::int64_t>(e.idI));
+    idJ.push_back(static_cast<std::int64_t>(e.idJ));
+    spring.push_back(e.state.spring);
+  }
+  out.write("contacts/id_i", idI);
+  out.write("contacts/id_j", idJ);
+  writeVec3(out, "contacts/spring", spring);
+
+  for (const auto& [k, v] : d.scalars) out.write("state/" + k, v);
+  for (const auto& [k, v] : d.counters) out.write("state/counter_" + k, v);
+  out.writeString("state/rng", d.rng);
+
+  d.series.write(out, "timeseries");
+  const SnapshotSeries& s = d.snapshots;
+  out.write("snapshots/grains", static_cast<std::int64_t>(s.grains));
+  out.write("snapshots/strain", s.strain);
+  out.write("snapshots/orientation", s.orientation, {s.frames(), s.grains, 3});
+  out.write("snapshots/omega", s.omega, {s.frames(), s.grains, 3});
+  out.commit();
+}
+
+CheckpointData Checkpoint::read(const std::string& path) {
+  io::H5Input in(path);
+  if (!in.isGroup("/checkpoint") || !in.hasAttribute("/checkpoint", "format") ||
+      in.attributeString("/checkpoint", "format") != kFormat)
+    throw InputError(path + ": not a granlc dem checkpoint (no /checkpoint format attribute \"" +
+                     std::string(kFormat) + "\")");
+  const std::int64_t version = in.attributeInt("/checkpoint", "format_version");
+  if (version != kFormatVersion)
+    throw InputError(fmt::format("{}: checkpoint format version {} (this granlc reads version {})", path, version,
+                                 kFormatVersion));
+  CheckpointData d;
+  for (const std::string& k : in.attributeNames("/checkpoint/config"))
+    d.config[k] = in.attributeString("/checkpoint/config", k);
+
+  Particles& p = d.particles;
+  const std::vector<std::int64_t> ids = in.readInts("particles/id");
+  const std::size_t n = ids.size();
+  p.resize(n);
+  for (std::size_t i = 0; i < n; ++i) p.id[i] = static_cast<std::uint64_t>(ids[i]);
+  p.x = unflatten(in.readDoubles("particles/x"), n, "particles/x", path);
+  p.v = unflatten(in.readDoubles("particles/v"), n, "particles/v", path);
+  p.omega = unflatten(in.readDoubles("particles/omega"), n, "particles/omega", path);
+  const std::vector<double> q = in.readDoubles("particles/q");
+  if (q.size() != 4 * n) throw InputError(path + ": checkpoint dataset particles/q has the wrong size");
+  for (std::size_t i = 0; i < n; ++i) p.q[i] = Quat(q[4 * i], q[4 * i + 1], q[4 * i + 2], q[4 * i + 3]);
+  p.semiAxes = unflatten(in.readDoubles("particles/semi_axes"), n, "particles/semi_axes", path);
+  p.radius = in.readDoubles("particles/radius");
+  p.mass = in.readDoubles("particles/mass");
+  if (p.radius.size() != n || p.mass.size() != n) throw InputError(path + ": checkpoint particle arrays differ in size");
+  p.inertia = unflatten(in.readDoubles("particles/inertia"), n, "particles/inertia", path);
+  p.force = unflatten(in.readDoubles("particles/force"), n, "particles/force", path);
+  p.torque = unflatten(in.readDoubles("particles/torque"), n, "particles/torque", path);
+
+  const std::vector<double> L = in.readDoubles("box/lengths");
+  if (L.size() != 3) throw InputError(path + ": checkpoint box/lengths must have 3 entries");
+  d.lengths = Vec3(L[0], L[1], L[2]);
+  d.offset = in.readDouble("box/offset");
+  d.shift = in.readDouble("box/shift");
+  d.shearRate = in.readDouble("box/shear_rate");
+
+  d.neighbor.x = unflatten(in.readDoubles("neighbor/x"), n, "neighbor/x", path);
+  const std::vector<double> NL = in.readDoubles("neighbor/lengths");
+  if (NL.size() != 3) throw InputError(path + ": checkpoint neighbor/lengths must have 3 entries");
+  d.neighbor.lengths = Vec3(NL[0], NL[1], NL[2]);
+  d.neighbor.offset = in.readDouble("neighbor/offset");
+  d.neighbor.shift = in.readDouble("neighbor/shift");
+  d.neighbor.shearRate = in.readDouble("neighbor/shear_rate");
+  d.neighbor.version = static_cast<std::uint64_t>(in.readInt("neighbor/version"));
+
+  const std::vector<std::int64_t> idI = in.readInts("contacts/id_i"), idJ = in.readInts("contacts/id_j");
+  if (idJ.size() != idI.size()) throw InputError(path + ": checkpoint contact arrays differ in size");
+  const std::vector<Vec3> spring = unflatten(in.readDoubles("contacts/spring"), idI.size(), "contacts/spring", path);
+  for (std::size_t k = 0; k < idI.size(); ++k) {
+    ContactHistory::Entry e;
+    e.idI = static_cast<std::uint64_t>(idI[k]);
+    e.idJ = static_cast<std::uint64_t>(idJ[k]);
+    e.state.spring = spring[k];
+    d.contacts.push_back(e);
+  }
+
+  for (const std::string& k : in.children("state")) {
+    if (k == "rng") continue;
+    if (k.rfind("counter_", 0) == 0)
+      d.counters[k.substr(8)] = in.readInt("state/" + k);
+    else
+      d.scalars[k] = in.readDouble("state/" + k);
+  }
+  d.rng = in.readString("state/rng");
+
+  d.series = TimeSeries::read(in, "timeseries");
+  SnapshotSeries& s = d.snapshots;
+  s.grains = static_cast<std::size_t>(in.readInt("snapshots/grains"));
+  s.strain = in.readDoubles("snapshots/strain");
+  const std::vector<double> o = in.readDoubles("snapshots/orientation"), w = in.readDoubles("snapshots/omega");
+  if (o.size() != s.frames() * s.grains * 3 || w.size() != o.size())
+    throw InputError(path + ": checkpoint snapshot arrays have the wrong size");
+  s.orientation.assign(o.begin(), o.end());
+  s.omega.assign(w.begin(), w.end());
+  return d;
+}
+
+}  // namespace granlc::dem

@@ -1,0 +1,86 @@
+#include "dem/DemConfig.hpp"
+
+#include <cmath>
+#include <set>
+
+#include <fmt/format.h>
+
+#include "core/Error.hpp"
+#include "core/ParameterSet.hpp"
+
+namespace granlc::dem {
+
+void DemConfig::describe(ParameterSet& ps) {
+  ps.add("shape", shape, "grain shape (spheres in this version)", {"sphere"});
+  ps.add("grains", grains, "1", "number of grains N", Range::atLeast(2));
+  ps.add("polydispersity", polydispersity, "1", "diameters uniform in [1-d, 1+d] x nominal (number-mean 1)",
+         Range{0.0, 1.0, false, true});
+  ps.add("read-data", read_data, "start from this LAMMPS data file (atom style sphere) instead of inserting grains");
+  ps.add("mode", mode, "stress: constant normal stress P_yy = pressure; volume: constant packing fraction phi",
+         {"stress", "volume"});
+  ps.add("pressure", pressure, "P", "imposed normal stress (1 defines the unit)", Range::positive());
+  ps.add("phi", phi, "1", "mode volume: packing fraction", Range::open(0.0, 1.0));
+  ps.add("inertial-number", inertial_number, "1", "inertial number I = gamma-dot d sqrt(rho/P)", Range::positive());
+  ps.add("shear-rate", shear_rate, "1/time", "shear rate (0: from inertial-number)", Range::nonnegative());
+  ps.add("diameter-convention", diameter_convention,
+         "d of the inertial number: volume (volume-equivalent, d = 1) or authors (d = 2(2a+c)/3)",
+         {"volume", "authors"});
+  ps.add("insertion", insertion,
+         "random (overlaps allowed, pushed apart) or sequential (no overlap; stalls near phi 0.3-0.38)",
+         {"random", "sequential"});
+  ps.add("phi-insert", phi_insert, "1", "packing fraction of the insertion", Range{0.0, 0.58, true, false});
+  ps.add("compress-rate", compress_rate, "1/time", "mode volume: compression strain rate", Range::positive());
+  ps.add("compress-tol", compress_tol, "1", "mode stress: compression ends at |P/pressure - 1| below this",
+         Range::open(0.0, 1.0));
+  ps.add("compress-time-max", compress_time_max, "time", "longest compression", Range::positive());
+  ps.add("barostat-gain", barostat_gain, "1/time", "(1/L) dL/dt = gain (P - pressure)/pressure", Range::positive());
+  ps.add("barostat-max-rate", barostat_max_rate, "1/time", "limit of |(1/L) dL/dt|", Range::positive());
+  ps.add("strain-end", strain_end, "strain", "total shear strain", Range::positive());
+  ps.add("strain-stats", strain_stats, "strain", "statistics (snapshots) from this strain on", Range::nonnegative());
+  ps.add("snapshots", snapshots, "1", "snapshots in [strain-stats, strain-end)", Range::atLeast(0));
+  ps.add("sample-strain", sample_strain, "strain", "time-series sampling interval", Range::positive());
+  ps.add("shear-steps", shear_steps, "1", "> 0: shear exactly this many steps instead of to strain-end",
+         Range::atLeast(0));
+  ps.add("mu", mu, "1", "interparticle friction coefficient mu_p", Range::closed(0.0, 100.0));
+  ps.add("restitution", restitution, "1", "normal coefficient of restitution e", Range{0.0, 1.0, true, false});
+  ps.add("poisson", poisson, "1", "Poisson ratio", Range::open(-1.0, 0.5));
+  ps.add("kappa", kappa, "1", "contact-stiffness number kappa = (E/P)^(2/3) (>= 2000 unless force-kappa)",
+         Range::positive());
+  ps.add("force-kappa", force_kappa, "accept kappa < 2000");
+  ps.add("tensile", tensile, "normal force: keep (tensile part kept, as LAMMPS) or clamp (>= 0); e is returned either way",
+         {"keep", "clamp"});
+  ps.add("dt-fraction", dt_fraction, "1", "time step as a fraction of min(Rayleigh, Hertz) time of the smallest grain",
+         Range{0.0, 0.5, true, false});
+  ps.add("dt", dt, "time", "time step (0: automatic from dt-fraction)", Range::nonnegative());
+  ps.add("skin", skin, "d", "neighbour-list skin", Range{0.0, 5.0, true, false});
+  ps.add("momentum-removal", momentum_removal, "remove the mean peculiar velocity every step");
+  ps.add("seed", seed, "1", "random seed (insertion, orientations)", Range::atLeast(0));
+  ps.add("threads", threads, "1", "OpenMP threads of the force loop", Range::closed(1, 256));
+  ps.add("dump", dump, "LAMMPS-style dump file for OVITO (empty: none)");
+  ps.add("dump-every", dump_every, "1", "steps between dump frames", Range::atLeast(1));
+  ps.add("checkpoint", checkpoint, "checkpoint file (empty: <out>.checkpoint.h5)");
+  ps.add("checkpoint-interval", checkpoint_interval, "s", "wall time between periodic checkpoints (0: none)",
+         Range::nonnegative());
+  ps.add("resume", resume, "continue the run stored in this checkpoint (same configuration)");
+  ps.add("stop-after-steps", stop_after_steps, "1",
+         "> 0: write the checkpoint and stop after this many steps of this session", Range::atLeast(0));
+}
+
+double DemConfig::youngsModulus() const { return std::pow(kappa, 1.5) * pressure; }
+
+void DemConfig::validate() const {
+  if (kappa < 2000.0 && !force_kappa)
+    throw ParameterError("kappa", ">= 2000 (DESIGN.md §2; pass force-kappa to accept less)", fmt::format("{}", kappa));
+  if (strain_stats >= strain_end && snapshots > 0 && shear_steps == 0)
+    throw ParameterError("strain-stats", fmt::format("< strain-end = {}", strain_end), fmt::format("{}", strain_stats));
+  if (!read_data.empty() && shape != "sphere")
+    throw ParameterError("shape", "sphere with read-data", shape);
+}
+
+bool DemConfig::isRunControlKey(const std::string& key) {
+  static const std::set<std::string> keys = {"resume", "checkpoint", "checkpoint-interval", "stop-after-steps",
+                                             "threads", "dump", "dump-every"};
+  return keys.count(key) != 0;
+}
+
+}  // namespace granlc::dem

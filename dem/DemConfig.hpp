@@ -1,0 +1,79 @@
+#pragma once
+// DemConfig: every parameter of `granlc dem` (DESIGN.md §2, §4; docs/dem.md). One field
+// per parameter with its default; keys, units and ranges are listed once, in describe().
+// The whole struct is written into every output file (/config) and every checkpoint.
+//
+// Protocol (defaults from the paper): N = 2000 polydisperse spheres (δ = 0.2), random
+// insertion at φ = 0.4 with the overlaps pushed apart (or sequential insertion without
+// overlap), isotropic compression to the mean stress P (mode stress) or to the packing
+// fraction phi (mode volume), then shear at γ̇ = I/(d √(ρ/P)) to strain-end, statistics
+// (1000 snapshots) from strain-stats. Constant normal stress: L_y follows the P_yy
+// controller of dem/StressBarostat.hpp; constant volume: the box stays fixed.
+#include <string>
+
+namespace granlc {
+class ParameterSet;
+}
+
+namespace granlc::dem {
+
+struct DemConfig {
+  // Grains.
+  std::string shape = "sphere";        // sphere (spheroids and rods: DEM part 2)
+  int grains = 2000;                   // N >= 2
+  double polydispersity = 0.2;         // δ: diameters uniform in [1 − δ, 1 + δ] × nominal
+  std::string read_data;               // start from a LAMMPS data file (atom style sphere)
+  // Box and loading.
+  std::string mode = "stress";         // stress (constant P_yy) | volume (constant φ)
+  double pressure = 1.0;               // imposed normal stress P (= 1 defines the units)
+  double phi = 0.6;                    // mode volume: packing fraction
+  double inertial_number = 0.1;        // I = γ̇ d √(ρ/P)
+  double shear_rate = 0.0;             // γ̇ directly (0: from the inertial number)
+  std::string diameter_convention = "volume";  // volume (d = 1) | authors (d = 2(2a + c)/3)
+  // Insertion and compression.
+  std::string insertion = "random";    // random (overlaps pushed apart) | sequential
+  double phi_insert = 0.4;
+  double compress_rate = 0.02;         // mode volume: compression strain rate [1/time]
+  double compress_tol = 0.02;          // mode stress: |P/P0 − 1| ending the compression
+  double compress_time_max = 500.0;    // longest compression [time]
+  double barostat_gain = 0.02;         // (1/L) dL/dt = gain (P − P0)/P0 … [1/time]
+  double barostat_max_rate = 0.05;     // … clamped to ± this [1/time]
+  // Shear and statistics.
+  double strain_end = 30.0;
+  double strain_stats = 20.0;
+  int snapshots = 1000;
+  double sample_strain = 0.01;         // time-series interval (strain); also sets the step
+                                       // interval of the compression samples
+  int shear_steps = 0;                 // > 0: shear exactly this many steps (benchmarks)
+  // Contacts (DESIGN.md §4).
+  double mu = 0.5;                     // μp
+  double restitution = 0.1;            // e
+  double poisson = 0.3;
+  double kappa = 2150.0;               // E = κ^{3/2} P
+  bool force_kappa = false;
+  std::string tensile = "keep";        // keep | clamp
+  // Integration.
+  double dt_fraction = 0.12;           // of min(Rayleigh, Hertz) time of the smallest grain
+  double dt = 0.0;                     // 0: automatic
+  double skin = 0.3;                   // neighbour-list skin [d]
+  bool momentum_removal = true;
+  int seed = 1;
+  int threads = 1;                     // OpenMP threads of the force loop
+  // Output, checkpoints.
+  std::string dump;                    // LAMMPS-style dump file (empty: none)
+  int dump_every = 1000;               // steps between dump frames
+  std::string checkpoint;              // checkpoint file (empty: <out>.checkpoint.h5)
+  double checkpoint_interval = 600.0;  // wall seconds between periodic checkpoints (0: none)
+  std::string resume;                  // continue from this checkpoint
+  int stop_after_steps = 0;            // > 0: checkpoint and stop after this many steps
+                                       // of this session (batch slots, tests)
+
+  void describe(ParameterSet& ps);
+  void validate() const;
+
+  // Keys that may differ between a checkpoint and the run that resumes it.
+  static bool isRunControlKey(const std::string& key);
+  double youngsModulus() const;
+};
+
+}  // namespace granlc::dem

@@ -1,0 +1,57 @@
+#include "dem/DemEngine.hpp"
+
+#include "dem/MomentumControl.hpp"
+
+namespace granlc::dem {
+
+DemEngine::DemEngine(Particles particles, const LeesEdwardsBox& box, const HertzMindlinContact::Params& contact,
+                     const Options& options)
+    : p_(std::move(particles)),
+      box_(box),
+      options_(options),
+      list_(options.skin),
+      forces_(contact),
+      verlet_(rotation_) {}
+
+void DemEngine::initialize() {
+  box_.wrapAll(p_);
+  list_.build(p_, box_);
+  ++builds_;
+  forces_.compute(p_, box_, list_, options_.dt);
+}
+
+void DemEngine::step() {
+  const double dt = options_.dt;
+  verlet_.firstHalf(p_, box_, dt);
+  if (list_.needsRebuild(p_, box_)) {
+    list_.build(p_, box_);
+    ++builds_;
+  }
+  forces_.compute(p_, box_, list_, dt);
+  verlet_.secondHalf(p_, dt);
+  if (options_.momentumRemoval) MomentumControl::removeDrift(p_, box_);
+}
+
+Mat3 DemEngine::pressureTensor() const {
+  return (MomentumControl::kineticTensor(p_, box_) + forces_.statistics().virial) / box_.volume();
+}
+
+double DemEngine::pressureYY() const {
+  return (MomentumControl::kineticYY(p_) + forces_.statistics().virial(1, 1)) / box_.volume();
+}
+
+double DemEngine::pressureMean() const {
+  double k = 0.0;
+  for (std::size_t i = 0; i < p_.size(); ++i) {
+    double vx = p_.v[i].x() - box_.streamingVelocity(p_.x[i].y());
+    k += p_.mass[i] * (vx * vx + p_.v[i].y() * p_.v[i].y() + p_.v[i].z() * p_.v[i].z());
+  }
+  return (k + forces_.statistics().virial.trace()) / (3.0 * box_.volume());
+}
+
+double DemEngine::totalEnergy() const {
+  const auto [t, r] = MomentumControl::kineticEnergies(p_, box_);
+  return t + r + forces_.statistics().normalEnergy;
+}
+
+}  // namespace granlc::dem

@@ -1,0 +1,72 @@
+#pragma once
+// The time stepper of the DEM engine: grains, Lees–Edwards box, neighbour list, contact
+// force loop and velocity Verlet (with SphereRotation), one step() at a time. The protocol
+// (stages, barostat, sampling) is DemSimulation's; tests drive DemEngine directly.
+//
+// One step (docs/dem.md; VelocityVerlet.hpp):
+//   firstHalf (kick, drift, box.advance, wrap) → rebuild the neighbour list if
+//   needsRebuild() → forces (ContactForceLoop) → secondHalf (kick) → remove the momentum
+//   drift (optional).
+// No allocation happens per step (the list and the force loop keep their buffers).
+#include <cstdint>
+
+#include "dem/ContactForceLoop.hpp"
+#include "dem/HertzMindlinContact.hpp"
+#include "dem/LeesEdwardsBox.hpp"
+#include "dem/NeighborList.hpp"
+#include "dem/Particles.hpp"
+#include "dem/SphereRotation.hpp"
+#include "dem/VelocityVerlet.hpp"
+
+namespace granlc::dem {
+
+class DemEngine {
+ public:
+  struct Options {
+    double dt = 1e-3;
+    double skin = 0.3;
+    bool momentumRemoval = true;
+  };
+
+  DemEngine(Particles particles, const LeesEdwardsBox& box, const HertzMindlinContact::Params& contact,
+            const Options& options);
+
+  // Build the neighbour list and compute the forces of the current state (before the
+  // first step; not after a restore, which brings the forces with it).
+  void initialize();
+  void step();
+
+  Particles& particles() { return p_; }
+  const Particles& particles() const { return p_; }
+  LeesEdwardsBox& box() { return box_; }
+  const LeesEdwardsBox& box() const { return box_; }
+  NeighborList& neighbors() { return list_; }
+  const NeighborList& neighbors() const { return list_; }
+  ContactForceLoop& forces() { return forces_; }
+  const ContactForceLoop& forces() const { return forces_; }
+  const Options& options() const { return options_; }
+  double dt() const { return options_.dt; }
+
+  std::uint64_t builds() const { return builds_; }
+  void setBuilds(std::uint64_t b) { builds_ = b; }
+
+  // Pressure tensor (kinetic + contact virial)/V of the current state (docs/dem.md).
+  Mat3 pressureTensor() const;
+  // Its yy and trace/3 parts, cheaply (per step for the barostat).
+  double pressureYY() const;
+  double pressureMean() const;
+  // Kinetic (peculiar, translational + rotational) + Hertz elastic energy.
+  double totalEnergy() const;
+
+ private:
+  Particles p_;
+  LeesEdwardsBox box_;
+  Options options_;
+  NeighborList list_;
+  ContactForceLoop forces_;
+  SphereRotation rotation_;
+  VelocityVerlet verlet_;
+  std::uint64_t builds_ = 0;
+};
+
+}  // namespace granlc::dem

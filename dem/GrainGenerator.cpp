@@ -1,0 +1,58 @@
+#include "dem/GrainGenerator.hpp"
+
+#include <cmath>
+#include <numbers>
+
+#include <fmt/format.h>
+
+#include "core/Error.hpp"
+
+namespace granlc::dem {
+
+GrainGenerator::GrainGenerator(std::size_t count, double polydispersity, double density)
+    : count_(count), delta_(polydispersity), density_(density) {
+  if (count < 2) throw ParameterError("grains", ">= 2", std::to_string(count));
+  if (!(polydispersity >= 0.0 && polydispersity < 1.0))
+    throw ParameterError("polydispersity", "in [0, 1)", fmt::format("{}", polydispersity));
+  if (!(density > 0.0)) throw ParameterError("density", "> 0", fmt::format("{}", density));
+}
+
+void GrainGenerator::setSphere(Particles& p, std::size_t i, double radius, double density) {
+  p.radius[i] = radius;
+  p.semiAxes[i] = Vec3::Constant(radius);
+  p.mass[i] = density * 4.0 / 3.0 * std::numbers::pi * radius * radius * radius;
+  p.inertia[i] = Vec3::Constant(0.4 * p.mass[i] * radius * radius);
+}
+
+Particles GrainGenerator::generate(std::mt19937_64& rng) const {
+  Particles p;
+  p.resize(count_);
+  std::uniform_real_distribution<double> size(1.0 - delta_, 1.0 + delta_);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  std::vector<double> d(count_);
+  double sum = 0.0;
+  for (std::size_t i = 0; i < count_; ++i) {
+    d[i] = delta_ > 0.0 ? size(rng) : 1.0;
+    sum += d[i];
+  }
+  const double scale = static_cast<double>(count_) / sum;  // number-mean diameter → 1
+  for (std::size_t i = 0; i < count_; ++i) {
+    p.id[i] = i + 1;
+    setSphere(p, i, 0.5 * d[i] * scale, density_);
+    Quat q;
+    do {
+      q = Quat(gauss(rng), gauss(rng), gauss(rng), gauss(rng));
+    } while (q.norm() < 1e-6);
+    p.q[i] = q.normalized();
+  }
+  return p;
+}
+
+double GrainGenerator::solidVolume(const Particles& p) {
+  double v = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    v += 4.0 / 3.0 * std::numbers::pi * p.semiAxes[i].x() * p.semiAxes[i].y() * p.semiAxes[i].z();
+  return v;
+}
+
+}  // namespace granlc::dem
