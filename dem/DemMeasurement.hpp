@@ -1,0 +1,90 @@
+#pragma once
+// The steady-state measurement of a DEM run (DESIGN.md §4 "Measurements"): from the
+// snapshots (dem/SnapshotSeries.hpp) and the scalar time series, over the statistics
+// window (dem/SteadyWindow.hpp), everything `granlc dem` and `granlc analyze` report.
+//
+//   DemMeasurement m = measure(snapshots, timeSeriesColumns, options);
+//   writeMeasurement(out, m);              // /observables, /distribution, /profile,
+//                                          // /autocorrelation, /transients (docs/dem.md)
+//   addToSummary(ctx.summary, m);          // the scalars (and warnings) for --json
+//
+// Where each number comes from:
+//   S2, S4, eta_deg, r, f̃, f̄          dem/OrientationStatistics.hpp (pooled over the window)
+//   omega_tilde, omega_tilde_axis, ω̃(ϑ)  dem/RotationStatistics.hpp
+//   C(Δγ), A_inf, gamma_r, dr          dem/OrientationalAutocorrelation.hpp (errors: jackknife
+//                                      over blocks of time origins, i.e. the window split)
+//   phi, mu_eff, Pyy, coordination     means of the time-series columns of the same names over
+//                                      the window (shear-stage samples, "stage" == 2 if present)
+//   inertial_number                    column "inertial_number" if present, else per sample
+//                                      I = γ̇ d √(ρ/P_yy) (ρ = 1; DESIGN.md §2) with γ̇ = options
+//                                      shearRate, or the slope of strain against "time" over the
+//                                      window, and d = options.diameter (1: volume-equivalent)
+//   every X_err                        block-averaged standard error (stats/BlockAverage) of the
+//                                      per-frame / per-sample series over the window
+// A quantity whose input is missing (a time-series column absent, a window too short for
+// the autocorrelation fit) is NaN, and a warning says so; the datasets are always written.
+//
+// Extra datasets beyond docs/dem.md: /observables/{Q, eigenvalues, director} (as `granlc
+// solve`), /distribution/theta_edges_deg and /profile/theta_edges_deg (bin edges, read by
+// `granlc jsd`), /autocorrelation/{C_err, lag_frames}; the window and the fit quality are
+// attributes of /observables and /autocorrelation.
+#include <cstddef>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "dem/OrientationStatistics.hpp"
+#include "dem/OrientationalAutocorrelation.hpp"
+#include "dem/RotationStatistics.hpp"
+#include "dem/SnapshotSeries.hpp"
+#include "dem/SteadyWindow.hpp"
+
+namespace granlc::io {
+class H5Output;
+}
+
+namespace granlc::dem {
+
+struct MeasurementOptions {
+  SteadyWindowOptions window;      // default: Range from strain 0 to the end
+  int thetaBins = 90;              // f̃(θ) bins on [0°, 90°]
+  int profileBins = 15;            // ω̃(ϑ) bins on [−90°, 90°)
+  AutocorrelationOptions autocorrelation;
+  double shearRate = std::numeric_limits<double>::quiet_NaN();  // γ̇ (NaN: from strain/time)
+  double diameter = 1.0;           // d of the inertial number (DESIGN.md §2 convention)
+};
+
+struct ScalarEstimate {
+  double value = std::numeric_limits<double>::quiet_NaN();
+  double error = std::numeric_limits<double>::quiet_NaN();
+};
+
+struct DemMeasurement {
+  SteadyWindowResult window;
+  std::size_t firstFrame = 0, lastFrame = 0, grains = 0;  // snapshot frames [first, last)
+  OrientationStatisticsResult orientation;
+  RotationStatisticsResult rotation;
+  AutocorrelationResult autocorrelation;
+  ScalarEstimate phi, mu_eff, Pyy, inertial_number, coordination;
+  std::size_t timeSeriesSamples = 0;  // samples of the time series inside the window
+  // /transients: the time series' S2, eta_deg, r (shear stage; NaN where a column is absent).
+  std::vector<double> transientStrain, transientS2, transientEta, transientR;
+  std::vector<std::string> warnings;
+
+  std::size_t frames() const { return lastFrame - firstFrame; }
+};
+
+// InputError for unusable input (no snapshots, no frame in the window, inconsistent
+// columns) and ParameterError for options out of range.
+DemMeasurement measure(const SnapshotSeries& snapshots, const TimeSeriesColumns& series,
+                       const MeasurementOptions& options);
+
+void writeMeasurement(io::H5Output& out, const DemMeasurement& m);
+
+// Adds the /observables scalars (non-finite → null), the window and the fit quality to
+// `summary`, and appends the measurement's warnings to summary["warnings"].
+void addToSummary(nlohmann::json& summary, const DemMeasurement& m);
+
+}  // namespace granlc::dem
