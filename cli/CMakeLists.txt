@@ -11,8 +11,24 @@ target_link_libraries(granlc_cli_driver
 # The executable: main.cpp and every command (cli/*Command.cpp, each registering itself
 # with GRANLC_REGISTER_COMMAND). Keep the commands here, not in a library, so that the
 # linker never drops their registrars.
-file(GLOB GRANLC_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+file(GLOB GRANLC_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/plot/*.cpp)
 add_executable(granlc ${GRANLC_CLI_SOURCES})
+
+# The figure scripts (scripts/plot/*.py) are embedded into the executable, so that `granlc plot`,
+# `compare-experiment` and `report` work from build/ without installation
+# (cli/plot/EmbeddedScripts.hpp). Editing a script re-runs this configure step.
+file(GLOB GRANLC_PLOT_SCRIPTS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scripts/plot/*.py)
+set(GRANLC_PLOT_SCRIPTS_INC "")
+foreach(script ${GRANLC_PLOT_SCRIPTS})
+  file(READ ${script} script_text)
+  get_filename_component(script_name ${script} NAME)
+  string(APPEND GRANLC_PLOT_SCRIPTS_INC "{\"${script_name}\", R\"granlcpy(${script_text})granlcpy\"},\n")
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${script})
+endforeach()
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/EmbeddedScripts.inc.tmp "${GRANLC_PLOT_SCRIPTS_INC}")
+configure_file(${CMAKE_CURRENT_BINARY_DIR}/EmbeddedScripts.inc.tmp
+               ${PROJECT_BINARY_DIR}/generated/cli/plot/EmbeddedScripts.inc COPYONLY)
 target_link_libraries(granlc PRIVATE granlc_cli_driver granlc_solver granlc_dem granlc_stats granlc_io granlc_core
                       CLI11::CLI11 tomlplusplus::tomlplusplus fmt::fmt granlc_warnings)
 # build/granlc, not build/cli/granlc (the README and scripts use that path).

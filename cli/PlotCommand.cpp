@@ -1,0 +1,110 @@
+// `granlc plot FILE... --kind K --out fig.png|fig.pdf`: the paper's figures from granlc result
+// files (`granlc solve`, `granlc dem`), drawn with matplotlib (scripts/plot/, embedded; run by
+// cli/plot/PythonRunner with /usr/bin/python3). docs/plots.md lists the kinds.
+//
+// Outputs: the image; its data as CSV beside it (same basename, .csv; comment lines name each
+// panel's axis labels); and the HDF5 record (same basename, .h5: /config, /plot attributes).
+// The theory lines are computed here with the solver's code (cli/plot/RunTheory.hpp).
+// Bad input (a file that is missing, not HDF5, or lacks a dataset the kind needs) exits 2
+// with a message naming the file and the dataset; no image or CSV is left behind.
+#include <algorithm>
+#include <cmath>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "cli/Command.hpp"
+#include "cli/plot/FigureSize.hpp"
+#include "cli/plot/ImageOutput.hpp"
+#include "cli/plot/PythonRunner.hpp"
+#include "cli/plot/RunTheory.hpp"
+#include "core/Error.hpp"
+#include "core/ParameterSet.hpp"
+#include "io/H5Output.hpp"
+
+namespace {
+
+using namespace granlc::cli::plot;
+
+const std::vector<std::string> kKinds = {"distribution", "s2-alpha",  "phi-alpha",       "omega-mu",
+                                         "omega-profile", "pi-mu",     "deviation",       "jsd-map",
+                                         "autocorrelation", "transients", "biaxiality"};
+
+class PlotCommand final : public granlc::cli::Command {
+ public:
+  std::string name() const override { return "plot"; }
+  std::string description() const override {
+    return "figures of the paper from result files (PNG/PDF, with the data as CSV)";
+  }
+  std::string defaultOutput() const override { return ImageOutput::recordPath(image_.path()); }
+  void describe(granlc::ParameterSet& ps) override {
+    ps.add("kind", kind_, "figure kind (see docs/plots.md)", kKinds);
+    size_.describe(ps);
+  }
+  void positionals(CLI::App& sub) override {
+    sub.add_option("files", files_, "granlc result files (.h5) to draw from")->type_name("FILE");
+    image_.bind(sub);
+  }
+  void run(granlc::cli::RunContext& ctx) override;
+
+ private:
+  std::string kind_ = "distribution";
+  FigureSize size_;
+  std::vector<std::string> files_;
+  ImageOutput image_{"granlc-plot.png", {".png", ".pdf"}};
+};
+
+void PlotCommand::run(granlc::cli::RunContext& ctx) {
+  if (files_.empty()) throw granlc::InputError("no input files: granlc plot FILE... --kind " + kind_);
+  RunTheory theory;
+  nlohmann::json runs = nlohmann::json::array();
+  double alphaMax = 1.0;
+  for (const auto& f : files_) {
+    runs.push_back(theory.describe(f));
+    const auto& a = runs.back()["alpha"];
+    if (a.is_number()) alphaMax = std::max(alphaMax, a.get<double>());
+  }
+  nlohmann::json job = {{"task", "plot"}, {"kind", kind_}, {"runs", runs}, {"out", image_.path()}};
+  size_.addTo(job);
+  if (kind_ == "s2-alpha" || kind_ == "biaxiality") job["jeffery_curve"] = RunTheory::jefferyCurve(alphaMax * 1.1);
+  const nlohmann::json result = PythonRunner::run(job);
+
+  auto& out = ctx.out;
+  out.attribute("/plot", "kind", kind_);
+  out.attribute("/plot", "image", image_.path());
+  out.attribute("/plot", "csv", result.value("csv", std::string()));
+  std::string inputs;
+  for (const auto& f : files_) inputs += f + "\n";
+  out.attribute("/plot", "inputs", inputs);
+  std::vector<double> sqrtJsd, s2eq;
+  for (const auto& r : runs) {
+    const auto& t = r["theory"];
+    sqrtJsd.push_back(t.contains("sqrt_jsd") ? t["sqrt_jsd"].get<double>() : std::nan(""));
+    s2eq.push_back(t.contains("S2eq") ? t["S2eq"].get<double>() : std::nan(""));
+  }
+  out.write("/plot/S2eq", s2eq);
+  out.write("/plot/sqrt_jsd", sqrtJsd);
+
+  auto& s = ctx.summary;
+  s["kind"] = kind_;
+  s["image"] = image_.path();
+  s["csv"] = result.value("csv", "");
+  s["pixels"] = result.value("pixels", nlohmann::json::array());
+  s["panels"] = result.value("panels", nlohmann::json::array());
+  s["inputs"] = files_;
+  nlohmann::json warnings = nlohmann::json::array();
+  for (const auto& n : result.value("notes", nlohmann::json::array())) warnings.push_back(n);
+  if (!warnings.empty()) s["notes"] = warnings;
+  const auto px = s["pixels"];
+  ctx.log << fmt::format("plot: {} from {} file(s): wrote {} ({} x {} px) and {}\n", kind_, files_.size(),
+                         image_.path(), px.size() == 2 ? px[0].get<int>() : 0, px.size() == 2 ? px[1].get<int>() : 0,
+                         result.value("csv", ""));
+}
+
+}  // namespace
+
+GRANLC_REGISTER_COMMAND(PlotCommand);
