@@ -1,0 +1,50 @@
+#pragma once
+// Sphere–sphere contact detection, the fast path of the "shape" side (docs/dem.md): it
+// fills a ContactGeometry, which is all the contact law sees.
+//
+// Conventions (docs/dem.md): d = x_j − x_i is the LeesEdwardsBox minimum image, the normal
+// n = d/|d| points from i to j, the overlap is δ = r_i + r_j − |d|, R* = r_i r_j/(r_i + r_j).
+// The contact point is the middle of the overlap region on the line of centres, i.e. at
+// distance r_i − δ/2 from x_i along n (equivalently r_j − δ/2 from x_j along −n), so
+//   armI = (r_i − δ/2) n,  armJ = −(r_j − δ/2) n,  x_i + armI = x_j + armJ (image of j).
+// The image pair's relative velocity is v_j − v_i + box.velocityCorrection(images) x̂.
+// Coincident centres (|d| = 0, never physical) get n = x̂.
+#include <cmath>
+
+#include "dem/ContactGeometry.hpp"
+#include "dem/LeesEdwardsBox.hpp"
+#include "dem/Vec3.hpp"
+
+namespace granlc::dem {
+
+class SphereContact {
+ public:
+  // Geometry from an already minimum-imaged separation d = x_j − x_i. Returns g.touching.
+  static bool fromSeparation(const Vec3& d, double ri, double rj, ContactGeometry& g) {
+    const double rs = ri + rj;
+    const double d2 = d.squaredNorm();
+    if (!(d2 < rs * rs)) {
+      g.touching = false;
+      return false;
+    }
+    const double dist = std::sqrt(d2);
+    g.touching = true;
+    g.normal = dist > 0.0 ? Vec3(d / dist) : Vec3(Vec3::UnitX());
+    g.overlap = rs - dist;
+    g.armI = (ri - 0.5 * g.overlap) * g.normal;
+    g.armJ = -(rj - 0.5 * g.overlap) * g.normal;
+    g.effectiveRadius = ri * rj / rs;
+    return true;
+  }
+
+  // Full detection: d = x_j − x_i is minimum-imaged through the box (returned in d, with
+  // the number of y images crossed in images, see LeesEdwardsBox::minimumImage).
+  static bool detect(const Vec3& xi, double ri, const Vec3& xj, double rj, const LeesEdwardsBox& box,
+                     ContactGeometry& g, Vec3& d, int& images) {
+    d = xj - xi;
+    images = box.minimumImage(d);
+    return fromSeparation(d, ri, rj, g);
+  }
+};
+
+}  // namespace granlc::dem
