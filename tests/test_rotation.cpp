@@ -22,6 +22,7 @@
 #include "core/Error.hpp"
 #include "dem/NoSquishRotation.hpp"
 #include "dem/Particles.hpp"
+#include "dem/Superellipsoid.hpp"
 
 namespace {
 
@@ -209,6 +210,43 @@ TEST(Rotation, SphericalSplittingIsExactForSymmetricTopAtLargeStep) {
     EXPECT_LT(c.energy, roundoff(n));
     EXPECT_LT(c.momentum, roundoff(n));
     EXPECT_GT(qErrClassic, 1e3 * roundoff(n, theta));  // the test can tell exact from not
+  }
+}
+
+// The shapes of the engine (dem/Superellipsoid principal moments): a spheroid's moments
+// are the closed form used above, and a rod (n1 = 5, α = 3.3) precesses at Euler's rate.
+TEST(Rotation, SuperellipsoidGrainsPrecessAtEulerRate) {
+  using granlc::dem::Superellipsoid;
+  const Superellipsoid sph = Superellipsoid::spheroid(0.3, 5.0);
+  const Vec3 Isph = sph.principalMoments();
+  const Vec3 closed = spheroidInertia(5.0, sph.mass(), 0.3);
+  EXPECT_LT((Isph - closed).norm() / closed.norm(), 1e-12) << Isph.transpose() << " vs "
+                                                           << closed.transpose();
+  for (const Superellipsoid& shape : {sph, Superellipsoid::rod(0.3, 3.3)}) {
+    const Vec3 I = shape.principalMoments();
+    const Quat q0 = someOrientation();
+    const Vec3 w0(0.5, 0.2, 1.0);
+    Particles p = oneGrain(I, q0, q0 * w0);
+    NoSquishRotation::validate(p);
+    const double omegaP = (I.z() - I.x()) / I.x() * w0.z();
+    const double h = 1e-4 / w0.norm();
+    const long n = 100000;
+    double prev = std::atan2(w0.y(), w0.x()), total = 0;
+    const Conservation c = runFree(p, NoSquishRotation(), h, n, [&](long) {
+      const Vec3 w = bodyOmega(p);
+      const double a = std::atan2(w.y(), w.x());
+      total += a - prev - 2 * kPi * std::round((a - prev) / (2 * kPi));
+      prev = a;
+    });
+    const double T = static_cast<double>(n) * h;
+    const double rel = std::abs(total / T - omegaP) / std::abs(omegaP);
+    std::printf("[superellipsoid n1=%g alpha=%.1f] I=(%.5f,%.5f,%.5f) Omega*dt=1e-4 steps=%ld: "
+                "|dE|/E=%.2e |dL|/|L|=%.2e Omega_p Euler=%.8f measured=%.8f rel=%.2e\n",
+                shape.n1(), shape.aspectRatio(), I.x(), I.y(), I.z(), n, c.energy, c.momentum,
+                omegaP, total / T, rel);
+    EXPECT_LT(c.energy, 1e-8);
+    EXPECT_LT(c.momentum, 1e-8);
+    EXPECT_LT(rel, 1e-4);
   }
 }
 
