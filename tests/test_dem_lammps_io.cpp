@@ -25,6 +25,7 @@
 #include "dem/LammpsDataReader.hpp"
 #include "dem/LammpsDumpWriter.hpp"
 #include "dem/LeesEdwardsBox.hpp"
+#include "dem/NormalDamping.hpp"
 #include "dem/Particles.hpp"
 
 namespace fs = std::filesystem;
@@ -446,4 +447,114 @@ TEST(LammpsDumpWriter, DataFileTiltSurvivesTheDump) {
   // grain 2 at (9.5, 15) lies in the tilted cell [2.34, 10.34): written unchanged
   EXPECT_NEAR(frames[0].rows[1][2], 9.5, 1e-9);
   EXPECT_NEAR(frames[0].rows[1][9], 1.2, 1e-12);
+}
+
+// LAMMPS's `damping tsuji` (pair granular): η_n = α(e) √(m* k_n a), with k_n a = (4/3) E* √(R* δ)
+// and Tsuji's polynomial α(e). In the dimensionless Hertz impact (NormalDamping.hpp,
+// x'' = −(x^{3/2} + b x^{1/4} x')) this is b = α, i.e. granlc's prefactor C = α √(2/3).
+// The restitution it really gives is computed three ways — granlc's NormalDamping, an
+// RK4 integration in this test, and (if lmp is installed) a LAMMPS two-sphere collision —
+// and compared with the e LAMMPS was asked for (docs/lammps.md).
+namespace {
+double tsujiAlpha(double e) {
+  return 1.2728 - 4.2783 * e + 11.087 * e * e - 22.348 * std::pow(e, 3) + 27.467 * std::pow(e, 4) -
+         18.022 * std::pow(e, 5) + 4.8218 * std::pow(e, 6);
+}
+// Rebound speed / impact speed of x'' = −(x^{3/2} + b x^{1/4} x'), x(0) = 0, x'(0) = 1, tensile
+// force kept; classical RK4, the end of contact (x = 0) located by linear interpolation.
+double rk4Restitution(double b) {
+  auto acc = [b](double x, double v) {
+    const double xp = std::max(x, 0.0);
+    return -(std::pow(xp, 1.5) + b * std::pow(xp, 0.25) * v);
+  };
+  const double h = 2e-5;
+  double x = 0, v = 1;
+  for (int step = 0; step < 50'000'000; ++step) {
+    const double k1x = v, k1v = acc(x, v);
+    const double k2x = v + 0.5 * h * k1v, k2v = acc(x + 0.5 * h * k1x, v + 0.5 * h * k1v);
+    const double k3x = v + 0.5 * h * k2v, k3v = acc(x + 0.5 * h * k2x, v + 0.5 * h * k2v);
+    const double k4x = v + h * k3v, k4v = acc(x + h * k3x, v + h * k3v);
+    const double xn = x + h / 6 * (k1x + 2 * k2x + 2 * k3x + k4x);
+    const double vn = v + h / 6 * (k1v + 2 * k2v + 2 * k3v + k4v);
+    if (step > 10 && xn <= 0.0) {
+      const double s = x / (x - xn);
+      return -(v + s * (vn - v));
+    }
+    x = xn;
+    v = vn;
+  }
+  return std::nan("");
+}
+}  // namespace
+
+TEST(LammpsTsujiDamping, RestitutionItReallyGives) {
+  struct Row {
+    double requested, alpha, granlc, rk4, lammps, cCalibrated;
+  };
+  std::vector<Row> rows;
+  const bool haveLmp = std::system("command -v lmp > /dev/null 2>&1") == 0;
+  const fs::path dir = fs::temp_directory_path() / fmt::format("granlc_lmp_two_{}", ::getpid());
+  if (haveLmp) {
+    fs::create_directories(dir);
+    std::ofstream(dir / "in.two") << R"(units lj
+atom_style sphere
+atom_modify map array
+boundary p p p
+comm_modify vel yes
+region box block -5 5 -5 5 -5 5
+create_box 1 box
+create_atoms 1 single -0.51 0 0
+create_atoms 1 single 0.51 0 0
+set group all diameter 1.0
+set group all density 1.0
+group a id 1
+group b id 2
+velocity a set 0.5 0 0
+velocity b set -0.5 0 0
+pair_style granular
+pair_coeff * * hertz/material 89443 ${e} 0.3 tangential mindlin NULL 0.0 0.5 damping tsuji
+neighbor 0.2 bin
+neigh_modify delay 0 every 1 check yes
+fix 1 all nve/sphere
+timestep 0.00001
+variable dv equal vx[2]-vx[1]
+thermo_style custom step v_dv
+thermo_modify format float %.12g
+thermo 60000
+run 60000
+)";
+  }
+  for (double e : {0.1, 0.5, 0.9}) {
+    Row r{e, tsujiAlpha(e), 0, 0, std::nan(""), 0};
+    const double C = r.alpha * std::sqrt(2.0 / 3.0);
+    r.granlc = granlc::dem::NormalDamping::dimensionlessImpact(C, granlc::dem::TensileMode::Keep).restitution;
+    r.rk4 = rk4Restitution(r.alpha);
+    r.cCalibrated = granlc::dem::NormalDamping::calibrate(e, granlc::dem::TensileMode::Keep);
+    if (haveLmp) {
+      const std::string cmd = fmt::format("cd '{}' && lmp -in in.two -var e {} -log none > two.out 2>&1", dir.string(), e);
+      ASSERT_EQ(std::system(cmd.c_str()), 0);
+      std::ifstream out(dir / "two.out");
+      std::string line;
+      while (std::getline(out, line)) {
+        long step;
+        double dv;
+        if (std::sscanf(line.c_str(), "%ld %lf", &step, &dv) == 2 && step == 60000) r.lammps = dv / 1.0;  // v0 = 1
+      }
+    }
+    rows.push_back(r);
+  }
+  if (haveLmp) fs::remove_all(dir);
+  std::printf("  e asked | Tsuji alpha | e from alpha: granlc  RK4      LAMMPS   | C_granlc(e)  C_lammps=alpha*sqrt(2/3)  ratio\n");
+  for (const Row& r : rows) {
+    const double cl = r.alpha * std::sqrt(2.0 / 3.0);
+    std::printf("  %7.2f | %11.6f | %20.6f %8.6f %8.6f | %11.6f  %11.6f  %19.4f\n", r.requested, r.alpha, r.granlc,
+                r.rk4, r.lammps, r.cCalibrated, cl, cl / r.cCalibrated);
+    EXPECT_NEAR(r.granlc, r.rk4, 1e-5);  // granlc's impact integration vs this test's RK4
+    if (!std::isnan(r.lammps)) {
+      EXPECT_NEAR(r.lammps, r.rk4, 2e-3);  // LAMMPS at dt = 1e-5 (~ 300 steps per contact)
+    }
+    EXPECT_NEAR(granlc::dem::NormalDamping::dimensionlessImpact(r.cCalibrated, granlc::dem::TensileMode::Keep).restitution,
+                r.requested, 1e-6);
+  }
+  if (!haveLmp) GTEST_SKIP() << "lmp not installed: LAMMPS column not measured (granlc vs RK4 checked)";
 }
