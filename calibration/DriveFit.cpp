@@ -1,0 +1,177 @@
+#include "calibration/DriveFit.hpp"
+
+#include <fmt/format.h>
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_roots.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numbers>
+
+#include "core/Error.hpp"
+#include "solver/ExcludedVolumeKernel.hpp"
+#include "solver/MaierSaupeDistribution.hpp"
+#include "solver/RotationalDiffusivity.hpp"
+#include "solver/SmoluchowskiSolver.hpp"
+#include "stats/NonlinearLeastSquares.hpp"
+
+namespace granlc::calibration {
+
+namespace {
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+// Maier–Saupe strength a with ⟨P2⟩ = S2 for f ∝ exp(a P2) (S2 in (−0.5, 1)).
+double maierSaupeStrength(double S2) {
+  if (!(S2 > -0.49 && S2 < 0.999)) S2 = std::clamp(S2, -0.49, 0.999);
+  if (std::abs(S2) < 1e-12) return 0.0;
+  auto s2of = [](double a) { return solver::MaierSaupeDistribution::fromField({0.0, 0.0, a}).orderParameter(2); };
+  double lo = S2 > 0 ? 0.0 : -2000.0, hi = S2 > 0 ? 2000.0 : 0.0;
+  for (int it = 0; it < 200; ++it) {  // bisection: S2(a) is monotonic
+    const double mid = 0.5 * (lo + hi);
+    if (s2of(mid) < S2) lo = mid; else hi = mid;
+    if (hi - lo < 1e-10 * std::max(1.0, std::abs(mid))) break;
+  }
+  return 0.5 * (lo + hi);
+}
+
+std::string coeffText(const solver::DriveCoefficients& c) {
+  return fmt::format("(c0, c2, s2) = ({:.6g}, {:.6g}, {:.6g})", c.c0, c.c2, c.s2);
+}
+}  // namespace
+
+DriveFit::DriveFit(solver::SolveConfig base, Options options) : base_(std::move(base)), options_(options) {
+  if (base_.L <= 0) throw ParameterError("drive fit L", "a fixed even truncation degree >= 2", std::to_string(base_.L));
+  if (!(options_.fdStep > 0.0 && options_.fdStep < 0.1))
+    throw ParameterError("drive fit fdStep", "in (0, 0.1)", fmt::format("{}", options_.fdStep));
+  base_.drive = "empirical";
+  base_.friction_switch = false;
+  base_.mode = "steady";
+  base_.validate();
+}
+
+void DriveFit::checkProfile(const Profile& p) const {
+  const std::size_t n = p.theta_deg.size();
+  if (n == 0 || p.omega.size() != n || p.sigma.size() != n)
+    throw InputError(fmt::format("drive fit: profile theta_deg, omega_tilde and omega_tilde_err must have the same "
+                                 "nonzero length (got {}, {}, {})",
+                                 n, p.omega.size(), p.sigma.size()));
+  for (std::size_t i = 0; i < n; ++i) {
+    const double centre = -90.0 + (static_cast<double>(i) + 0.5) * 180.0 / static_cast<double>(n);
+    if (!(std::abs(p.theta_deg[i] - centre) < 1e-6))
+      throw InputError(fmt::format("drive fit: profile bin {} is centred at {} deg; the profile must use {} uniform "
+                                   "bins on [-90, 90) deg (centre {} deg)",
+                                   i, p.theta_deg[i], n, centre));
+  }
+}
+
+std::vector<double> DriveFit::modelProfile(const solver::DriveCoefficients& c) {
+  solver::SolveConfig cfg = base_;
+  cfg.c0 = c.c0;
+  cfg.c2 = c.c2;
+  cfg.s2 = c.s2;
+  if (!warmValues_.empty()) {
+    cfg.initial = "file";
+    cfg.initial_file = "(previous drive-fit solve)";
+  }
+  solver::SmoluchowskiSolver s(cfg);
+  if (!warmValues_.empty()) s.setInitialCoefficients(warmDegree_, warmOrder_, warmValues_);
+  const solver::SolveResult r = s.solve();
+  ++solves_;
+  if (r.steady.status != "steady") {
+    throw NumericalError(fmt::format("drive fit: the continuum model has no steady state at {} (status {})",
+                                     coeffText(c), r.steady.status));
+  }
+  warmDegree_ = r.degree;
+  warmOrder_ = r.order;
+  warmValues_ = r.coeffs;
+  return r.observables.profile_omega;
+}
+
+solver::DriveCoefficients DriveFit::initialGuess(const Profile& p, const State& st) const {
+  checkProfile(p);
+  const solver::ExcludedVolumeKernel kern(base_.resolvedKernel(), base_.alpha, 4);
+  const auto U = kern.stericStrengths(base_.phi);
+  const double U2 = U.size() > 2 ? U[2] : 0.0;
+  const double dr = base_.diffusivity == "constant"
+                        ? base_.dr
+                        : solver::RotationalDiffusivity::tube(base_.cd, base_.nu, base_.alpha, base_.phi).value(st.S2);
+  const double a = maierSaupeStrength(st.S2);
+  const double inPlane = (2.0 + st.S2) / 3.0;
+  // Weighted linear least squares for (c0, c2, s2).
+  Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d b = Eigen::Vector3d::Zero();
+  int used = 0;
+  for (std::size_t i = 0; i < p.theta_deg.size(); ++i) {
+    if (!(std::isfinite(p.omega[i]) && std::isfinite(p.sigma[i]) && p.sigma[i] > 0.0)) continue;
+    const double t = p.theta_deg[i] * kDeg;
+    const double y =
+        (-0.5 * p.omega[i] - dr * 1.5 * (a - U2 * st.S2) * std::sin(2.0 * (t - st.eta_deg * kDeg))) / inPlane;
+    const Eigen::Vector3d row(1.0, std::cos(2.0 * t), std::sin(2.0 * t));
+    const double w = 1.0 / (p.sigma[i] * p.sigma[i]);
+    A += w * row * row.transpose();
+    b += w * y * row;
+    ++used;
+  }
+  if (used < 4) throw InputError(fmt::format("drive fit: only {} usable profile bins (need >= 4)", used));
+  const Eigen::Vector3d c = A.ldlt().solve(b);
+  return {c(0), c(1), c(2)};
+}
+
+FitResult DriveFit::fit(const Profile& p, const State& s) { return fit(p, initialGuess(p, s)); }
+
+FitResult DriveFit::fit(const Profile& p, const solver::DriveCoefficients& start) {
+  checkProfile(p);
+  base_.profile_bins = static_cast<int>(p.theta_deg.size());
+  std::vector<double> x, y, sig;
+  for (std::size_t i = 0; i < p.theta_deg.size(); ++i) {
+    if (!(std::isfinite(p.omega[i]) && std::isfinite(p.sigma[i]) && p.sigma[i] > 0.0)) continue;
+    x.push_back(static_cast<double>(i));
+    y.push_back(p.omega[i]);
+    sig.push_back(p.sigma[i]);
+  }
+  if (x.size() < 4) throw InputError(fmt::format("drive fit: only {} usable profile bins (need >= 4)", x.size()));
+
+  auto toC = [](const Eigen::VectorXd& q) { return solver::DriveCoefficients{q(0), q(1), q(2)}; };
+  // Caches: one steady solve per parameter vector, one Jacobian (6 solves) per vector.
+  Eigen::VectorXd profileAt, jacobianAt;
+  std::vector<double> profile;
+  std::vector<Eigen::Vector3d> jac;
+  auto model = [&](double xi, const Eigen::VectorXd& q) {
+    if (profile.empty() || profileAt.size() != q.size() || profileAt != q) {
+      profile = modelProfile(toC(q));
+      profileAt = q;
+    }
+    return profile[static_cast<std::size_t>(xi)];
+  };
+  auto gradient = [&](double xi, const Eigen::VectorXd& q, Eigen::Ref<Eigen::VectorXd> g) {
+    if (jac.empty() || jacobianAt.size() != q.size() || jacobianAt != q) {
+      const std::size_t nb = p.theta_deg.size();
+      jac.assign(nb, Eigen::Vector3d::Zero());
+      for (int j = 0; j < 3; ++j) {
+        const double h = options_.fdStep * std::max(1.0, std::abs(q(j)));
+        Eigen::VectorXd qp = q, qm = q;
+        qp(j) += h;
+        qm(j) -= h;
+        const auto fp = modelProfile(toC(qp));
+        const auto fm = modelProfile(toC(qm));
+        for (std::size_t i = 0; i < nb; ++i) jac[i](j) = (fp[i] - fm[i]) / (2.0 * h);
+      }
+      jacobianAt = q;
+    }
+    g = jac[static_cast<std::size_t>(xi)];
+  };
+  stats::NonlinearLeastSquares::Options o;
+  o.context = "drive fit";
+  o.xName = "profile bin";
+  o.yName = "omega_tilde";
+  o.maxIterations = options_.maxIterations;
+  o.xtol = 1e-6;
+  o.gtol = 1e-8;
+  stats::NonlinearLeastSquares nlls({"c0", "c2", "s2"}, model, gradient, o);
+  Eigen::VectorXd p0(3);
+  p0 << start.c0, start.c2, start.s2;
+  return nlls.fit(x, y, sig, p0);
+}
+
+}  // namespace granlc::calibration
