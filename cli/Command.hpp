@@ -15,6 +15,7 @@
 #include <functional>
 #include <iosfwd>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,14 @@ class H5Output;
 }
 
 namespace granlc::cli {
+
+// Thrown by run() when the run stopped on request (SIGINT/SIGTERM, a step limit) after
+// saving its state: the front end prints "granlc <cmd>: interrupted: <message>" (say how
+// to resume), writes no output file and returns status 130.
+class Interrupted : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
 struct RunContext {
   io::H5Output& out;         // the result file (temporary until the run succeeds)

@@ -125,10 +125,10 @@ bool NeighborList::needsRebuild(const Particles& p, const LeesEdwardsBox& box) c
   const std::size_t n = p.size();
   if (offsets_.empty() || xAtBuild_.size() != n) return true;
   const Vec3& L = box.lengths();
-  if (L.x() != lengthsAtBuild_.x() || L.z() != lengthsAtBuild_.z()) return true;
-  const double dShift = box.shift() - shiftAtBuild_;
-  const double scaleY = L.y() / lengthsAtBuild_.y();
-  const double eps = std::abs(dShift) / lengthsAtBuild_.y() + std::abs(scaleY - 1.0);
+  const Vec3 scale = L.cwiseQuotient(lengthsAtBuild_);
+  // The shift scales with Lx under an affine remap (LeesEdwardsBox::remapLengths).
+  const double dShift = box.shift() - shiftAtBuild_ * scale.x();
+  const double eps = std::abs(dShift) / lengthsAtBuild_.y() + (scale.array() - 1.0).abs().maxCoeff();
   const double budget = skin_ - eps * (2.0 * maxRadius_ + skin_);  // allowed 2 max|u|
   if (budget <= 0.0) return true;
   const double limit2 = 0.25 * budget * budget;
@@ -136,8 +136,8 @@ bool NeighborList::needsRebuild(const Particles& p, const LeesEdwardsBox& box) c
   const Vec3 half = 0.5 * L;
   for (std::size_t i = 0; i < n; ++i) {
     const Vec3& xb = xAtBuild_[i];
-    Vec3 d(p.x[i].x() - (xb.x() + (xb.y() * invLyB - 0.5) * dShift), p.x[i].y() - xb.y() * scaleY,
-           p.x[i].z() - xb.z());
+    Vec3 d(p.x[i].x() - (xb.x() * scale.x() + (xb.y() * invLyB - 0.5) * dShift), p.x[i].y() - xb.y() * scale.y(),
+           p.x[i].z() - xb.z() * scale.z());
     if (std::abs(d.y()) > half.y() || std::abs(d.x()) > half.x() || std::abs(d.z()) > half.z()) box.minimumImage(d);
     if (d.squaredNorm() > limit2) return true;
   }

@@ -13,13 +13,14 @@
 // at least twice the cutoff (one image per pair); a smaller box is an InputError.
 //
 // Validity (needsRebuild): between builds the grains are compared with the affine
-// streaming motion predicted from the build — y scaled by Ly/Ly_build, x displaced by
-// (y_build/Ly_build − 1/2) ΔS with ΔS the change of the unwrapped LE shift
-// (LeesEdwardsBox::shift) — and the list is rebuilt when
+// motion predicted from the build — each coordinate scaled by L/L_build (the barostat's
+// and the compression's affine remaps), x displaced by (y_build/Ly_build − 1/2) ΔS with
+// ΔS the change of the unwrapped LE shift (LeesEdwardsBox::shift) — and the list is
+// rebuilt when
 //     2 max|peculiar displacement| + ε (2 r_max + skin) > skin,
-// ε = |ΔS|/Ly_build + |Ly/Ly_build − 1| bounding the affine strain since the build. That
-// bound guarantees that no pair outside the list can have come into contact (the affine
-// strain changes a distance r by at most ε r). A change of Lx, Lz or N forces a rebuild.
+// ε = |ΔS|/Ly_build + max_α |L_α/L_α,build − 1| bounding the affine strain since the build.
+// That bound guarantees that no pair outside the list can have come into contact (the
+// affine strain changes a distance r by at most ε r). A change of N forces a rebuild.
 //
 // Determinism: the list is a function of the positions, radii and box at the build only
 // (each row sorted), and buildState()/restore() reproduce it exactly (bitwise resume).

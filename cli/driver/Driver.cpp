@@ -220,6 +220,9 @@ int runGranlc(int argc, char** argv, std::ostream& out, std::ostream& err,
   } catch (const InputError& ex) {
     err << prefix << ": error: " << oneLine(ex.what()) << '\n';
     return 2;
+  } catch (const Interrupted& ex) {
+    err << prefix << ": interrupted: " << oneLine(ex.what()) << '\n';
+    return 130;
   } catch (const NumericalError& ex) {
     err << prefix << ": numerical error: " << oneLine(ex.what()) << '\n';
     return 3;

@@ -21,6 +21,8 @@
 //      one line "granlc <cmd>: error: <message>" on `err`
 //   3  granlc::NumericalError ("granlc <cmd>: numerical error: <message>")
 //   4  any other exception ("granlc <cmd>: internal error: <message>")
+//   130 granlc::Interrupted: the run stopped on request after writing a checkpoint
+//      ("granlc <cmd>: interrupted: <how to resume>"); no output file is written
 // After a non-zero status no output file exists (the temporary file is removed).
 #include <iosfwd>
 #include <vector>

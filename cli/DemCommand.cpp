@@ -1,0 +1,174 @@
+// `granlc dem`: the Discrete Element run of DESIGN.md §4 (spheres in this version) —
+// insertion, compression, shear in a Lees–Edwards box at constant normal stress or volume,
+// the time series, the snapshots and the steady-state measurement (docs/dem.md, output
+// layout; docs/dem-command.md for the user's view).
+//
+// Output: /grains, /timeseries, /snapshots, /run (dt, shear_rate, diameter, steps,
+// neighbor_builds, strain) written here; /observables, /distribution, /profile,
+// /autocorrelation, /transients by dem/DemMeasurement; /config by the front end.
+//
+// Checkpoints: SIGINT/SIGTERM (and stop-after-steps) write the checkpoint and stop with
+// status 130 without an output file; periodic checkpoints every checkpoint-interval wall
+// seconds; --resume FILE continues bit for bit (same build and thread count). The
+// checkpoint written by a run is removed when that run finishes.
+#include <unistd.h>
+
+#include <csignal>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <ostream>
+#include <string>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+#include <omp.h>
+
+#include "cli/Command.hpp"
+#include "core/Error.hpp"
+#include "core/ParameterSet.hpp"
+#include "dem/Checkpoint.hpp"
+#include "dem/DemConfig.hpp"
+#include "dem/DemMeasurement.hpp"
+#include "dem/DemSimulation.hpp"
+#include "dem/ProgressLine.hpp"
+#include "io/H5Output.hpp"
+#include "io/JsonSummary.hpp"
+
+namespace {
+
+volatile std::sig_atomic_t gStopSignal = 0;
+
+extern "C" void granlcDemStop(int sig) { gStopSignal = sig; }
+
+// Installs the SIGINT/SIGTERM handlers for the lifetime of the run.
+class SignalGuard {
+ public:
+  SignalGuard() {
+    gStopSignal = 0;
+    oldInt_ = std::signal(SIGINT, granlcDemStop);
+    oldTerm_ = std::signal(SIGTERM, granlcDemStop);
+  }
+  ~SignalGuard() {
+    std::signal(SIGINT, oldInt_ == SIG_ERR ? SIG_DFL : oldInt_);
+    std::signal(SIGTERM, oldTerm_ == SIG_ERR ? SIG_DFL : oldTerm_);
+  }
+  SignalGuard(const SignalGuard&) = delete;
+  SignalGuard& operator=(const SignalGuard&) = delete;
+
+ private:
+  void (*oldInt_)(int);
+  void (*oldTerm_)(int);
+};
+
+class DemCommand final : public granlc::cli::Command {
+ public:
+  std::string name() const override { return "dem"; }
+  std::string description() const override {
+    return "Discrete Element shear run of frictional spheres at constant normal stress or volume (Lees-Edwards box)";
+  }
+  std::string defaultOutput() const override { return "granlc-dem.h5"; }
+  void describe(granlc::ParameterSet& params) override { config_.describe(params); }
+  void run(granlc::cli::RunContext& ctx) override;
+
+ private:
+  granlc::dem::DemConfig config_;
+};
+
+void DemCommand::run(granlc::cli::RunContext& ctx) {
+  using namespace granlc::dem;
+  namespace fs = std::filesystem;
+  config_.validate();
+  omp_set_num_threads(config_.threads);
+  const std::string ckPath = config_.checkpoint.empty() ? ctx.out.path() + ".checkpoint.h5" : config_.checkpoint;
+  auto say = [&](const std::string& line) {
+    if (!ctx.quiet) ctx.log << line << std::endl;
+  };
+
+  const auto wall0 = std::chrono::steady_clock::now();
+  std::unique_ptr<DemSimulation> sim;
+  std::int64_t stepsBefore = 0;
+  if (!config_.resume.empty()) {
+    const CheckpointData ck = Checkpoint::read(config_.resume);
+    try {
+      sim = std::make_unique<DemSimulation>(config_, ck);
+    } catch (const granlc::ParameterError&) {
+      throw;
+    } catch (const granlc::InputError& e) {
+      throw granlc::InputError(config_.resume + ": " + e.what());
+    }
+    stepsBefore = sim->steps();
+    say(fmt::format("granlc dem: resumed {} at step {} (strain {:.4f})", config_.resume, sim->steps(), sim->strain()));
+  } else {
+    sim = std::make_unique<DemSimulation>(config_);
+  }
+  for (const std::string& n : sim->notes()) say("granlc dem: " + n);
+  const auto& L = sim->engine().box().lengths();
+  say(fmt::format("granlc dem: {} grains, box {:.3f} x {:.3f} x {:.3f}, phi {:.4f}, dt {:.4g}, shear rate {:.4g} "
+                  "(d = {:.4g}, {} convention), mode {}, {} thread(s)",
+                  sim->engine().particles().size(), L.x(), L.y(), L.z(), sim->packingFraction(), sim->dt(),
+                  sim->shearRate(), sim->diameter(), config_.diameter_convention, config_.mode, config_.threads));
+
+  ProgressLine progress(std::cerr);
+  const bool showProgress = !ctx.quiet && ::isatty(STDERR_FILENO) != 0;
+  DemRunControl control;
+  control.stopRequested = [] { return gStopSignal != 0; };
+  if (showProgress) control.progress = [&](const DemProgress& p) { progress.update(p); };
+  control.checkpointPath = ckPath;
+  control.checkpointInterval = config_.checkpoint_interval;
+  control.stopAfterSteps = config_.stop_after_steps;
+
+  DemSimulation::Outcome outcome;
+  {
+    SignalGuard guard;
+    outcome = sim->run(control);
+  }
+  progress.finish();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  const std::int64_t sessionSteps = sim->steps() - stepsBefore;
+  if (outcome == DemSimulation::Outcome::Stopped) {
+    throw granlc::cli::Interrupted(fmt::format(
+        "{} after {} steps (step {}, strain {:.4f}); checkpoint written to {}; continue with: granlc dem --resume {} "
+        "and the same options",
+        gStopSignal != 0 ? "stopped by signal" : "stopped (stop-after-steps)", sessionSteps, sim->steps(),
+        sim->strain(), ckPath, ckPath));
+  }
+
+  sim->writeResults(ctx.out);
+  MeasurementOptions mo;
+  mo.window.mode = SteadyWindowOptions::Mode::Range;
+  mo.window.start = config_.shear_steps > 0 ? 0.0 : config_.strain_stats;
+  mo.window.end = sim->strainEnd();
+  mo.shearRate = sim->shearRate();
+  mo.diameter = sim->diameter();
+  nlohmann::json& s = ctx.summary;
+  if (sim->snapshots().frames() > 0) {
+    const DemMeasurement m = measure(sim->snapshots(), sim->timeSeries().columns(), mo);
+    writeMeasurement(ctx.out, m);
+    addToSummary(s, m);
+  } else {
+    s["warnings"].push_back("no snapshots (snapshots = 0 or a window without frames): no steady-state measurement");
+  }
+  for (const std::string& n : sim->notes())
+    if (n.find("did not settle") != std::string::npos) s["warnings"].push_back(n);
+  s["steps"] = sim->steps();
+  s["session_steps"] = sessionSteps;
+  s["dt"] = sim->dt();
+  s["shear_rate"] = sim->shearRate();
+  s["strain"] = sim->strain();
+  s["grains"] = sim->engine().particles().size();
+  s["neighbor_builds"] = sim->engine().builds();
+  s["wall_seconds"] = wall;
+  s["steps_per_second"] = granlc::io::jsonNumber(static_cast<double>(sessionSteps) / wall);
+  s["phi_final"] = sim->packingFraction();
+  say(fmt::format("granlc dem: {} steps in {:.1f} s ({:.0f} steps/s), strain {:.3f}, phi {:.4f}, {} neighbour builds",
+                  sessionSteps, wall, static_cast<double>(sessionSteps) / wall, sim->strain(), sim->packingFraction(),
+                  sim->engine().builds()));
+  std::error_code ec;
+  if (ckPath != config_.resume) fs::remove(ckPath, ec);
+}
+
+}  // namespace
+
+GRANLC_REGISTER_COMMAND(DemCommand);
