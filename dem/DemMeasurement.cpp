@@ -98,6 +98,10 @@ DemMeasurement measure(const SnapshotSeries& s, const TimeSeriesColumns& series,
   const auto [first, last] = SteadyWindow::frameRange(s.strain, m.window);
   m.firstFrame = first;
   m.lastFrame = last;
+  // The window actually used: the requested range clipped to the snapshots it contains, so
+  // that the time-series averages and the snapshot statistics cover the same strains.
+  m.window.start = std::max(m.window.start, s.strain[first]);
+  m.window.end = std::min(m.window.end, s.strain[last - 1]);
   if (m.frames() < 10)
     m.warnings.push_back(fmt::format("only {} snapshots in the statistics window: errors are unreliable", m.frames()));
 

@@ -19,6 +19,9 @@
 //                                      I = γ̇ d √(ρ/P_yy) (ρ = 1; DESIGN.md §2) with γ̇ = options
 //                                      shearRate, or the slope of strain against "time" over the
 //                                      window, and d = options.diameter (1: volume-equivalent)
+//   window                             the requested range (or detected plateau) clipped to the
+//                                      strains of the snapshots it contains: time-series averages
+//                                      and snapshot statistics cover the same strain range
 //   every X_err                        block-averaged standard error (stats/BlockAverage) of the
 //                                      per-frame / per-sample series over the window
 // A quantity whose input is missing (a time-series column absent, a window too short for

@@ -277,6 +277,46 @@ TEST(OrientationalAutocorrelation, FreeRotationalDiffusionWithinTwoPercent) {
   EXPECT_NEAR(r.dgamma.back(), 0.25 * (frames - 1) * dg, dg);
 }
 
+TEST(OrientationalAutocorrelation, JackknifeErrorMatchesReplicateScatter) {
+  // 16 independent small replicates: the scatter of D_r about the truth against the
+  // reported (jackknife) error. The fit's own error is expected to be far too small.
+  const double D = 0.05, dg = 0.05;
+  const std::size_t frames = 600, N = 300, sub = 5;
+  const int replicates = 16;
+  std::mt19937_64 rng(4242);
+  std::normal_distribution<double> g;
+  const double sd = std::sqrt(2.0 * D * dg / sub);
+  double z2 = 0, errSum = 0, fitErrSum = 0, dev2 = 0;
+  for (int rep = 0; rep < replicates; ++rep) {
+    auto s = makeSeries(frames, N, dg);
+    std::vector<Eigen::Vector3d> u(N);
+    for (auto& v : u) v = isotropic(rng);
+    for (std::size_t k = 0; k < frames; ++k)
+      for (std::size_t i = 0; i < N; ++i) {
+        if (k > 0)
+          for (std::size_t j = 0; j < sub; ++j) {
+            const Eigen::Vector3d phi(sd * g(rng), sd * g(rng), sd * g(rng));
+            u[i] = Eigen::AngleAxisd(phi.norm(), phi.normalized()) * u[i];
+          }
+        setU(s, k, i, u[i]);
+      }
+    const auto r = OrientationalAutocorrelation::compute(s, AutocorrelationOptions{});
+    ASSERT_TRUE(r.fitted) << r.message;
+    z2 += std::pow((r.dr - D) / r.dr_err, 2);
+    dev2 += std::pow(r.dr - D, 2);
+    errSum += r.dr_err;
+    fitErrSum += r.dr_fit_err;
+  }
+  const double rmsDev = std::sqrt(dev2 / replicates), meanErr = errSum / replicates;
+  std::printf("D_r over %d replicates (N = %zu, %zu frames): rms deviation %.5f, mean jackknife error %.5f (ratio %.2f), "
+              "mean fit error %.5f, <z^2> = %.2f\n",
+              replicates, N, frames, rmsDev, meanErr, rmsDev / meanErr, fitErrSum / replicates, z2 / replicates);
+  // With 16 replicates the rms deviation itself scatters by ≈ ±18 %; the jackknife over 8
+  // blocks by ≈ ±25 %: accept a factor 2 either way.
+  EXPECT_GT(rmsDev / meanErr, 0.5);
+  EXPECT_LT(rmsDev / meanErr, 2.0);
+}
+
 TEST(OrientationalAutocorrelation, TooShortWindowIsReportedNotThrown) {
   auto s = makeSeries(8, 10, 0.1);
   std::mt19937_64 rng(1);
