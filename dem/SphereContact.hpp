@@ -38,11 +38,17 @@ class SphereContact {
   }
 
   // Full detection: d = x_j − x_i is minimum-imaged through the box (returned in d, with
-  // the number of y images crossed in images, see LeesEdwardsBox::minimumImage).
+  // the number of y images crossed in images, see LeesEdwardsBox::minimumImage). Fast path:
+  // when |d_α| < L_α/2 for every α, minimumImage would return n = 0 and leave d unchanged
+  // (nearbyint(d_α/L_α) = 0), so it is skipped — the result is bitwise the same.
   static bool detect(const Vec3& xi, double ri, const Vec3& xj, double rj, const LeesEdwardsBox& box,
                      ContactGeometry& g, Vec3& d, int& images) {
     d = xj - xi;
-    images = box.minimumImage(d);
+    const Vec3& L = box.lengths();
+    if (std::abs(d.x()) < 0.5 * L.x() && std::abs(d.y()) < 0.5 * L.y() && std::abs(d.z()) < 0.5 * L.z())
+      images = 0;
+    else
+      images = box.minimumImage(d);
     return fromSeparation(d, ri, rj, g);
   }
 };
