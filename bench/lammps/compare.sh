@@ -60,15 +60,60 @@ lmp -in in.measure -var steps "${steps}" -log none > lammps_measure.out 2>&1 ||
   { tail -20 lammps_measure.out >&2; echo "compare.sh: error: lmp (measurement run) failed" >&2; exit 3; }
 cd ..
 
+# ---- the restitution LAMMPS's `damping tsuji` really gives -----------------------------
+# Tsuji's polynomial α(e) inside η_n = α √(m* k_n a) makes a head-on Hertz collision (tensile
+# force kept, as LAMMPS does) return e ≈ 0.235 when 0.1 is asked for (docs/lammps.md;
+# tests/test_dem_lammps_io.cpp checks it three ways). Measured here by a LAMMPS two-sphere
+# collision with the benchmark's pair_coeff, so that granlc can be given the same damping
+# (MATCH_DAMPING=1, default) or the nominal e = 0.1 (MATCH_DAMPING=0).
+e_nominal=$(sed -n 's/^pair_coeff.*hertz\/material[[:space:]]\+[0-9.eE+-]\+[[:space:]]\+\([0-9.eE+-]\+\).*/\1/p' "${input}" | head -1)
+[[ -n "${e_nominal}" ]] || { echo "compare.sh: error: no 'hertz/material E e nu' pair_coeff in ${input}" >&2; exit 3; }
+mkdir -p two && cd two
+cat > in.two << TWO
+units lj
+atom_style sphere
+atom_modify map array
+boundary p p p
+comm_modify vel yes
+region box block -5 5 -5 5 -5 5
+create_box 1 box
+create_atoms 1 single -0.51 0 0
+create_atoms 1 single 0.51 0 0
+set group all diameter 1.0
+set group all density 1.0
+group a id 1
+group b id 2
+velocity a set 0.5 0 0
+velocity b set -0.5 0 0
+pair_style granular
+pair_coeff * * hertz/material 89443 ${e_nominal} 0.3 tangential mindlin NULL 0.0 0.5 damping tsuji
+neighbor 0.2 bin
+fix 1 all nve/sphere
+timestep 0.00001
+variable dv equal vx[2]-vx[1]
+thermo_style custom step v_dv
+thermo_modify format float %.12g
+thermo 60000
+run 60000
+TWO
+lmp -in in.two -log none > two.out 2>&1 || { tail -5 two.out >&2; echo "compare.sh: error: two-sphere lmp run failed" >&2; exit 3; }
+e_lammps=$(awk '$1 == 60000 { print $2 }' two.out)
+cd ..
+if [[ "${MATCH_DAMPING:-1}" == 1 ]]; then e_granlc="${e_lammps}"; else e_granlc="${e_nominal}"; fi
+echo "compare.sh: LAMMPS damping tsuji with e = ${e_nominal} returns e = ${e_lammps} in a head-on collision; granlc runs with e = ${e_granlc}" >&2
+echo "${e_nominal} ${e_lammps} ${e_granlc}" > restitution.txt
+
 # ---- granlc: the same grains from initial.data -----------------------------------------
 # Adapt here to `granlc dem --help` (engineer B's DemConfig): constant volume, the data
 # file's box, shear rate 0.1, dt 5e-4, E from κ = 2000 (E = κ^{3/2} P = 89443), ν = 0.3,
-# e = 0.1 with tensile forces kept (as LAMMPS), μp = 0.5, no tangential damping.
+# e as LAMMPS really applies it (above) with tensile forces kept (as LAMMPS), μp = 0.5, no
+# tangential damping. The skin is granlc's own default (LAMMPS: 0.2), an algorithmic choice.
 granlc_run() {  # $1 threads, $2 output file; writes granlc_$1.json and granlc_$1.err
   local threads="$1" out="$2"
   "${GRANLC}" dem --read-data initial.data --mode volume --shear-rate 0.1 --dt 5e-4 \
-    --steps "${steps}" --kappa 2000 --poisson 0.3 --restitution 0.1 --tensile keep --mu 0.5 \
-    --threads "${threads}" --out "${out}" --json > "granlc_${threads}.json" 2> "granlc_${threads}.err"
+    --shear-steps "${steps}" --kappa 2000 --poisson 0.3 --restitution "${e_granlc}" --tensile keep --mu 0.5 \
+    --threads "${threads}" --checkpoint-interval 0 --out "${out}" --json \
+    > "granlc_${threads}.json" 2> "granlc_${threads}.err"
 }
 have_granlc=0
 if [[ -n "${GRANLC}" ]] && "${GRANLC}" --help 2> /dev/null | grep -qE '^ +dem( |$)'; then
@@ -146,17 +191,26 @@ if have_granlc:
         g = dict(rate=rate, wall=end - start)
         with h5py.File(f"granlc_{t}.h5", "r") as f:
             ts = f["timeseries"]
-            step = ts["step"][:] if "step" in ts else (ts["time"][:] / 5e-4)
-            for name, key in (("pyy", "Pyy"), ("z", "coordination")):
-                g[name] = mean_second_half(list(step), list(ts[key][:]))
+            shear = ts["stage"][:] == 2 if "stage" in ts else slice(None)
+            strain = ts["strain"][:][shear]
+            strain = strain - strain[0]
+            half = strain > 0.5 * strain[-1]
+            def second_half(values):
+                v = list(values[shear][half])
+                m = sum(v) / len(v)
+                sd = math.sqrt(sum((x - m) ** 2 for x in v) / max(len(v) - 1, 1))
+                return m, sd / math.sqrt(len(v))
+            g["pyy"] = second_half(ts["Pyy"][:])
+            g["z"] = second_half(ts["coordination"][:])
             # docs/dem.md: sigma_xy = -P_xy, so P_xy = -sigma_xy (LAMMPS's pxy sign)
-            g["pxy"] = mean_second_half(list(step), list(-ts["sigma_xy"][:]))
+            g["pxy"] = second_half(-ts["sigma_xy"][:])
         G[t] = g
 
 def fmt(mse):
     m, se = mse
     return f"{m:10.4f} ± {se:6.4f}" if not math.isnan(m) else "       n/a"
 
+e_nom, e_lmp, e_gr = open("restitution.txt").read().split()
 print()
 print(f"LAMMPS peer benchmark: {steps} steps, 2048 spheres, constant volume, shear rate 0.1, dt 5e-4")
 print("averages over the second half of the run (LAMMPS: thermo every 500 steps of a second run with")
@@ -171,6 +225,7 @@ print(f"{'P_yy, peculiar kinetic part':34s}{fmt(L['pyy_pec']):>20s}{'(same as ab
 print(f"{'P_xy (= -sigma_xy)':34s}{fmt(L['pxy']):>20s}{fmt(gr.get('pxy', (math.nan, math.nan))):>22s}")
 print(f"{'P_xy, peculiar kinetic part':34s}{fmt(L['pxy_pec']):>20s}")
 print()
+print(f"restitution: LAMMPS asked e = {e_nom} (damping tsuji), which returns e = {e_lmp} head-on; granlc e = {e_gr}")
 print(f"LAMMPS loop time {L['loop']:.3f} s; the measurement run (extra computes) did {L['rate2']:.1f} steps/s")
 if have_granlc:
     ratio = G[1]["rate"] / L["rate"]
