@@ -74,8 +74,14 @@ class PlotTest : public ::testing::Test {
     fs::remove_all(dir_, ec);
     fs::remove_all(cap_, ec);
   }
-  static std::string demFiles() { return "'" + fixtures_.string() + "'/dem_*.h5"; }
-  static std::string allFiles() { return "'" + fixtures_.string() + "'/*.h5"; }
+  static std::string quoted(const fs::path& p) {
+    std::string s(1, '\'');
+    s += p.string();
+    s += '\'';
+    return s;
+  }
+  static std::string demFiles() { return quoted(fixtures_) + "/dem_*.h5"; }
+  static std::string allFiles() { return quoted(fixtures_) + "/*.h5"; }
   CliRun plot(const std::string& args) {
     return shell("cd '" + dir_.string() + "' && '" GRANLC_BINARY "' plot " + args, cap_);
   }
@@ -168,7 +174,7 @@ TEST_F(PlotTest, JsdOfRunsAgainstEquilibriumIsRecordedAndBounded) {
 }
 
 TEST_F(PlotTest, MissingDatasetNamesFileAndDatasetAndLeavesNothing) {
-  const CliRun r = plot("'" + fixtures_.string() + "/solve_a5.h5' --kind autocorrelation --out a.png");
+  const CliRun r = plot(quoted(fixtures_ / "solve_a5.h5") + " --kind autocorrelation --out a.png");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("solve_a5.h5"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("autocorrelation/dgamma"), std::string::npos) << r.err;
