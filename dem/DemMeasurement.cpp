@@ -9,6 +9,7 @@
 #include <fmt/ranges.h>
 
 #include "core/Error.hpp"
+#include "core/ParameterSet.hpp"
 #include "io/H5Output.hpp"
 #include "io/JsonSummary.hpp"
 #include "stats/BlockAverage.hpp"
@@ -73,6 +74,52 @@ void validate(const MeasurementOptions& o) {
 }
 
 }  // namespace
+
+void MeasurementConfig::describe(ParameterSet& ps, bool withRange) {
+  ps.add("window", window,
+         "statistics window: range (window-start .. window-end) or detect (plateau of S2, eta, phi in the time "
+         "series, dem/SteadyWindow.hpp)",
+         {"range", "detect"});
+  if (withRange) {
+    ps.add("window-start", window_start, "strain", "window range: first strain", Range::nonnegative());
+    ps.add("window-end", window_end, "strain", "window range: last strain (0: to the end)", Range::nonnegative());
+  }
+  ps.add("window-tolerance", window_tolerance, "1",
+         "window detect: first and last thirds agree within this many standard errors", Range::positive());
+  ps.add("theta-bins", theta_bins, "1", "bins of the polar distribution on [0, 90] deg", Range::closed(1, 100000));
+  ps.add("profile-bins", profile_bins, "1", "bins of the rotation profile on [-90, 90) deg", Range::closed(1, 100000));
+  ps.add("acf-max-lag-fraction", acf_max_lag_fraction, "1",
+         "orientational autocorrelation: largest lag as a fraction of the window", Range::open(0.0, 1.0));
+  ps.add("acf-max-lags", acf_max_lags, "1", "orientational autocorrelation: at most this many lags",
+         Range::closed(4, 100000));
+  ps.add("acf-max-origins", acf_max_origins, "1", "orientational autocorrelation: at most this many time origins",
+         Range::closed(1, 1000000));
+  ps.add("acf-jackknife-blocks", acf_jackknife_blocks, "1",
+         "orientational autocorrelation: blocks of time origins of the jackknife errors (< 2: fit errors)",
+         Range::closed(0, 1000));
+}
+
+void MeasurementConfig::validate() const {
+  if (window_end > 0.0 && !(window_end > window_start))
+    throw ParameterError("window-end", fmt::format("> window-start = {} (or 0: to the end)", window_start),
+                         fmt::format("{}", window_end));
+}
+
+MeasurementOptions MeasurementConfig::options() const {
+  validate();
+  MeasurementOptions o;
+  o.window.mode = window == "detect" ? SteadyWindowOptions::Mode::Detect : SteadyWindowOptions::Mode::Range;
+  o.window.start = window_start;
+  o.window.end = window_end > 0.0 ? window_end : std::numeric_limits<double>::infinity();
+  o.window.tolerance = window_tolerance;
+  o.thetaBins = theta_bins;
+  o.profileBins = profile_bins;
+  o.autocorrelation.maxLagFraction = acf_max_lag_fraction;
+  o.autocorrelation.maxLags = static_cast<std::size_t>(acf_max_lags);
+  o.autocorrelation.maxOrigins = static_cast<std::size_t>(acf_max_origins);
+  o.autocorrelation.jackknifeBlocks = static_cast<std::size_t>(std::max(0, acf_jackknife_blocks));
+  return o;
+}
 
 DemMeasurement measure(const SnapshotSeries& s, const TimeSeriesColumns& series, const MeasurementOptions& opt) {
   validate(opt);

@@ -44,6 +44,9 @@
 #include "dem/SnapshotSeries.hpp"
 #include "dem/SteadyWindow.hpp"
 
+namespace granlc {
+class ParameterSet;
+}
 namespace granlc::io {
 class H5Output;
 }
@@ -57,6 +60,31 @@ struct MeasurementOptions {
   AutocorrelationOptions autocorrelation;
   double shearRate = std::numeric_limits<double>::quiet_NaN();  // γ̇ (NaN: from strain/time)
   double diameter = 1.0;           // d of the inertial number (DESIGN.md §2 convention)
+};
+
+// The measurement options as configuration keys (core/ParameterSet.hpp), for `granlc
+// analyze` and `granlc dem`:
+//   window (range|detect), window-start, window-end (strain; range mode; window-end 0 = to
+//   the end), window-tolerance, theta-bins, profile-bins, acf-max-lag-fraction,
+//   acf-max-lags, acf-max-origins, acf-jackknife-blocks.
+// describe(ps, false) leaves out window-start/window-end (a command that sets the range
+// itself, e.g. `granlc dem` from strain-stats, then sets options().window.start).
+struct MeasurementConfig {
+  std::string window = "range";
+  double window_start = 0.0;
+  double window_end = 0.0;
+  double window_tolerance = 3.0;
+  int theta_bins = 90;
+  int profile_bins = 15;
+  double acf_max_lag_fraction = 0.25;
+  int acf_max_lags = 64;
+  int acf_max_origins = 256;
+  int acf_jackknife_blocks = 8;
+
+  void describe(ParameterSet& ps, bool withRange = true);
+  // ParameterError when window-end is set but not above window-start.
+  void validate() const;
+  MeasurementOptions options() const;
 };
 
 struct ScalarEstimate {

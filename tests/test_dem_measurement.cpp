@@ -17,6 +17,7 @@
 #include <gsl/gsl_cdf.h>
 
 #include "core/Error.hpp"
+#include "core/ParameterSet.hpp"
 #include "dem/DemMeasurement.hpp"
 #include "dem/OrientationStatistics.hpp"
 #include "dem/OrientationalAutocorrelation.hpp"
@@ -627,4 +628,29 @@ TEST(DemMeasurement, ThousandFramesTwoThousandGrainsIsFast) {
               m.orientation.order.S2, m.rotation.omega_tilde, m.autocorrelation.dr);
   EXPECT_LT(secs, 3.0);
   EXPECT_NEAR(m.rotation.omega_tilde, 1.0, 1e-6);
+}
+
+TEST(DemMeasurement, ConfigKeysMapToOptions) {
+  MeasurementConfig c;
+  granlc::ParameterSet ps("analyze");
+  c.describe(ps);
+  ps.set("window", "detect");
+  ps.set("acf-max-lags", "32");
+  ps.set("window-start", "5");
+  ps.set("window-end", "15");
+  ps.checkAll();
+  const auto o = c.options();
+  EXPECT_EQ(o.window.mode, SteadyWindowOptions::Mode::Detect);
+  EXPECT_EQ(o.autocorrelation.maxLags, 32u);
+  EXPECT_DOUBLE_EQ(o.window.start, 5.0);
+  EXPECT_DOUBLE_EQ(o.window.end, 15.0);
+  EXPECT_THROW(ps.set("acf-max-lags", "2"), granlc::ParameterError);
+  EXPECT_THROW(ps.set("window", "auto"), granlc::InputError);
+  c.window_end = 3.0;
+  EXPECT_THROW(c.validate(), granlc::ParameterError);
+  granlc::ParameterSet ps2("dem");
+  MeasurementConfig d;
+  d.describe(ps2, false);
+  EXPECT_EQ(ps2.find("window-start"), nullptr);
+  EXPECT_TRUE(std::isinf(d.options().window.end));
 }
