@@ -12,6 +12,7 @@
 
 #include "dem/NoSquishRotation.hpp"
 #include "dem/Particles.hpp"
+#include "dem/SphereRotation.hpp"
 
 using granlc::dem::NoSquishRotation;
 using granlc::dem::Particles;
@@ -78,8 +79,28 @@ void BM_NoSquishSphericalAsymmetric(benchmark::State& state) {
       benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
+// Reference: part 1's SphereRotation on the same set treated as spheres.
+void BM_SphereRotation(benchmark::State& state) {
+  const auto n = static_cast<std::size_t>(state.range(0));
+  omp_set_num_threads(static_cast<int>(state.range(1)));
+  Particles p = grains(n, 5.0);
+  for (auto& I : p.inertia) I = Vec3::Constant(0.1);
+  const granlc::dem::SphereRotation rot;
+  for (auto _ : state) {
+    rot.halfKick(p, 1e-4);
+    rot.drift(p, 1e-4);
+    rot.halfKick(p, 1e-4);
+    benchmark::DoNotOptimize(p.q.data());
+    benchmark::ClobberMemory();
+  }
+  state.counters["per_grain_step"] = benchmark::Counter(
+      static_cast<double>(n),
+      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+
 }  // namespace
 
+BENCHMARK(BM_SphereRotation)->Args({2000, 1});
 BENCHMARK(BM_NoSquishSpherical)->Args({2000, 1})->Args({20000, 1})->Args({20000, 2});
 BENCHMARK(BM_NoSquishClassic)->Args({2000, 1})->Args({20000, 1});
 BENCHMARK(BM_NoSquishSphericalAsymmetric)->Args({2000, 1});

@@ -19,9 +19,59 @@ void checkStep(double h) {
   if (!std::isfinite(h)) throw ParameterError("dt", "finite", fmt::format("{:g}", h));
 }
 
-// The grain-independent part of the parallel loops: static schedule, so the result does
-// not depend on the thread count (every grain is updated independently anyway).
+// Taylor polynomials in x² of sin(x)/x (to x⁸) and cos x (to x¹⁰), nested (Horner) form.
+inline double sincPoly(double x2) {
+  return 1.0 - x2 * (1.0 / 6.0) *
+                   (1.0 - x2 * (1.0 / 20.0) * (1.0 - x2 * (1.0 / 42.0) * (1.0 - x2 * (1.0 / 72.0))));
+}
+inline double cosPoly(double x2) {
+  return 1.0 - x2 * 0.5 *
+                   (1.0 - x2 * (1.0 / 12.0) *
+                              (1.0 - x2 * (1.0 / 30.0) *
+                                         (1.0 - x2 * (1.0 / 56.0) * (1.0 - x2 * (1.0 / 90.0)))));
+}
+
+// sin x and cos x; below |x| = 0.1 (every half-angle of a DEM step) by their Taylor
+// polynomials, whose truncation error there (< 3e-18 relative) is below the double
+// rounding, so the result matches std::sin / std::cos to round-off without the libm call.
+inline void sinCos(double x, double& s, double& c) {
+  if (std::abs(x) < 0.1) {
+    const double x2 = x * x;
+    s = x * sincPoly(x2);
+    c = cosPoly(x2);
+  } else {
+    s = std::sin(x);
+    c = std::cos(x);
+  }
+}
+
+// sin(x)/x (1 at x = 0) and cos x.
+inline void sincCos(double x, double& sc, double& c) {
+  if (std::abs(x) < 0.1) {
+    const double x2 = x * x;
+    sc = sincPoly(x2);
+    c = cosPoly(x2);
+  } else {
+    sc = std::sin(x) / x;
+    c = std::cos(x);
+  }
+}
+
+// Runs f(i) for i in [begin, end): OpenMP (static schedule) from kParallelThreshold grains
+// up, a plain loop below (no OpenMP call at all). Every grain is updated independently, so
+// the result does not depend on the thread count.
 constexpr std::int64_t kParallelThreshold = 2048;
+
+template <class F>
+void forEach(std::size_t begin, std::size_t end, const F& f) {
+  const auto b = static_cast<std::int64_t>(begin), e = static_cast<std::int64_t>(end);
+  if (e - b < kParallelThreshold) {
+    for (std::size_t i = begin; i < end; ++i) f(i);
+    return;
+  }
+#pragma omp parallel for schedule(static)
+  for (std::int64_t s = b; s < e; ++s) f(static_cast<std::size_t>(s));
+}
 
 }  // namespace
 
@@ -68,7 +118,8 @@ void NoSquishRotation::rotateAboutBodyAxis(Quat& q, Vec3& piBody, int axis, doub
                                            double h) {
   const int k = axis, i = (axis + 1) % 3, j = (axis + 2) % 3;
   const double half = 0.5 * rate * piBody[k] * h;  // θ/2
-  const double sh = std::sin(half), ch = std::cos(half);
+  double sh, ch;
+  sinCos(half, sh, ch);
   // q ← q ⊗ (cos θ/2, sin θ/2 e_k); Eigen stores coeffs() = (x, y, z, w).
   Eigen::Vector4d c = q.coeffs();
   const double w = c[3], vk = c[k], vi = c[i], vj = c[j];
@@ -86,11 +137,13 @@ void NoSquishRotation::rotateAboutBodyAxis(Quat& q, Vec3& piBody, int axis, doub
 
 void NoSquishRotation::rotateSpherical(Quat& q, const Vec3& piBody, double inverseInertia,
                                        double h) {
-  const double norm = piBody.norm();
-  if (norm == 0.0) return;
-  const double half = 0.5 * norm * inverseInertia * h;
-  const double s = std::sin(half) / norm;
-  q = q * Quat(std::cos(half), s * piBody.x(), s * piBody.y(), s * piBody.z());
+  // θ/2 = |π| h / (2 I_r); the rotation quaternion is (cos θ/2, sin(θ/2)/|π| · π).
+  const double k = 0.5 * inverseInertia * h;
+  const double half = k * piBody.norm();
+  double sc, c;
+  sincCos(half, sc, c);
+  const double s = k * sc;
+  q = q * Quat(c, s * piBody.x(), s * piBody.y(), s * piBody.z());
 }
 
 void NoSquishRotation::freeRotation(Quat& q, Vec3& piBody, const Vec3& inertia, double h,
@@ -138,14 +191,12 @@ void NoSquishRotation::halfKick(Particles& p, double h, std::size_t begin,
                                 std::size_t end) const {
   checkStep(h);
   const double half = 0.5 * h;
-  const auto b = static_cast<std::int64_t>(begin), e = static_cast<std::int64_t>(end);
-#pragma omp parallel for schedule(static) if (e - b >= kParallelThreshold)
-  for (std::int64_t s = b; s < e; ++s) {
-    const auto i = static_cast<std::size_t>(s);
+  // ΔL = (h/2) τ  ⇔  Δω = (h/2) R I⁻¹ Rᵀ τ.
+  auto kick = [&p, half](std::size_t i) {
     const Quat& q = p.q[i];
-    // ΔL = (h/2) τ  ⇔  Δω = (h/2) R I⁻¹ Rᵀ τ.
     p.omega[i] += half * (q * (q.conjugate() * p.torque[i]).cwiseQuotient(p.inertia[i]));
-  }
+  };
+  forEach(begin, end, kick);
 }
 
 void NoSquishRotation::drift(Particles& p, double h) const { drift(p, h, 0, p.size()); }
@@ -153,10 +204,7 @@ void NoSquishRotation::drift(Particles& p, double h) const { drift(p, h, 0, p.si
 void NoSquishRotation::drift(Particles& p, double h, std::size_t begin, std::size_t end) const {
   checkStep(h);
   const Splitting splitting = splitting_;
-  const auto b = static_cast<std::int64_t>(begin), e = static_cast<std::int64_t>(end);
-#pragma omp parallel for schedule(static) if (e - b >= kParallelThreshold)
-  for (std::int64_t s = b; s < e; ++s) {
-    const auto i = static_cast<std::size_t>(s);
+  auto rotate = [&p, h, splitting](std::size_t i) {
     Quat& q = p.q[i];
     const Vec3& I = p.inertia[i];
     Vec3 pi = bodyMomentum(q, I, p.omega[i]);
@@ -166,7 +214,8 @@ void NoSquishRotation::drift(Particles& p, double h, std::size_t begin, std::siz
     // it feeds a systematic O(n ε) error into L and T).
     q.normalize();
     p.omega[i] = labOmega(q, I, pi);
-  }
+  };
+  forEach(begin, end, rotate);
 }
 
 }  // namespace granlc::dem

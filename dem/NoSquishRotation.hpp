@@ -23,11 +23,14 @@
 #include <cstddef>
 
 #include "dem/Particles.hpp"
+#include "dem/RotationIntegrator.hpp"
 #include "dem/Vec3.hpp"
 
 namespace granlc::dem {
 
-class NoSquishRotation {
+// A RotationIntegrator (dem/RotationIntegrator.hpp): VelocityVerlet takes it in place of
+// SphereRotation for spheroids and rods (it also handles spheres, exactly).
+class NoSquishRotation final : public RotationIntegrator {
  public:
   // How the torque-free Hamiltonian T(π) = Σ_k π_k²/(2 I_k) is split into exactly
   // integrable free rotations about body axes.
@@ -53,12 +56,12 @@ class NoSquishRotation {
 
   // ω ← ω + (h/2) R I⁻¹ Rᵀ τ for every grain, i.e. L ← L + (h/2) τ. h may be negative
   // (backwards in time); it must be finite (ParameterError "dt" otherwise).
-  void halfKick(Particles& p, double h) const;
+  void halfKick(Particles& p, double h) const override;
   void halfKick(Particles& p, double h, std::size_t begin, std::size_t end) const;
   // Torque-free rotation of every grain over h: q and ω updated, L unchanged. q is
   // renormalised after the rotation (the scheme preserves |q| exactly in exact arithmetic;
   // this removes the round-off drift, which the ω ↔ π conversion would otherwise amplify).
-  void drift(Particles& p, double h) const;
+  void drift(Particles& p, double h) const override;
   void drift(Particles& p, double h, std::size_t begin, std::size_t end) const;
 
   // ---- one grain (principal-axis kernels, used by the loops above and by tests) ----

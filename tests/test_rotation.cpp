@@ -21,8 +21,11 @@
 
 #include "core/Error.hpp"
 #include "dem/NoSquishRotation.hpp"
+#include "dem/LeesEdwardsBox.hpp"
 #include "dem/Particles.hpp"
+#include "dem/SphereRotation.hpp"
 #include "dem/Superellipsoid.hpp"
+#include "dem/VelocityVerlet.hpp"
 
 namespace {
 
@@ -592,6 +595,64 @@ TEST(Rotation, ManyGrainsMatchKernelAndAreThreadIndependent) {
   EXPECT_TRUE(identical);
   EXPECT_LT((a.q[123].coeffs() - q.coeffs()).norm(), 1e-13);
   EXPECT_LT((a.omega[123] - w).norm(), 1e-12);
+}
+
+// In the engine: VelocityVerlet with NoSquishRotation as its RotationIntegrator gives the
+// same rotation as the direct kick–drift–kick above, and for spheres the same as
+// SphereRotation (both exact rotations by |ω| dt).
+TEST(Rotation, PlugsIntoVelocityVerlet) {
+  using granlc::dem::LeesEdwardsBox;
+  using granlc::dem::SphereRotation;
+  using granlc::dem::VelocityVerlet;
+  const double k = 2.0;
+  auto torque = [k](Particles& g) {
+    const Vec3 u = g.axis(0);
+    g.torque[0] = 2.0 * k * u.z() * u.cross(Vec3::UnitZ());
+  };
+  const NoSquishRotation rot;
+  Particles a = oneGrain(spheroidInertia(5.0), someOrientation(), Vec3(0.4, -0.2, 2.0));
+  a.x[0] = Vec3(5, 5, 5);
+  a.v[0] = Vec3(0.01, 0.02, -0.01);
+  Particles b = a;
+  torque(a);
+  torque(b);
+  LeesEdwardsBox box(Vec3(10, 10, 10), 0.0);
+  const VelocityVerlet vv(rot);
+  const double h = 1e-3;
+  for (int st = 0; st < 1000; ++st) {
+    vv.firstHalf(a, box, h);
+    torque(a);
+    vv.secondHalf(a, h);
+    step(b, rot, h, torque);
+  }
+  EXPECT_EQ(a.q[0].coeffs(), b.q[0].coeffs());
+  EXPECT_EQ(a.omega[0], b.omega[0]);
+
+  // Spheres under a constant torque: NoSquishRotation vs SphereRotation.
+  const Vec3 tau(0.3, -0.2, 0.5);
+  Particles s1 = oneGrain(Vec3::Constant(0.1), someOrientation(), Vec3(1.0, 0.5, -0.7));
+  s1.torque[0] = tau;
+  Particles s2 = s1;
+  const SphereRotation sphere;
+  for (int st = 0; st < 10000; ++st) {
+    for (const granlc::dem::RotationIntegrator* r :
+         {static_cast<const granlc::dem::RotationIntegrator*>(&rot),
+          static_cast<const granlc::dem::RotationIntegrator*>(&sphere)}) {
+      Particles& g = r == &rot ? s1 : s2;
+      r->halfKick(g, h);
+      r->drift(g, h);
+      r->halfKick(g, h);
+    }
+  }
+  const double dq = std::min((s1.q[0].coeffs() - s2.q[0].coeffs()).norm(),
+                             (s1.q[0].coeffs() + s2.q[0].coeffs()).norm());
+  const double dw = (s1.omega[0] - s2.omega[0]).norm() / s1.omega[0].norm();
+  const double angle = 10000 * h * s1.omega[0].norm();
+  std::printf("[vs SphereRotation] sphere, constant torque, 10^4 steps (~%.0f rad): |dq|=%.2e "
+              "|dw|/|w|=%.2e\n",
+              angle, dq, dw);
+  EXPECT_LT(dq, roundoff(10000, angle));
+  EXPECT_LT(dw, roundoff(10000));
 }
 
 // ---------------------------------------------------------------------------------------
