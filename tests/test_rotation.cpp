@@ -438,6 +438,42 @@ TEST(Rotation, KernelPreservesQuaternionNorm) {
   }
 }
 
+// The elementary rotations against Eigen's AngleAxis, for angles on both sides of the
+// small-angle (Taylor) branch at |θ/2| = 0.1 and up to π: q ⊗ exp(θ e_k/2), π rotated by −θ.
+TEST(Rotation, ElementaryRotationsMatchAngleAxis) {
+  double worstQ = 0, worstPi = 0;
+  for (const double theta : {0.0, 1e-9, 1e-4, 0.05, 0.1999, 0.2001, 0.7, 2.0, 3.1}) {
+    for (int axis = 0; axis < 3; ++axis) {
+      const Quat q0 = someOrientation();
+      const Vec3 pi0(0.3, -1.1, 0.8);
+      Quat q = q0;
+      Vec3 pi = pi0;
+      // rate · π_k · h = θ with h = 1.
+      NoSquishRotation::rotateAboutBodyAxis(q, pi, axis, theta / pi0[axis], 1.0);
+      const Vec3 e = Vec3::Unit(axis);
+      const Quat qRef = q0 * Quat(Eigen::AngleAxisd(theta, e));
+      const Vec3 piRef = Eigen::AngleAxisd(-theta, e) * pi0;
+      worstQ = std::max(worstQ, (q.coeffs() - qRef.coeffs()).norm());
+      worstPi = std::max(worstPi, (pi - piRef).norm() / pi0.norm());
+      // Lab L unchanged.
+      EXPECT_LT((q * pi - q0 * pi0).norm(), 1e-15 * 10);
+    }
+    // Spherical flow: rotation by |π| h / I about the body axis π̂.
+    const Quat q0 = someOrientation();
+    const Vec3 pi0(0.3, -1.1, 0.8);
+    Quat q = q0;
+    NoSquishRotation::rotateSpherical(q, pi0, theta / pi0.norm(), 1.0);
+    const Quat qRef =
+        theta == 0.0 ? q0 : Quat(q0 * Quat(Eigen::AngleAxisd(theta, pi0.normalized())));
+    worstQ = std::max(worstQ, (q.coeffs() - qRef.coeffs()).norm());
+  }
+  std::printf("[elementary rotations] vs Eigen AngleAxis, theta in [0, 3.1]: max|q - q_ref|=%.2e "
+              "max|pi - pi_ref|/|pi|=%.2e\n",
+              worstQ, worstPi);
+  EXPECT_LT(worstQ, 4 * std::numeric_limits<double>::epsilon());
+  EXPECT_LT(worstPi, 4 * std::numeric_limits<double>::epsilon());
+}
+
 // ---------------------------------------------------------------------------------------
 // Spheres: I1 = I2 = I3 → rotation by |ω| t about the fixed axis ω.
 TEST(Rotation, SphereRotatesExactlyAboutFixedAxis) {
