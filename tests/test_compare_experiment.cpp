@@ -72,7 +72,9 @@ class CompareExperimentTest : public ::testing::Test {
     fixtures_ = makeTempDir("granlc-cmpexp-fixtures");
     std::string cmd = "/usr/bin/python3 ";
     cmd += quoted(fs::path(GRANLC_SOURCE_DIR) / "tests/fixtures/experiment_fixture.py");
-    cmd += " " + quoted(fixtures_) + " 5 0.6";
+    cmd += ' ';
+    cmd += quoted(fixtures_);
+    cmd += " 5 0.6";
     ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
     expected_ = nlohmann::json::parse(slurp(fixtures_ / "expected.json"));
   }
@@ -145,7 +147,10 @@ TEST_F(CompareExperimentTest, WritesFigureCsvAndRecord) {
   ASSERT_TRUE(fs::exists(dir_ / "c.h5"));
   std::string cmd = "/usr/bin/python3 ";
   cmd += quoted(fs::path(GRANLC_SOURCE_DIR) / "tests/fixtures/check_image.py");
-  cmd += " " + quoted(dir_ / "c.png") + " " + quoted(dir_ / "c.csv");
+  cmd += ' ';
+  cmd += quoted(dir_ / "c.png");
+  cmd += ' ';
+  cmd += quoted(dir_ / "c.csv");
   const CliRun c = shell(cmd, cap_);
   ASSERT_EQ(c.code, 0) << c.err;
   const auto px = nlohmann::json::parse(c.out);

@@ -1,0 +1,193 @@
+// End-to-end tests of `granlc report` (GRANLC_BINARY) on a directory of synthetic result
+// files (tests/fixtures/make_fixtures.py):
+//   * the page is self-contained (no http(s) resources; figures as data: URIs), has the
+//     configuration, measured-value (± errors) and diagnostics tables, and lists a figure
+//     for every kind the files support;
+//   * loaded in headless Chromium (--no-sandbox as root) it logs no console message and
+//     every figure it lists decodes (the page's own check writes data-loaded/data-total
+//     into #granlc-figure-check, read back from --dump-dom);
+//   * the check can fail: a copy with one corrupted image reports fewer loaded figures and a
+//     copy with a script error produces a console message;
+//   * an empty directory exits 2 naming it, and leaves no page behind.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct CliRun {
+  int code = -1;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+fs::path makeTempDir(const std::string& stem) {
+  std::string tmpl = (fs::temp_directory_path() / (stem + "-XXXXXX")).string();
+  if (::mkdtemp(tmpl.data()) == nullptr) throw std::runtime_error("mkdtemp");
+  return tmpl;
+}
+
+std::string quoted(const fs::path& p) {
+  std::string s(1, '\'');
+  s += p.string();
+  s += '\'';
+  return s;
+}
+
+CliRun shell(const std::string& cmd, const fs::path& cap) {
+  std::string full = cmd;
+  full += " >";
+  full += quoted(cap / "stdout");
+  full += " 2>";
+  full += quoted(cap / "stderr");
+  const int status = std::system(full.c_str());
+  CliRun r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = slurp(cap / "stdout");
+  r.err = slurp(cap / "stderr");
+  return r;
+}
+
+struct BrowserView {
+  int loaded = -1, total = -1, listed = -1;
+  std::vector<std::string> console;  // console messages Chromium logged
+};
+
+class ReportTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    fixtures_ = makeTempDir("granlc-report-fixtures");
+    std::string cmd = "/usr/bin/python3 ";
+    cmd += quoted(fs::path(GRANLC_SOURCE_DIR) / "tests/fixtures/make_fixtures.py");
+    cmd += ' ';
+    cmd += quoted(fixtures_ / "runs");
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+    out_ = makeTempDir("granlc-report-out");
+    cap0_ = makeTempDir("granlc-report-cap0");
+    std::string rep = "'" GRANLC_BINARY "' report ";
+    rep += quoted(fixtures_ / "runs");
+    rep += " --dpi 80 --json --out ";
+    rep += quoted(out_ / "report.html");
+    first_ = shell(rep, cap0_);
+  }
+  static void TearDownTestSuite() {
+    std::error_code ec;
+    fs::remove_all(fixtures_, ec);
+    fs::remove_all(out_, ec);
+    fs::remove_all(cap0_, ec);
+  }
+  void SetUp() override { cap_ = makeTempDir("granlc-report-cap"); }
+  void TearDown() override {
+    std::error_code ec;
+    fs::remove_all(cap_, ec);
+  }
+  BrowserView browse(const fs::path& page) {
+    std::string cmd =
+        "chromium --headless --no-sandbox --disable-gpu --enable-logging=stderr --v=0 "
+        "--virtual-time-budget=10000 --dump-dom file://";
+    cmd += page.string();
+    const CliRun r = shell(cmd, cap_);
+    EXPECT_EQ(r.code, 0) << "chromium failed (Debian packages chromium, chromium-driver): " << r.err;
+    BrowserView v;
+    std::smatch m;
+    const std::regex check("id=\"granlc-figure-check\"([^>]*)>");
+    if (std::regex_search(r.out, m, check)) {
+      const std::string attrs = m[1];
+      std::smatch a;
+      if (std::regex_search(attrs, a, std::regex("data-loaded=\"(\\d+)\""))) v.loaded = std::stoi(a[1]);
+      if (std::regex_search(attrs, a, std::regex("data-total=\"(\\d+)\""))) v.total = std::stoi(a[1]);
+      if (std::regex_search(attrs, a, std::regex("data-listed=\"(\\d+)\""))) v.listed = std::stoi(a[1]);
+    }
+    std::stringstream ss(r.err);
+    for (std::string line; std::getline(ss, line);)
+      if (line.find(":CONSOLE") != std::string::npos) v.console.push_back(line);
+    return v;
+  }
+
+  static inline fs::path fixtures_, out_, cap0_;
+  static inline CliRun first_;
+  fs::path cap_;
+};
+
+TEST_F(ReportTest, PageIsSelfContainedWithFiguresAndTables) {
+  ASSERT_EQ(first_.code, 0) << first_.err;
+  const auto s = nlohmann::json::parse(first_.out);
+  EXPECT_EQ(s["runs"], 13);
+  EXPECT_EQ(s["figures"], 11);  // every kind of `granlc plot` applies to the dem fixtures
+  const std::string page = slurp(out_ / "report.html");
+  EXPECT_EQ(page.find("http://"), std::string::npos);
+  EXPECT_EQ(page.find("https://"), std::string::npos);
+  std::size_t imgs = 0;
+  for (std::size_t p = page.find("<img "); p != std::string::npos; p = page.find("<img ", p + 1)) ++imgs;
+  EXPECT_EQ(imgs, 11u);
+  for (const char* section : {"Configurations", "Measured values", "Diagnostics", "±", "dem_a5_mu0.1.h5",
+                              "solve_a5.h5", "fig-distribution", "fig-jsd-map"})
+    EXPECT_NE(page.find(section), std::string::npos) << section;
+  EXPECT_TRUE(fs::exists(out_ / "report.h5"));
+}
+
+TEST_F(ReportTest, LoadsInHeadlessChromiumWithoutConsoleErrorsAndShowsEveryFigure) {
+  ASSERT_EQ(first_.code, 0) << first_.err;
+  const BrowserView v = browse(out_ / "report.html");
+  EXPECT_EQ(v.listed, 11);
+  EXPECT_EQ(v.total, 11);
+  EXPECT_EQ(v.loaded, 11);
+  EXPECT_TRUE(v.console.empty()) << v.console.front();
+}
+
+TEST_F(ReportTest, BrowserCheckDetectsBrokenFigureAndScriptError) {
+  ASSERT_EQ(first_.code, 0) << first_.err;
+  std::string page = slurp(out_ / "report.html");
+  const std::size_t p = page.find("base64,");
+  ASSERT_NE(p, std::string::npos);
+  std::string broken = page;
+  broken.replace(p + 7, 40, std::string(40, '!'));  // not base64: the image cannot decode
+  const auto body = broken.find("</body>");
+  broken.insert(body, "<script>undefinedFunctionOfTheTest();</script>");
+  {
+    std::ofstream f(out_ / "broken.html");
+    f << broken;
+  }
+  const BrowserView v = browse(out_ / "broken.html");
+  EXPECT_EQ(v.total, 11);
+  EXPECT_EQ(v.loaded, 10);
+  ASSERT_FALSE(v.console.empty());
+  EXPECT_NE(v.console.front().find("undefinedFunctionOfTheTest"), std::string::npos) << v.console.front();
+}
+
+TEST_F(ReportTest, EmptyDirectoryIsAnInputErrorAndLeavesNothing) {
+  const fs::path empty = makeTempDir("granlc-report-empty");
+  const fs::path outDir = makeTempDir("granlc-report-emptyout");
+  std::string cmd = "'" GRANLC_BINARY "' report ";
+  cmd += quoted(empty);
+  cmd += " --out ";
+  cmd += quoted(outDir / "r.html");
+  const CliRun r = shell(cmd, cap_);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find(empty.string()), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("no granlc result files"), std::string::npos) << r.err;
+  EXPECT_TRUE(fs::is_empty(outDir));
+  std::error_code ec;
+  fs::remove_all(empty, ec);
+  fs::remove_all(outDir, ec);
+}
+
+}  // namespace
