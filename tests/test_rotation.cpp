@@ -474,6 +474,52 @@ TEST(Rotation, ElementaryRotationsMatchAngleAxis) {
   EXPECT_LT(worstPi, 4 * std::numeric_limits<double>::epsilon());
 }
 
+// Long run of a non-integrable case (asymmetric top in the orienting potential, 10^6 steps
+// at dt = 0.02): a symplectic scheme keeps the energy error bounded — the mean and the
+// spread of E − E0 over the last tenth of the run equal those over the first tenth.
+TEST(Rotation, NoSecularEnergyDriftOverLongRun) {
+  const double k = 2.0;
+  auto torque = [k](Particles& g) {
+    const Vec3 u = g.axis(0);
+    g.torque[0] = 2.0 * k * u.z() * u.cross(Vec3::UnitZ());
+  };
+  auto total = [k](const Particles& g) {
+    const double uz = g.axis(0).z();
+    return NoSquishRotation::kineticEnergy(g.q[0], g.inertia[0], g.omega[0]) - k * uz * uz;
+  };
+  for (const Splitting s : {Splitting::Spherical, Splitting::Classic}) {
+    const Quat q0(Eigen::AngleAxisd(1.0, Vec3(1, 0.3, 0).normalized()));
+    Particles p = oneGrain(Vec3(1.0, 2.0, 3.0), q0, q0 * Vec3(0.4, -0.2, 2.0));
+    torque(p);
+    const NoSquishRotation rot(s);
+    const double E0 = total(p);
+    const double scale = energy(p) + k;
+    const long n = 1000000, tenth = n / 10;
+    double meanFirst = 0, meanLast = 0, maxFirst = 0, maxLast = 0, maxLz = 0;
+    const double Lz0 = labL(p).z(), Lscale = labL(p).norm();
+    for (long st = 1; st <= n; ++st) {
+      step(p, rot, 0.02, torque);
+      // τ_z = 0 for a potential of u_z alone: L_z is conserved exactly by kicks and drifts.
+      maxLz = std::max(maxLz, std::abs(labL(p).z() - Lz0) / Lscale);
+      const double d = (total(p) - E0) / scale;
+      if (st <= tenth) {
+        meanFirst += d / static_cast<double>(tenth);
+        maxFirst = std::max(maxFirst, std::abs(d));
+      } else if (st > n - tenth) {
+        meanLast += d / static_cast<double>(tenth);
+        maxLast = std::max(maxLast, std::abs(d));
+      }
+    }
+    std::printf("[long run] %-9s I=(1,2,3) in U=-2(u.z)^2, 10^6 steps dt=0.02 (t=20000): "
+                "(E-E0)/(T0+k) first tenth mean %.2e max %.2e | last tenth mean %.2e max %.2e | "
+                "max|L_z - L_z0|/|L0| = %.2e (round-off bound %.1e)\n",
+                name(s), meanFirst, maxFirst, meanLast, maxLast, maxLz, roundoff(n));
+    EXPECT_LT(maxLz, roundoff(n));
+    EXPECT_LT(maxLast, 1.5 * maxFirst);
+    EXPECT_LT(std::abs(meanLast - meanFirst), 0.5 * maxFirst);
+  }
+}
+
 // ---------------------------------------------------------------------------------------
 // Spheres: I1 = I2 = I3 → rotation by |ω| t about the fixed axis ω.
 TEST(Rotation, SphereRotatesExactlyAboutFixedAxis) {
