@@ -101,7 +101,7 @@ void BM_SphereRotation(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(BM_SphereRotation)->Args({2000, 1});
-BENCHMARK(BM_NoSquishSpherical)->Args({2000, 1})->Args({20000, 1})->Args({20000, 2});
+BENCHMARK(BM_NoSquishSpherical)->Args({2000, 1})->Args({20000, 1});
 BENCHMARK(BM_NoSquishClassic)->Args({2000, 1})->Args({20000, 1});
 BENCHMARK(BM_NoSquishSphericalAsymmetric)->Args({2000, 1});
 BENCHMARK_MAIN();
