@@ -34,7 +34,7 @@ double superellipseMoment(double p, double alpha, double beta) {
 // bracket (the functions used here are smooth and unimodal on the bracket).
 template <class Fn>
 double maximiseOnQuarter(Fn f) {
-  const int n = 4096;
+  const int n = 256;
   const double h = 0.5 * M_PI / n;
   int best = 0;
   double fbest = f(0.0);
@@ -108,6 +108,11 @@ void Superellipsoid::computeProperties() {
   // Profile: s^q + t^q = 1, s = cos^{2/q} θ (radial, scaled by the cross-section's largest
   // in-plane radius a·2^{1/2 − 1/p}), t = sin^{2/q} θ (axial, scaled by c).
   rAxial_ = a_ * std::pow(2.0, 0.5 - 1.0 / p);
+  if (quadratic_) {  // spheroid: closed forms (capsule of radius a about [−(c − a), c − a])
+    rBound_ = std::max(a_, c_) * (1.0 + 1e-12);
+    capsuleH_ = std::max(0.0, c_ - a_) * (1.0 + 1e-12);
+    return;
+  }
   const double rA = rAxial_, cc = c_;
   auto s = [q](double th) { return std::pow(std::max(0.0, std::cos(th)), 2.0 / q); };
   auto t = [q](double th) { return std::pow(std::max(0.0, std::sin(th)), 2.0 / q); };

@@ -244,7 +244,7 @@ TEST(Superellipsoid, BoundingRadiusAndCapsuleContainSampledSurface) {
                 capsuleExcess);
     EXPECT_GE(s.boundingRadius(), rmax);
     EXPECT_LT(s.boundingRadius() - rmax, 1e-3 * s.boundingRadius());  // tight
-    EXPECT_LE(capsuleExcess, 0.0);
+    EXPECT_LE(capsuleExcess, 1e-14 * a);  // round-off
     EXPECT_GT(capsuleExcess, -2e-2 * a);  // tight
   }
 }

@@ -1,0 +1,418 @@
+// ShapeContact (midway-point Newton) and ShapePrefilter against independent computations:
+//  * a brute-force midway point: the dual of min_X max(F_I, F_J) — bisection on λ of
+//    F_I − F_J at X(λ) = argmin λF_I + (1 − λ)F_J, each inner minimisation by GSL BFGS with
+//    finite-difference gradients of the test's own shape function — and the overlap by
+//    bisection along the resulting normal line (the same quantity the code defines);
+//  * the sphere formulas; exchange symmetry; warm-start iteration counts; prefilter safety.
+#include <gtest/gtest.h>
+#include <gsl/gsl_multimin.h>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <vector>
+
+#include "core/Error.hpp"
+#include "dem/ShapeContact.hpp"
+#include "dem/ShapePrefilter.hpp"
+#include "dem/Superellipsoid.hpp"
+
+namespace {
+
+using namespace granlc::dem;
+
+// ------------------------------------------------------------------------------------------
+// independent reference geometry
+struct RefShape {
+  double a, c, n1, n2;
+  Mat3 R;  // body → lab
+  Vec3 x;  // centre
+  double F(const Vec3& Xlab) const {
+    const Vec3 X = R.transpose() * (Xlab - x);
+    return std::pow((std::pow(std::abs(X.x()), n2) + std::pow(std::abs(X.y()), n2)) / std::pow(a, n2),
+                    n1 / n2) +
+           std::pow(std::abs(X.z() / c), n1) - 1.0;
+  }
+  Vec3 grad(const Vec3& X) const {  // central differences
+    const double h = 1e-7 * a;
+    Vec3 g;
+    for (int i = 0; i < 3; ++i) {
+      Vec3 e = Vec3::Zero();
+      e[i] = h;
+      g[i] = (F(X + e) - F(X - e)) / (2 * h);
+    }
+    return g;
+  }
+};
+
+RefShape refOf(const Superellipsoid& s, const Quat& q, const Vec3& x) {
+  return {s.a(), s.c(), s.n1(), s.n2(), q.toRotationMatrix(), x};
+}
+
+struct DualParams {
+  const RefShape* A;
+  const RefShape* B;
+  double lambda;
+};
+
+double dualF(const gsl_vector* v, void* p) {
+  const auto* d = static_cast<const DualParams*>(p);
+  const Vec3 X(gsl_vector_get(v, 0), gsl_vector_get(v, 1), gsl_vector_get(v, 2));
+  return d->lambda * d->A->F(X) + (1 - d->lambda) * d->B->F(X);
+}
+void dualDf(const gsl_vector* v, void* p, gsl_vector* g) {
+  const auto* d = static_cast<const DualParams*>(p);
+  const Vec3 X(gsl_vector_get(v, 0), gsl_vector_get(v, 1), gsl_vector_get(v, 2));
+  const Vec3 G = d->lambda * d->A->grad(X) + (1 - d->lambda) * d->B->grad(X);
+  for (int i = 0; i < 3; ++i) gsl_vector_set(g, static_cast<size_t>(i), G[i]);
+}
+void dualFdf(const gsl_vector* v, void* p, double* f, gsl_vector* g) {
+  *f = dualF(v, p);
+  dualDf(v, p, g);
+}
+
+// argmin_X λF_A + (1 − λ)F_B from X0 (BFGS)
+Vec3 innerMin(const RefShape& A, const RefShape& B, double lambda, const Vec3& X0) {
+  DualParams par{&A, &B, lambda};
+  gsl_multimin_function_fdf fn;
+  fn.n = 3;
+  fn.f = dualF;
+  fn.df = dualDf;
+  fn.fdf = dualFdf;
+  fn.params = &par;
+  gsl_vector* x = gsl_vector_alloc(3);
+  for (int i = 0; i < 3; ++i) gsl_vector_set(x, static_cast<size_t>(i), X0[i]);
+  gsl_multimin_fdfminimizer* m =
+      gsl_multimin_fdfminimizer_alloc(gsl_multimin_fdfminimizer_vector_bfgs2, 3);
+  gsl_multimin_fdfminimizer_set(m, &fn, x, 0.01 * A.a, 0.1);
+  for (int it = 0; it < 500; ++it) {
+    if (gsl_multimin_fdfminimizer_iterate(m)) break;
+    if (gsl_multimin_test_gradient(m->gradient, 1e-11) == GSL_SUCCESS) break;
+  }
+  const Vec3 X(gsl_vector_get(m->x, 0), gsl_vector_get(m->x, 1), gsl_vector_get(m->x, 2));
+  gsl_multimin_fdfminimizer_free(m);
+  gsl_vector_free(x);
+  return X;
+}
+
+struct RefContact {
+  Vec3 X, n;
+  double overlap;
+};
+
+RefContact bruteForce(const RefShape& A, const RefShape& B, double boundSum) {
+  double lo = 1e-9, hi = 1 - 1e-9;
+  Vec3 X = 0.5 * (A.x + B.x);
+  for (int it = 0; it < 48; ++it) {
+    const double lam = 0.5 * (lo + hi);
+    X = innerMin(A, B, lam, X);
+    (A.F(X) - B.F(X) > 0 ? lo : hi) = lam;  // F_A − F_B decreases with λ
+  }
+  RefContact r;
+  r.X = X;
+  r.n = A.grad(X).normalized();
+  // bisection along the line for the crossing of A (s > 0) and of B (s < 0)
+  auto cross = [&](const RefShape& S, double sgn) {
+    double in = 0, out = sgn * boundSum;
+    for (int it = 0; it < 200; ++it) {
+      const double mid = 0.5 * (in + out);
+      (S.F(X + mid * r.n) <= 0 ? in : out) = mid;
+    }
+    return 0.5 * (in + out);
+  };
+  r.overlap = cross(A, +1) - cross(B, -1);
+  return r;
+}
+
+// ------------------------------------------------------------------------------------------
+Vec3 randomUnit(std::mt19937_64& rng) {
+  std::normal_distribution<double> g;
+  return Vec3(g(rng), g(rng), g(rng)).normalized();
+}
+Quat randomQuat(std::mt19937_64& rng) {
+  std::normal_distribution<double> g;
+  return Quat(g(rng), g(rng), g(rng), g(rng)).normalized();
+}
+
+struct Pair {
+  Superellipsoid A, B;
+  Quat qA, qB;
+  Vec3 d;
+};
+
+struct ShapeClass {
+  const char* name;
+  double alpha, n1;
+};
+const std::array<ShapeClass, 7> kClasses{{{"spheroid", 1.5, 2.0},
+                                          {"spheroid", 3.0, 2.0},
+                                          {"spheroid", 5.0, 2.0},
+                                          {"spheroid", 7.0, 2.0},
+                                          {"rod", 2.0, 5.0},
+                                          {"rod", 3.3, 5.0},
+                                          {"rod", 5.0, 5.0}}};
+
+Superellipsoid makeShape(const ShapeClass& k, double size) {
+  return Superellipsoid(1.0, k.alpha, k.n1, 2.0).withVolumeEquivalentDiameter(size);
+}
+
+// A random pair of one class at overlap ≈ target (bisection of the distance along a random
+// direction, with the code's detection); counts the detection failures met on the way.
+Pair makePair(const ShapeClass& k, std::mt19937_64& rng, const ShapeContact& sc, double target,
+              long& failures, long& detections) {
+  std::uniform_real_distribution<double> size(0.8, 1.2);
+  Pair p{makeShape(k, size(rng)), makeShape(k, size(rng)), randomQuat(rng), randomQuat(rng),
+         Vec3::Zero()};
+  const Vec3 e = randomUnit(rng);
+  const double rA = p.A.radialExtent(p.qA.conjugate() * e);
+  const double rB = p.B.radialExtent(p.qB.conjugate() * (-e));
+  double lo = 0.9 * (rA + rB), hi = p.A.boundingRadius() + p.B.boundingRadius();
+  for (int it = 0; it < 45; ++it) {
+    const double t = 0.5 * (lo + hi);
+    const auto res = sc.detect(p.A, p.qA, p.B, p.qB, t * e);
+    ++detections;
+    if (isFailure(res.status)) {
+      ++failures;
+      std::printf("FAILURE during pair generation: %s alpha=%g t=%g status=%d\n", k.name, k.alpha,
+                  t, static_cast<int>(res.status));
+    }
+    const double delta = res.status == ShapeContactStatus::Prefiltered ? -1.0 : res.separation;
+    (delta > target ? lo : hi) = t;
+  }
+  p.d = lo * e;
+  return p;
+}
+
+// ------------------------------------------------------------------------------------------
+TEST(ShapeContact, SphereLimitReproducesSphereFormula) {
+  std::mt19937_64 rng(1);
+  std::uniform_real_distribution<double> ur(0.3, 0.7), uf(0.0, 1.0);
+  const ShapeContact sc;
+  double maxDelta = 0, maxN = 0, maxR = 0, maxArm = 0;
+  for (int k = 0; k < 10000; ++k) {
+    const double r1 = ur(rng), r2 = ur(rng);
+    const Vec3 e = randomUnit(rng);
+    const double dist = (r1 + r2) * (1.0 - 0.05 * uf(rng));
+    const Vec3 d = dist * e;
+    const auto res = sc.detect(Superellipsoid::sphere(r1), randomQuat(rng),
+                               Superellipsoid::sphere(r2), randomQuat(rng), d);
+    ASSERT_EQ(res.status, ShapeContactStatus::Touching);
+    maxDelta = std::max(maxDelta, std::abs(res.geometry.overlap - (r1 + r2 - dist)));
+    maxN = std::max(maxN, (res.geometry.normal - e).norm());
+    maxR = std::max(maxR, std::abs(res.geometry.effectiveRadius - r1 * r2 / (r1 + r2)));
+    maxArm = std::max(maxArm, (res.geometry.armI - e * dist * r1 / (r1 + r2)).norm());
+  }
+  std::printf("sphere limit, 10^4 pairs: max |delta - (r1+r2-|d|)| = %.2e, max |n - d/|d|| = %.2e, "
+              "max |R* - r1r2/(r1+r2)| = %.2e, max |arm - midway| = %.2e\n",
+              maxDelta, maxN, maxR, maxArm);
+  EXPECT_LT(maxDelta, 1e-12);
+  EXPECT_LT(maxN, 1e-12);
+  EXPECT_LT(maxR, 1e-12);
+  EXPECT_LT(maxArm, 1e-12);
+}
+
+// 10^4 random overlapping pairs (all classes): symmetry under exchange and no failures;
+// every pair also against the brute force.
+TEST(ShapeContact, RandomPairsAgainstBruteForceAndSymmetric) {
+  std::mt19937_64 rng(2024);
+  const ShapeContact sc;
+  const int perClass = 1430;  // 7 classes → 10010 pairs
+  long failures = 0, detections = 0, bfCount = 0;
+  double worstSymN = 0, worstSymD = 0;
+  for (const auto& k : kClasses) {
+    double worstRel = 0, worstAng = 0, worstX = 0, sumRel = 0;
+    int nbf = 0;
+    for (int m = 0; m < perClass; ++m) {
+      const double target = 1e-3 * std::exp(std::uniform_real_distribution<double>(-0.7, 0.7)(rng));
+      const Pair p = makePair(k, rng, sc, target, failures, detections);
+      const auto ab = sc.detect(p.A, p.qA, p.B, p.qB, p.d);
+      const auto ba = sc.detect(p.B, p.qB, p.A, p.qA, -p.d);
+      detections += 2;
+      failures += isFailure(ab.status) + isFailure(ba.status);
+      ASSERT_EQ(ab.status, ShapeContactStatus::Touching) << k.name << " " << k.alpha;
+      ASSERT_EQ(ba.status, ShapeContactStatus::Touching);
+      worstSymN = std::max(worstSymN, (ab.geometry.normal + ba.geometry.normal).norm());
+      worstSymD = std::max(worstSymD, std::abs(ab.geometry.overlap - ba.geometry.overlap) /
+                                          ab.geometry.overlap);
+      // same contact point (midway) from both sides
+      EXPECT_LT((ab.geometry.armI - (ba.geometry.armJ)).norm(), 1e-8);
+      {  // every pair against the brute force
+        const RefShape A = refOf(p.A, p.qA, Vec3::Zero()), B = refOf(p.B, p.qB, p.d);
+        const RefContact ref = bruteForce(A, B, p.A.boundingRadius() + p.B.boundingRadius());
+        const double rel = std::abs(ab.geometry.overlap - ref.overlap) / ref.overlap;
+        const double ang = std::acos(std::min(1.0, ab.geometry.normal.dot(ref.n)));
+        worstRel = std::max(worstRel, rel);
+        worstAng = std::max(worstAng, ang);
+        worstX = std::max(worstX, (ab.geometry.armI - ref.X).norm());
+        sumRel += rel;
+        ++nbf;
+      }
+    }
+    bfCount += nbf;
+    std::printf("%-8s alpha=%-4g: %d pairs, %d vs brute force: overlap rel. error max %.2e "
+                "(mean %.2e), normal angle max %.2e rad, midway point max %.2e\n",
+                k.name, k.alpha, perClass, nbf, worstRel, sumRel / nbf, worstAng, worstX);
+    EXPECT_LT(worstRel, 0.01);
+    EXPECT_LT(worstAng, 1e-3);
+  }
+  std::printf("exchange symmetry: max |n_ij + n_ji| = %.2e, max rel |delta_ij - delta_ji| = %.2e\n",
+              worstSymN, worstSymD);
+  std::printf("Newton failures: %ld of %ld detections (cold starts at random distances)\n",
+              failures, detections);
+  EXPECT_LT(worstSymN, 1e-9);
+  EXPECT_LT(worstSymD, 1e-6);
+  EXPECT_EQ(failures, 0);
+  EXPECT_GE(bfCount, 10000);
+}
+
+// From the previous step's point, small relative motion: ≤ 3 Newton steps, same answer as
+// a cold start.
+TEST(ShapeContact, WarmStartConvergesInAtMostThreeIterations) {
+  std::mt19937_64 rng(77);
+  const ShapeContact sc;
+  long failures = 0, detections = 0;
+  std::array<long, 8> hist{};
+  long coldIt = 0, nCold = 0;
+  double worstDiff = 0;
+  for (const auto& k : kClasses) {
+    int maxIt = 0;
+    long over3 = 0, steps = 0;
+    for (int m = 0; m < 300; ++m) {
+      const Pair p = makePair(k, rng, sc, 1e-3, failures, detections);
+      auto res = sc.detect(p.A, p.qA, p.B, p.qB, p.d);
+      coldIt += res.iterations;
+      ++nCold;
+      ASSERT_TRUE(res.warm.valid);
+      Quat qA = p.qA, qB = p.qB;
+      Vec3 d = p.d;
+      for (int step = 0; step < 20; ++step) {  // a short trajectory
+        qA = (Quat(Eigen::AngleAxisd(1e-3, randomUnit(rng))) * qA).normalized();
+        qB = (Quat(Eigen::AngleAxisd(1e-3, randomUnit(rng))) * qB).normalized();
+        d += 1e-4 * randomUnit(rng);
+        const auto warm = sc.detect(p.A, qA, p.B, qB, d, res.warm);
+        const auto cold = sc.detect(p.A, qA, p.B, qB, d);
+        detections += 2;
+        failures += isFailure(warm.status) + isFailure(cold.status);
+        ASSERT_FALSE(warm.coldRestart);
+        maxIt = std::max(maxIt, warm.iterations);
+        ++steps;
+        over3 += warm.iterations > 3;
+        ++hist[static_cast<size_t>(std::min(warm.iterations, 7))];
+        if (warm.status != ShapeContactStatus::Prefiltered) {
+          worstDiff = std::max(worstDiff, std::abs(warm.separation - cold.separation));
+        }
+        res = warm;
+      }
+    }
+    std::printf("%-8s alpha=%-4g: max warm-start iterations %d, %ld of %ld steps need > 3\n",
+                k.name, k.alpha, maxIt, over3, steps);
+    if (k.n1 == 2.0) {
+      EXPECT_LE(maxIt, 3);
+    } else {
+      // near-parallel rod flanks: the surface is flat along the axis (K → 0), the midway
+      // point's axial position is weakly determined and Newton converges linearly there
+      EXPECT_LE(over3, steps / 100);
+      EXPECT_LE(maxIt, 15);
+    }
+  }
+  std::printf("warm-start iteration histogram (0..7+):");
+  for (long h : hist) std::printf(" %ld", h);
+  std::printf("\nmean cold-start iterations %.2f; max |delta_warm - delta_cold| = %.2e; failures %ld "
+              "of %ld\n",
+              static_cast<double>(coldIt) / static_cast<double>(nCold), worstDiff, failures,
+              detections);
+  EXPECT_LT(worstDiff, 1e-12);
+  EXPECT_EQ(failures, 0);
+}
+
+// The prefilter never rejects a touching pair, and the capsule test removes most of the
+// bounding-sphere candidates for elongated grains.
+TEST(ShapeContact, PrefilterIsSafeAndTight) {
+  std::mt19937_64 rng(9);
+  ShapeContactOptions noPre;
+  noPre.usePrefilter = false;
+  const ShapeContact full(noPre);
+  for (double alpha : {1.5, 3.0, 7.0}) {
+    const Superellipsoid s = Superellipsoid::spheroid(1.0, alpha).withVolumeEquivalentDiameter(1.0);
+    long spheres = 0, capsules = 0, touching = 0, rejectedTouching = 0, failures = 0;
+    const double box = 2.0 * s.boundingRadius();
+    std::uniform_real_distribution<double> u(-box, box);
+    for (int m = 0; m < 200000; ++m) {
+      const Vec3 d(u(rng), u(rng), u(rng));
+      const Quat qA = randomQuat(rng), qB = randomQuat(rng);
+      const auto pre = ShapePrefilter::test(s, qA * Vec3::UnitZ(), s, qB * Vec3::UnitZ(), d);
+      if (pre == ShapePrefilter::Result::FarBoundingSpheres) continue;
+      ++spheres;
+      const auto res = full.detect(s, qA, s, qB, d);
+      failures += isFailure(res.status);
+      const bool t = res.status == ShapeContactStatus::Touching;
+      touching += t;
+      if (pre == ShapePrefilter::Result::Candidate) {
+        ++capsules;
+      } else if (t) {
+        ++rejectedTouching;
+      }
+    }
+    std::printf("alpha=%g: bounding-sphere candidates %ld, capsule candidates %ld, touching %ld "
+                "(sphere/touching %.2f, capsule/touching %.2f), touching rejected %ld, Newton "
+                "failures %ld\n",
+                alpha, spheres, capsules, touching, double(spheres) / double(touching),
+                double(capsules) / double(touching), rejectedTouching, failures);
+    EXPECT_EQ(rejectedTouching, 0);
+    EXPECT_EQ(failures, 0);
+    if (alpha >= 3) {
+      EXPECT_LT(capsules, spheres / 2);
+    }
+  }
+}
+
+TEST(ShapeContact, SegmentDistance) {
+  EXPECT_NEAR(ShapePrefilter::segmentDistance(Vec3(-1, 0, 0), Vec3(1, 0, 0), Vec3(0, -1, 2),
+                                              Vec3(0, 1, 2)),
+              2.0, 1e-15);
+  EXPECT_NEAR(ShapePrefilter::segmentDistance(Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(3, 0, 0),
+                                              Vec3(5, 0, 0)),
+              2.0, 1e-15);
+  EXPECT_NEAR(ShapePrefilter::segmentDistance(Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0),
+                                              Vec3(1, 1, 0)),
+              1.0, 1e-15);  // parallel
+  EXPECT_NEAR(ShapePrefilter::segmentDistance(Vec3(0, 0, 0), Vec3(0, 0, 0), Vec3(1, 1, 0),
+                                              Vec3(1, 1, 0)),
+              std::sqrt(2.0), 1e-15);
+}
+
+TEST(ShapeContact, EffectiveRadiusModelsAndCap) {
+  // two parallel spheroids side by side: equator against equator, K = 1/c² each
+  const double a = 0.3, alpha = 5.0, c = alpha * a;
+  const Superellipsoid s = Superellipsoid::spheroid(a, alpha);
+  const Quat q = Quat::Identity();
+  const Vec3 d(2 * a - 1e-3, 0, 0);
+  const auto gauss = ShapeContact().detect(s, q, s, q, d);
+  ASSERT_EQ(gauss.status, ShapeContactStatus::Touching);
+  EXPECT_NEAR(gauss.geometry.overlap, 1e-3, 1e-14);
+  EXPECT_NEAR(gauss.radiusI, c, 1e-9);  // 1/√K = c, at the cap c exactly
+  EXPECT_NEAR(gauss.geometry.effectiveRadius, 0.5 * c, 1e-9);
+  ShapeContactOptions mo;
+  mo.radius = EffectiveRadiusModel::MeanCurvature;
+  const auto mean = ShapeContact(mo).detect(s, q, s, q, d);
+  // H at the equator = (1/a + a/c²)/2
+  EXPECT_NEAR(mean.radiusI, 2.0 / (1.0 / a + a / (c * c)), 1e-6);
+  mo.radius = EffectiveRadiusModel::VolumeEquivalent;
+  const auto veq = ShapeContact(mo).detect(s, q, s, q, d);
+  EXPECT_NEAR(veq.geometry.effectiveRadius, 0.5 * s.volumeEquivalentRadius(), 1e-14);
+  // tip against tip: K = c²/a⁴, R = a²/c
+  const auto tips = ShapeContact().detect(s, q, s, q, Vec3(0, 0, 2 * c - 1e-4));
+  ASSERT_EQ(tips.status, ShapeContactStatus::Touching);
+  EXPECT_NEAR(tips.radiusI, a * a / c, 1e-6 * a);
+  // rod flank (K → 0 along the axis): capped at max(a, c)
+  const Superellipsoid r = Superellipsoid::rod(a, alpha);
+  const auto flank = ShapeContact().detect(r, q, r, q, Vec3(2 * a - 1e-3, 0, 0));
+  ASSERT_EQ(flank.status, ShapeContactStatus::Touching);
+  EXPECT_NEAR(flank.radiusI, c, 1e-12);
+  ShapeContactOptions bad;
+  bad.radiusCap = 0.0;
+  EXPECT_THROW(ShapeContact{bad}, granlc::ParameterError);
+}
+
+}  // namespace
