@@ -80,7 +80,7 @@ void ContactForceLoop::compute(Particles& p, const LeesEdwardsBox& box, const Pa
         ++s.contacts;
         s.sliding += c.sliding ? 1u : 0u;
         s.maxOverlap = std::max(s.maxOverlap, g.overlap);
-        s.normalEnergy += law.normalEnergy(g.overlap, g.effectiveRadius);
+        s.normalEnergy += 0.4 * c.elasticForce * g.overlap;  // (2/5)·(4/3)E*√R* δ^{5/2}
         s.tangentialEnergy += 0.5 * c.tangentialStiffness * spring.squaredNorm();
       }
       F[i] += fi;

@@ -22,6 +22,7 @@ struct ContactForce {
   Vec3 forceJ;        // on j (on i: −forceJ)
   Vec3 torqueI, torqueJ;
   double normalForce; // F_n (signed: negative = attractive, only in TensileMode::Keep)
+  double elasticForce; // Hertz part k√R* δ^{3/2} (elastic energy = (2/5) elasticForce δ)
   double tangentialStiffness;  // k_t (for the spring energy ½ k_t |ξ|²)
   bool sliding;
 };
@@ -65,6 +66,7 @@ class HertzMindlinContact {
     out.torqueJ = g.armJ.cross(out.forceJ);
     out.torqueI = -g.armI.cross(out.forceJ);
     out.normalForce = fn;
+    out.elasticForce = fel;
     out.tangentialStiffness = kt;
     out.sliding = t.sliding;
     return out;

@@ -62,7 +62,7 @@ class MindlinTangential {
     const double f2 = f.squaredNorm();
     if (f2 > fmax * fmax) {
       if (f2 > 0.0) f *= fmax / std::sqrt(f2);
-      spring = -(f + etaT * vt) / kt;
+      spring = (f + etaT * vt) * (-1.0 / kt);
       return {f, true};
     }
     return {f, false};

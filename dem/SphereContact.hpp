@@ -29,11 +29,13 @@ class SphereContact {
     }
     const double dist = std::sqrt(d2);
     g.touching = true;
-    g.normal = dist > 0.0 ? Vec3(d / dist) : Vec3(Vec3::UnitX());
+    // One division for both 1/|d| and R* = r_i r_j / (r_i + r_j).
+    const double inv = 1.0 / (dist * rs);
+    g.normal = dist > 0.0 ? Vec3(d * (inv * rs)) : Vec3(Vec3::UnitX());
     g.overlap = rs - dist;
     g.armI = (ri - 0.5 * g.overlap) * g.normal;
     g.armJ = -(rj - 0.5 * g.overlap) * g.normal;
-    g.effectiveRadius = ri * rj / rs;
+    g.effectiveRadius = dist > 0.0 ? ri * rj * dist * inv : ri * rj / rs;
     return true;
   }
 
