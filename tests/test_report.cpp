@@ -127,7 +127,7 @@ class ReportTest : public ::testing::Test {
   fs::path cap_;
 };
 
-TEST_F(ReportTest, PageIsSelfContainedWithFiguresAndTables) {
+TEST_F(ReportTest, SelfContainedPageLoadsInChromiumWithEveryFigureAndNoConsoleErrors) {
   ASSERT_EQ(first_.code, 0) << first_.err;
   const auto s = nlohmann::json::parse(first_.out);
   EXPECT_EQ(s["runs"], 13);
@@ -142,10 +142,7 @@ TEST_F(ReportTest, PageIsSelfContainedWithFiguresAndTables) {
                               "solve_a5.h5", "fig-distribution", "fig-jsd-map"})
     EXPECT_NE(page.find(section), std::string::npos) << section;
   EXPECT_TRUE(fs::exists(out_ / "report.h5"));
-}
-
-TEST_F(ReportTest, LoadsInHeadlessChromiumWithoutConsoleErrorsAndShowsEveryFigure) {
-  ASSERT_EQ(first_.code, 0) << first_.err;
+  // loads in headless Chromium without console messages and shows every figure it lists
   const BrowserView v = browse(out_ / "report.html");
   EXPECT_EQ(v.listed, 11);
   EXPECT_EQ(v.total, 11);
@@ -173,7 +170,9 @@ TEST_F(ReportTest, BrowserCheckDetectsBrokenFigureAndScriptError) {
   EXPECT_NE(v.console.front().find("undefinedFunctionOfTheTest"), std::string::npos) << v.console.front();
 }
 
-TEST_F(ReportTest, EmptyDirectoryIsAnInputErrorAndLeavesNothing) {
+// No fixture: the suite's report is not needed here.
+TEST(ReportInput, EmptyDirectoryIsAnInputErrorAndLeavesNothing) {
+  const fs::path cap_ = makeTempDir("granlc-report-cap");
   const fs::path empty = makeTempDir("granlc-report-empty");
   const fs::path outDir = makeTempDir("granlc-report-emptyout");
   std::string cmd = "'" GRANLC_BINARY "' report ";
@@ -188,6 +187,7 @@ TEST_F(ReportTest, EmptyDirectoryIsAnInputErrorAndLeavesNothing) {
   std::error_code ec;
   fs::remove_all(empty, ec);
   fs::remove_all(outDir, ec);
+  fs::remove_all(cap_, ec);
 }
 
 }  // namespace

@@ -121,6 +121,7 @@ def omega_mu(runs, width, height, dpi, job):
         ax.axhline(wj, color=c, ls="--", lw=0.7)
         p.add(0, f"alpha={a:g} Jeffery 2a/(a^2+1)", [0.0], [wj])
     set_mu_axis(ax)
+    ax.set_xlim(left=-3e-4)  # mu_p = 0 at the left edge, no negative decades
     p.label(0, r"friction $\mu_p$", r"$\tilde\omega$")
     p.note("lines: two-state fits (display, scipy curve_fit); dashed: isolated Jeffery 2 alpha/(alpha^2+1)")
     ax.legend(loc="best")
@@ -157,6 +158,7 @@ def pi_mu(runs, width, height, dpi, job):
     ax.axhline(1.0, color="k", lw=0.7, ls="--")
     p.add(0, "Pi = 1", [0.0], [1.0])
     set_mu_axis(ax)
+    ax.set_xlim(left=-3e-4)
     ax.set_yscale("log")
     p.label(0, r"friction $\mu_p$", r"$\Pi$")
     ax.legend(loc="best")
