@@ -4,7 +4,7 @@
 #include <cmath>
 #include <string>
 
-#include <Eigen/LU>
+#include <Eigen/LU>  // Matrix3d::inverse
 
 #include "core/Error.hpp"
 #include "dem/ShapePrefilter.hpp"
@@ -14,7 +14,6 @@ namespace granlc::dem {
 namespace {
 
 using Vec4 = Eigen::Vector4d;
-using Mat4 = Eigen::Matrix4d;
 
 // Both grains seen from grain i's body frame: i at the origin, unrotated; j at dJ with
 // the rotation R (j body → i body).
@@ -78,21 +77,24 @@ Outcome solveMidway(const PairFrame& P, State& s, int maxIt, double tolR, double
     if (!std::isfinite(merit)) return Outcome::NonFinite;
     if (r.lpNorm<Eigen::Infinity>() <= tolR) return Outcome::Converged;
     if (it == maxIt) return Outcome::NoConvergence;
-    Mat4 J;
-    const double mu2 = s.mu * s.mu;
-    J.topLeftCorner<3, 3>() = L * (s.HA + mu2 * s.HB);
-    // Levenberg-type regularisation: keeps J invertible where a Hessian is singular
+    // Newton system [[M, b], [cᵀ, 0]] (ΔX, Δμ) = −r with M = L(H_A + μ²H_B),
+    // b = 2Lμ∇F_B, c = ∇F_A − ∇F_B, solved by its Schur complement (M is symmetric and
+    // positive semi-definite because both F are convex)
+    Mat3 M = L * (s.HA + (s.mu * s.mu) * s.HB);
+    // Levenberg-type regularisation: keeps M invertible where a Hessian is singular
     // (e.g. the flat flank of a rod, d²|z|^{n1}/dz² = 0 at z = 0); negligible otherwise
-    const double eps = 1e-12 * J.topLeftCorner<3, 3>().trace() + 1e-300;
-    J.topLeftCorner<3, 3>().diagonal().array() += eps;
-    J.block<3, 1>(0, 3) = (2.0 * L * s.mu) * s.gB;
-    J.block<1, 3>(3, 0) = (s.gA - s.gB).transpose();
-    J(3, 3) = 0.0;
-    const Vec4 step = -J.partialPivLu().solve(r);
+    M.diagonal().array() += 1e-12 * M.trace() + 1e-300;
+    const Mat3 Minv = M.inverse();
+    const Vec3 b = (2.0 * L * s.mu) * s.gB;
+    const Vec3 c = s.gA - s.gB;
+    const Vec3 Mr = Minv * r.head<3>();
+    const Vec3 Mb = Minv * b;
+    const double dmu = (r[3] - c.dot(Mr)) / c.dot(Mb);
+    const Vec3 dX = -(Mr + dmu * Mb);
+    Vec4 step;
+    step << dX, dmu;
     ++iterations;
     if (!step.allFinite()) return Outcome::NonFinite;
-    const Vec3 dX = step.head<3>();
-    const double dmu = step[3];
     // backtracking line search on |r|²
     State trial = s;
     double t = 1.0;
