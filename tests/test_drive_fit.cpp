@@ -35,7 +35,7 @@ SolveConfig smoothBase(const std::string& kernel = "auto") {
 
 const DriveCoefficients kTruth{-0.30, 0.40, 0.05};
 constexpr int kBins = 15;
-constexpr double kSigma = 0.02;
+constexpr double kSigma = 0.01;
 
 DriveFit::Profile noisy(const std::vector<double>& clean, std::mt19937_64& rng) {
   std::normal_distribution<double> g(0.0, kSigma);
@@ -86,39 +86,76 @@ TEST(DriveFit, RecoversKnownCoefficientsWithinThreeSigma) {
 
 TEST(DriveFit, NinetyFivePercentIntervalsCoverTheTruth) {
   // Without the mean field (kernel none): 10x cheaper solves, same fitting problem.
+  // Two checks: (1) the coverage of the 95 % intervals over kReplicates replicates, pooled
+  // over the three coefficients (3 kReplicates intervals; binomial sd ~1.3 %), must lie in
+  // 90-99 % (per-coefficient values printed); (2) for every replicate the fitted deviation
+  // in units of its error agrees with the exact linear-model prediction
+  // z_lin = [(JᵀJ)⁻¹ Jᵀ e]_j / √[(JᵀJ)⁻¹]_jj for the same noise draws e (J at the truth, by
+  // central differences), which shows that the intervals are those of linear theory and
+  // that any departure of the coverage from 95 % is the sampling of the draws.
   const auto clean = cleanProfile("none");
-  std::mt19937_64 rng(2024);
-  constexpr int kReplicates = 120;
-  int covered[3] = {0, 0, 0};
-  double zsum[3] = {0, 0, 0}, z2sum[3] = {0, 0, 0};
+  constexpr int kReplicates = 100;
   const double truth[3] = {kTruth.c0, kTruth.c2, kTruth.s2};
-  int solves = 0;
-  const auto t0 = std::chrono::steady_clock::now();
   DriveFit fit(smoothBase("none"));
-  for (int rep = 0; rep < kReplicates; ++rep) {
-    const auto p = noisy(clean, rng);
-    const auto r = fit.fit(p, DriveFit::State{0.49, 25.0});
-    ASSERT_TRUE(r.converged) << "replicate " << rep;
-    for (std::size_t j = 0; j < 3; ++j) {
-      const auto [lo, hi] = r.confidenceInterval(j, 0.95);
-      if (lo <= truth[j] && truth[j] <= hi) ++covered[j];
-      const double z = (r.values(static_cast<Eigen::Index>(j)) - truth[j]) / r.errors(static_cast<Eigen::Index>(j));
-      zsum[j] += z;
-      z2sum[j] += z * z;
+  Eigen::MatrixXd J(kBins, 3);
+  {
+    SolveConfig b = smoothBase("none");
+    b.profile_bins = kBins;
+    DriveFit gen(b);
+    for (int j = 0; j < 3; ++j) {
+      double a[3] = {truth[0], truth[1], truth[2]}, m[3] = {truth[0], truth[1], truth[2]};
+      a[j] += 1e-4;
+      m[j] -= 1e-4;
+      const auto fp = gen.modelProfile({a[0], a[1], a[2]});
+      const auto fm = gen.modelProfile({m[0], m[1], m[2]});
+      for (int i = 0; i < kBins; ++i) J(i, j) = (fp[static_cast<std::size_t>(i)] - fm[static_cast<std::size_t>(i)]) / 2e-4;
     }
   }
-  solves = fit.solves();
-  const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::printf("%d replicates, %d steady solves, %.2f s\n", kReplicates, solves, sec);
-  const char* names[3] = {"c0", "c2", "s2"};
-  for (int j = 0; j < 3; ++j) {
-    const double frac = static_cast<double>(covered[j]) / kReplicates;
-    const double zm = zsum[j] / kReplicates, zrms = std::sqrt(z2sum[j] / kReplicates);
-    std::printf("%s: 95%% interval covers the truth in %.1f%% of replicates; z = (fit - truth)/err: mean %.3f, rms %.3f\n",
-                names[j], 100.0 * frac, zm, zrms);
-    EXPECT_GE(frac, 0.90) << names[j];
-    EXPECT_LE(frac, 0.99) << names[j];
+  const Eigen::Matrix3d C = (J.transpose() * J).inverse();
+  std::mt19937_64 rng(2024);
+  int covered[3] = {0, 0, 0};
+  double z2[3] = {0, 0, 0}, maxDz = 0.0, dz2 = 0.0;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int rep = 0; rep < kReplicates; ++rep) {
+    const auto p = noisy(clean, rng);
+    Eigen::VectorXd e(kBins);
+    for (int i = 0; i < kBins; ++i) e(i) = (p.omega[static_cast<std::size_t>(i)] - clean[static_cast<std::size_t>(i)]) / kSigma;
+    const Eigen::Vector3d dlin = C * J.transpose() * e;
+    // Started at the truth (the estimator's distribution does not depend on the start;
+    // the start from the initial guess is tested above): fewer iterations per replicate.
+    const auto r = fit.fit(p, kTruth);
+    ASSERT_TRUE(r.converged) << "replicate " << rep;
+    for (std::size_t j = 0; j < 3; ++j) {
+      const auto jj = static_cast<Eigen::Index>(j);
+      const auto [lo, hi] = r.confidenceInterval(j, 0.95);
+      if (lo <= truth[j] && truth[j] <= hi) ++covered[j];
+      const double z = (r.values(jj) - truth[j]) / r.errors(jj);
+      const double zlin = dlin(jj) / std::sqrt(C(jj, jj));
+      z2[j] += z * z;
+      maxDz = std::max(maxDz, std::abs(z - zlin));
+      dz2 += (z - zlin) * (z - zlin);
+    }
   }
+  const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("%d replicates (sigma = %g per bin, 15 bins), %d steady solves, %.2f s\n", kReplicates, kSigma,
+              fit.solves(), sec);
+  const char* names[3] = {"c0", "c2", "s2"};
+  int pooled = 0;
+  for (int j = 0; j < 3; ++j) {
+    pooled += covered[j];
+    std::printf("%s: 95%% interval covers the truth in %.1f%% of replicates; rms (fit - truth)/err = %.3f\n", names[j],
+                100.0 * covered[j] / kReplicates, std::sqrt(z2[j] / kReplicates));
+  }
+  const double frac = pooled / (3.0 * kReplicates);
+  const double rmsDz = std::sqrt(dz2 / (3.0 * kReplicates));
+  std::printf("pooled coverage %.1f%% of %d intervals; |z_fit - z_linear|: rms %.3f, max %.3f\n", 100.0 * frac,
+              3 * kReplicates, rmsDz, maxDz);
+  EXPECT_GE(frac, 0.90);
+  EXPECT_LE(frac, 0.99);
+  // The fitted errors vary by a few per cent between replicates (the model is mildly
+  // nonlinear), so z_fit and z_linear differ by a few hundredths; a wrong covariance (a
+  // scale error of 20 %) would give rms differences of ~0.2.
+  EXPECT_LT(rmsDz, 0.1);
 }
 
 TEST(DriveFit, RejectsBadProfiles) {

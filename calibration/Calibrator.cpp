@@ -1,0 +1,283 @@
+#include "calibration/Calibrator.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+
+#include "calibration/Diagnostics.hpp"
+#include "calibration/DriveFit.hpp"
+#include "calibration/TubeModelFit.hpp"
+#include "calibration/TwoStateFit.hpp"
+#include "core/Error.hpp"
+#include "solver/SmoluchowskiSolver.hpp"
+#include "solver/TwoStateSwitch.hpp"
+#include "stats/NonlinearLeastSquares.hpp"
+
+namespace granlc::calibration {
+
+namespace {
+Estimate estimateOf(const FitResult& r, const std::string& name) {
+  const auto [lo, hi] = r.confidenceInterval(name, 0.95);
+  return {r.value(name), r.error(name), lo, hi};
+}
+
+bool sameAlpha(double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(1.0, std::abs(a)); }
+
+// Groups of run indices by aspect ratio (sorted).
+std::vector<std::pair<double, std::vector<std::size_t>>> byAlpha(const std::vector<RunSummary>& runs) {
+  std::vector<std::pair<double, std::vector<std::size_t>>> g;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    auto it = std::find_if(g.begin(), g.end(), [&](const auto& e) { return sameAlpha(e.first, runs[i].alpha); });
+    if (it == g.end()) g.push_back({runs[i].alpha, {i}});
+    else it->second.push_back(i);
+  }
+  std::sort(g.begin(), g.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  return g;
+}
+
+std::string list(const std::vector<double>& v) {
+  std::string s;
+  for (double x : v) s += (s.empty() ? "" : ", ") + fmt::format("{:g}", x);
+  return s;
+}
+}  // namespace
+
+Calibrator::Calibrator(CalibratorOptions options, Progress progress)
+    : options_(std::move(options)), progress_(std::move(progress)) {}
+
+void Calibrator::check(const std::vector<RunSummary>& runs) {
+  if (runs.empty()) throw InputError("calibrate: no DEM runs given");
+  for (const auto& r : runs) {
+    if (r.shape != runs.front().shape)
+      throw InputError(fmt::format("calibrate: runs with mismatched shapes: {} is shape {}, {} is shape {}",
+                                   runs.front().path, runs.front().shape, r.path, r.shape));
+    auto need = [&](bool ok, const std::string& what, double v) {
+      if (!ok) throw InputError(fmt::format("{}: {} = {} is not usable for the calibration", r.path, what, v));
+    };
+    need(std::isfinite(r.phi) && r.phi > 0 && r.phi < 1, "phi", r.phi);
+    need(std::isfinite(r.S2), "S2", r.S2);
+    need(std::isfinite(r.omega_tilde), "omega_tilde", r.omega_tilde);
+    need(std::isfinite(r.dr) && r.dr > 0, "dr", r.dr);
+    need(std::isfinite(r.alpha) && r.alpha >= 1, "alpha", r.alpha);
+    need(std::isfinite(r.mu) && r.mu >= 0, "mu", r.mu);
+  }
+  for (const auto& [alpha, idx] : byAlpha(runs)) {
+    std::set<double> mus;
+    for (auto i : idx) mus.insert(runs[i].mu);
+    if (static_cast<int>(mus.size()) < TwoStateFit::kMinimumFrictionValues) {
+      throw ParameterError("mu",
+                           fmt::format("at least {} distinct values per aspect ratio for the two-state fit",
+                                       TwoStateFit::kMinimumFrictionValues),
+                           fmt::format("{} at alpha = {:g} (mu = {}; from {} runs)", mus.size(), alpha,
+                                       list(std::vector<double>(mus.begin(), mus.end())), idx.size()));
+    }
+  }
+}
+
+CalibrationTable Calibrator::calibrate(const std::vector<RunSummary>& runs) {
+  check(runs);
+  auto log = [&](const std::string& s) { if (progress_) progress_(s); };
+  CalibrationTable t;
+  t.shape = runs.front().shape;
+  const std::size_t n = runs.size();
+  std::vector<FitResult> drive(n);
+
+  // 2. Drive coefficients per run.
+  for (std::size_t i = 0; i < n; ++i) {
+    const RunSummary& r = runs[i];
+    solver::SolveConfig base;
+    base.shape = r.solverShape();
+    base.alpha = r.alpha;
+    base.phi = r.phi;
+    base.kernel = options_.kernel;
+    base.diffusivity = "constant";
+    base.dr = r.dr;
+    base.drive = "empirical";
+    base.tail_tol = options_.tailTol;
+    base.l_max = options_.lMax;
+    base.initial_angle = std::clamp(r.eta_deg, -89.0, 89.0);
+    DriveFit::Profile p{r.profile_theta_deg, r.profile_omega, r.profile_err};
+    const DriveFit::State st{r.S2, r.eta_deg};
+    try {
+      int L = options_.L;
+      if (L <= 0) {
+        base.L = 2;  // placeholder for the guess (no solve)
+        const auto g = DriveFit(base).initialGuess(p, st);
+        solver::SolveConfig probe = base;
+        probe.L = 0;
+        probe.c0 = g.c0;
+        probe.c2 = g.c2;
+        probe.s2 = g.s2;
+        L = solver::SmoluchowskiSolver(probe).solve().L;
+      }
+      base.L = L;
+      DriveFit fit(base);
+      drive[i] = fit.fit(p, st);
+      log(fmt::format("{}: alpha {:g}, mu {:g}: c0 = {:.4f} +- {:.4f}, c2 = {:.4f} +- {:.4f}, s2 = {:.4f} +- {:.4f} "
+                      "(L = {}, chi2/dof = {:.3g}, {} solves)",
+                      r.path, r.alpha, r.mu, drive[i].value("c0"), drive[i].error("c0"), drive[i].value("c2"),
+                      drive[i].error("c2"), drive[i].value("s2"), drive[i].error("s2"), L, drive[i].reducedChi2(),
+                      fit.solves()));
+      if (!drive[i].converged) warnings.push_back(r.path + ": the drive fit did not converge");
+    } catch (const InputError& e) {
+      throw InputError(r.path + ": " + e.what());
+    } catch (const NumericalError& e) {
+      throw NumericalError(r.path + ": " + e.what());
+    }
+  }
+
+  // 3. Two-state fit and the switch per aspect ratio.
+  std::vector<double> S(n, 0.0);
+  for (const auto& [alpha, idx] : byAlpha(runs)) {
+    std::vector<double> mu, om, sig;
+    bool haveSigma = true;
+    for (auto i : idx) {
+      mu.push_back(runs[i].mu);
+      om.push_back(runs[i].omega_tilde);
+      sig.push_back(runs[i].omega_tilde_err);
+      haveSigma = haveSigma && std::isfinite(runs[i].omega_tilde_err) && runs[i].omega_tilde_err > 0;
+    }
+    if (!haveSigma) warnings.push_back(fmt::format("alpha = {:g}: omega_tilde_err missing; two-state errors from residuals", alpha));
+    const FitResult ts = TwoStateFit::fit(mu, om, haveSigma ? sig : std::vector<double>{});
+    AspectRatioCalibration a;
+    a.alpha = alpha;
+    a.omega0 = estimateOf(ts, "omega_0");
+    a.omegaInf = estimateOf(ts, "omega_inf");
+    a.muT = estimateOf(ts, "mu_t");
+    a.k = estimateOf(ts, "k");
+    log(fmt::format("alpha {:g}: two-state omega~: omega_0 = {:.4f}, omega_inf = {:.4f}, mu_t = {:.4g} +- {:.2g}, "
+                    "k = {:.3f} +- {:.3f}",
+                    alpha, a.omega0.value, a.omegaInf.value, a.muT.value, a.muT.error, a.k.value, a.k.error));
+    const solver::TwoStateSwitch sw{a.muT.value, a.k.value};
+    for (auto i : idx) S[i] = sw.weight(runs[i].mu);
+    for (const std::string c : {"c0", "c2", "s2"}) {
+      std::vector<double> x, y, e;
+      for (auto i : idx) {
+        x.push_back(S[i]);
+        y.push_back(drive[i].value(c));
+        e.push_back(drive[i].error(c));
+      }
+      stats::NonlinearLeastSquares::Options o;
+      o.context = fmt::format("two-state switch of {} at alpha = {:g}", c, alpha);
+      o.xName = "S";
+      o.yName = c;
+      stats::NonlinearLeastSquares lin(
+          {"low", "high"}, [](double s, const Eigen::VectorXd& q) { return (1 - s) * q(0) + s * q(1); },
+          [](double s, const Eigen::VectorXd&, Eigen::Ref<Eigen::VectorXd> g) { g(0) = 1 - s; g(1) = s; }, o);
+      Eigen::VectorXd p0(2);
+      p0 << y.front(), y.back();
+      const FitResult fr = lin.fit(x, y, e, p0);
+      a.low[c] = estimateOf(fr, "low");
+      a.high[c] = estimateOf(fr, "high");
+    }
+    t.entries.push_back(a);
+  }
+
+  // 4. Tube model at low and high friction.
+  for (const bool high : {false, true}) {
+    std::vector<TubeModelFit::Point> pts;
+    bool sigma = true;
+    for (std::size_t i = 0; i < n; ++i)
+      if ((S[i] >= 0.5) == high) {
+        pts.push_back({runs[i].alpha, runs[i].phi, runs[i].S2, runs[i].dr, runs[i].dr_err});
+        sigma = sigma && std::isfinite(runs[i].dr_err) && runs[i].dr_err > 0;
+      }
+    const std::string which = high ? "high" : "low";
+    if (pts.size() < 3)
+      throw InputError(fmt::format("calibrate: the tube-model fit at {} friction (runs with S(mu) {} 1/2) needs at least "
+                                   "3 runs, got {}",
+                                   which, high ? ">=" : "<", pts.size()));
+    if (!sigma)
+      for (auto& p : pts) p.sigma.reset();
+    const FitResult tf = TubeModelFit::fit(pts);
+    TubeCalibration& tc = high ? t.tubeHigh : t.tubeLow;
+    tc.cd = estimateOf(tf, "C_D");
+    tc.nu = estimateOf(tf, "nu");
+    tc.points = static_cast<int>(pts.size());
+    log(fmt::format("tube model at {} friction ({} runs): C_D = {:.4g} [{:.4g}, {:.4g}], nu = {:.4f} [{:.4f}, {:.4f}]",
+                    which, pts.size(), tc.cd.value, tc.cd.lo, tc.cd.hi, tc.nu.value, tc.nu.lo, tc.nu.hi));
+  }
+  for (auto& a : t.entries) {
+    a.low["cd"] = t.tubeLow.cd;
+    a.high["cd"] = t.tubeHigh.cd;
+    a.low["nu"] = t.tubeLow.nu;
+    a.high["nu"] = t.tubeHigh.nu;
+  }
+
+  // 5. φ table, run records, diagnostics.
+  for (std::size_t i = 0; i < n; ++i) {
+    const RunSummary& r = runs[i];
+    t.phiTable.push_back({r.alpha, r.mu, r.phi, r.phi_err});
+    DiagnosticsInput din;
+    {
+      solver::SolveConfig k;
+      k.shape = r.solverShape();
+      k.kernel = options_.kernel;
+      din.kernel = solver::kernelKindName(k.resolvedKernel());
+    }
+    din.alpha = r.alpha;
+    din.phi = r.phi;
+    din.omega_tilde = r.omega_tilde;
+    din.dr = r.dr;
+    din.S2 = r.S2;
+    din.f_tilde = r.f_tilde;
+    if (options_.compareModel) {
+      solver::SolveConfig m;
+      m.shape = r.solverShape();
+      m.kernel = options_.kernel;
+      m.alpha = r.alpha;
+      m.mu = r.mu;
+      m.phi = r.phi;
+      m.tail_tol = options_.tailTol;
+      m.l_max = std::max(options_.lMax, 24);
+      m.bins = static_cast<int>(r.f_tilde.bins());
+      m.initial_angle = std::clamp(r.eta_deg, -89.0, 89.0);
+      t.apply(m, true);
+      const auto sr = solver::SmoluchowskiSolver(m).solve();
+      din.f_tilde_model = solver::PolarDistribution{solver::uniformPolarEdges(m.bins), sr.observables.f_tilde};
+      t.runs.push_back({});
+      t.runs.back().values["model_S2"] = sr.observables.order.S2;
+      t.runs.back().values["model_eta_deg"] = sr.observables.order.eta_deg;
+      t.runs.back().values["model_omega_tilde"] = sr.observables.omega_tilde;
+      t.runs.back().values["model_dr"] = sr.observables.dr;
+      if (sr.steady.status != "steady") warnings.push_back(fmt::format("{}: calibrated model status {}", r.path, sr.steady.status));
+    } else {
+      t.runs.push_back({});
+    }
+    const DiagnosticsResult d = Diagnostics::compute(din);
+    RunRecord& rec = t.runs.back();
+    rec.path = r.path;
+    rec.config_toml = r.config_toml;
+    auto& v = rec.values;
+    v["alpha"] = r.alpha;
+    v["mu"] = r.mu;
+    v["phi"] = r.phi;
+    v["phi_err"] = r.phi_err;
+    v["S2"] = r.S2;
+    v["S2_err"] = r.S2_err;
+    v["eta_deg"] = r.eta_deg;
+    v["r"] = r.r;
+    v["omega_tilde"] = r.omega_tilde;
+    v["omega_tilde_err"] = r.omega_tilde_err;
+    v["dr"] = r.dr;
+    v["dr_err"] = r.dr_err;
+    v["switch_S"] = S[i];
+    for (const std::string c : {"c0", "c2", "s2"}) {
+      v[c] = drive[i].value(c);
+      v[c + "_err"] = drive[i].error(c);
+    }
+    v["drive_chi2_dof"] = drive[i].reducedChi2();
+    v["S2eq"] = d.S2eq;
+    v["Pi"] = d.Pi ? *d.Pi : NAN;
+    v["Pe"] = d.Pe;
+    v["relative_deviation"] = d.relative_deviation ? *d.relative_deviation : NAN;
+    v["sqrt_jsd_equilibrium"] = d.sqrt_jsd_equilibrium ? *d.sqrt_jsd_equilibrium : NAN;
+    v["sqrt_jsd_model"] = d.sqrt_jsd_model ? *d.sqrt_jsd_model : NAN;
+  }
+  return t;
+}
+
+}  // namespace granlc::calibration

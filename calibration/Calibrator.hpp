@@ -1,0 +1,54 @@
+#pragma once
+// Calibrator: from DEM runs (RunSummary) to a CalibrationTable (docs/calibration.md).
+//
+//  1. Checks before any fit (InputError naming the file or parameter; nothing is
+//     written): at least one run; one shape for all runs; per aspect ratio at least
+//     TwoStateFit::kMinimumFrictionValues (5) distinct μp values; finite φ, S2, ω̃ and
+//     D̃_r > 0 in every run.
+//  2. Per run: DriveFit of (c0, c2, s2) to the run's ω̃(ϑ) profile with the run's own
+//     closures: its shape and α, the measured φ, D̃_r constant = the measured D̃_r, the
+//     kernel of the options. L: an automatic solve at the initial guess (tail ≤
+//     options.tailTol, up to options.lMax), then fixed for the fit (options.L > 0 fixes it).
+//  3. Per aspect ratio: TwoStateFit of ω̃(μp) (with the runs' standard errors) gives
+//     μt, k; with S_i = S(μp_i) each drive coefficient q ∈ {c0, c2, s2} is fitted as
+//     q_i = (1 − S_i) q_low + S_i q_high (weighted by the drive-fit errors).
+//  4. Across aspect ratios: TubeModelFit of the measured D̃_r on the "low-friction" runs
+//     (S(μp) < 1/2 with their α's μt, k) and separately on the "high-friction" runs
+//     (S ≥ 1/2); each needs ≥ 3 runs (InputError naming the set otherwise). Its C_D, ν are
+//     the cd/nu low/high values of every α.
+//  5. φ table, run records and diagnostics per run (calibration/Diagnostics.hpp); with
+//     options.compareModel the calibrated continuum solution at each run's (α, μp, φ) is
+//     solved and its f̃(θ) compared with the run's by √JSD.
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "calibration/CalibrationTable.hpp"
+#include "calibration/RunSummary.hpp"
+
+namespace granlc::calibration {
+
+struct CalibratorOptions {
+  std::string kernel = "auto";   // solver kernel for the drive fits (auto: by shape)
+  int L = 0;                     // drive-fit truncation (0: from tailTol)
+  double tailTol = 1e-6;
+  int lMax = 128;
+  bool compareModel = true;      // √JSD against the calibrated continuum solution
+};
+
+class Calibrator {
+ public:
+  using Progress = std::function<void(const std::string&)>;
+  explicit Calibrator(CalibratorOptions options, Progress progress = {});
+  // Step 1 only (cheap): throws InputError on unusable input.
+  static void check(const std::vector<RunSummary>& runs);
+  CalibrationTable calibrate(const std::vector<RunSummary>& runs);
+
+  std::vector<std::string> warnings;
+
+ private:
+  CalibratorOptions options_;
+  Progress progress_;
+};
+
+}  // namespace granlc::calibration

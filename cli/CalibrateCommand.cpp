@@ -1,0 +1,88 @@
+// `granlc calibrate RUNS... --out FILE`: the calibration table of the continuum closures
+// from DEM runs (calibration/Calibrator.hpp, calibration/CalibrationTable.hpp;
+// docs/calibration.md). Every run is read and checked before any fit; on bad input (a file
+// that is not a DEM run, mismatched shapes, fewer than five μp values per aspect ratio)
+// the command exits with status 2 and writes nothing.
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <cmath>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "calibration/Calibrator.hpp"
+#include "cli/Command.hpp"
+#include "core/ParameterSet.hpp"
+#include "io/H5Output.hpp"
+#include "io/JsonSummary.hpp"
+
+namespace {
+
+using granlc::io::jsonNumber;
+
+class CalibrateCommand final : public granlc::cli::Command {
+ public:
+  std::string name() const override { return "calibrate"; }
+  std::string description() const override {
+    return "calibrate the continuum closures (drive, two-state switch, tube model) from granlc dem runs";
+  }
+  std::string defaultOutput() const override { return "granlc-calibration.h5"; }
+  void describe(granlc::ParameterSet& ps) override {
+    ps.add("kernel", opt_.kernel, "excluded-volume kernel of the drive fits (auto: by shape)",
+           {"auto", "none", "spheroid-bp", "rod-onsager", "gaussian-overlap"});
+    ps.add("L", opt_.L, "1", "truncation of the drive-fit solves (0: from tail-tol)", granlc::Range::closed(0, 512))
+        .even_only = true;
+    ps.add("tail-tol", opt_.tailTol, "1", "tail tolerance choosing L of the drive fits", granlc::Range::open(0.0, 1.0));
+    ps.add("l-max", opt_.lMax, "1", "largest L of the drive fits", granlc::Range::closed(4, 512)).even_only = true;
+    ps.add("compare-model", opt_.compareModel,
+           "solve the calibrated model at every run and report sqrt JSD of f~(theta) against it");
+  }
+  void positionals(CLI::App& sub) override {
+    sub.add_option("runs", runs_, "granlc dem run files (.h5), at least five friction values per aspect ratio")
+        ->required();
+  }
+  void run(granlc::cli::RunContext& ctx) override {
+    using namespace granlc::calibration;
+    std::vector<RunSummary> runs;
+    for (const auto& p : runs_) runs.push_back(RunSummary::read(p));
+    Calibrator::check(runs);
+    Calibrator cal(opt_, [&](const std::string& s) {
+      if (!ctx.quiet) ctx.log << "  " << s << std::endl;
+    });
+    const CalibrationTable t = cal.calibrate(runs);
+    t.write(ctx.out);
+    auto& s = ctx.summary;
+    s["shape"] = t.shape;
+    s["runs"] = runs_;
+    nlohmann::json per = nlohmann::json::array();
+    for (const auto& e : t.entries) {
+      per.push_back({{"alpha", e.alpha},
+                     {"mu_t", jsonNumber(e.muT.value)},
+                     {"mu_t_interval", {jsonNumber(e.muT.lo), jsonNumber(e.muT.hi)}},
+                     {"k", jsonNumber(e.k.value)},
+                     {"k_interval", {jsonNumber(e.k.lo), jsonNumber(e.k.hi)}},
+                     {"omega_0", jsonNumber(e.omega0.value)},
+                     {"omega_inf", jsonNumber(e.omegaInf.value)}});
+      ctx.log << fmt::format("alpha {:g}: k = {:.3f} [{:.3f}, {:.3f}], mu_t = {:.4g} [{:.4g}, {:.4g}]\n", e.alpha,
+                             e.k.value, e.k.lo, e.k.hi, e.muT.value, e.muT.lo, e.muT.hi);
+    }
+    s["aspect_ratios"] = per;
+    for (const auto& [name, tc] : {std::pair{"tube_low", &t.tubeLow}, std::pair{"tube_high", &t.tubeHigh}}) {
+      s[name] = {{"C_D", jsonNumber(tc->cd.value)}, {"C_D_interval", {jsonNumber(tc->cd.lo), jsonNumber(tc->cd.hi)}},
+                 {"nu", jsonNumber(tc->nu.value)}, {"nu_interval", {jsonNumber(tc->nu.lo), jsonNumber(tc->nu.hi)}},
+                 {"points", tc->points}};
+      ctx.log << fmt::format("{}: nu = {:.3f} [{:.3f}, {:.3f}], C_D = {:.4g}\n", name, tc->nu.value, tc->nu.lo,
+                             tc->nu.hi, tc->cd.value);
+    }
+    s["warnings"] = cal.warnings;
+  }
+
+ private:
+  granlc::calibration::CalibratorOptions opt_;
+  std::vector<std::string> runs_;
+};
+
+}  // namespace
+
+GRANLC_REGISTER_COMMAND(CalibrateCommand);
