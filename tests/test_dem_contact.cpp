@@ -162,9 +162,8 @@ int refRhs(double, const double y[], double f[], void* params) {
   f[1] = -F / p->mStar;
   return GSL_SUCCESS;
 }
-Reference reference(const HertzMindlinContact& law, double vn, double mStar, double Rstar) {
-  RefParams rp{mStar, 4.0 / 3.0 * law.normal().effectiveYoungs() * std::sqrt(Rstar), law.normal().effectiveYoungs(),
-               Rstar, law.damping().prefactor(), law.damping().clampsTensile()};
+Reference reference(double Estar, double C, bool clamp, double vn, double mStar, double Rstar) {
+  RefParams rp{mStar, 4.0 / 3.0 * Estar * std::sqrt(Rstar), Estar, Rstar, C, clamp};
   gsl_odeiv2_system sys{refRhs, nullptr, 2, &rp};
   const double dmax = std::pow(5.0 * mStar * vn * vn / (4.0 * rp.k), 0.4);
   const double tc = hertzTimeConstant() * dmax / vn, h = tc / 20000.0;
@@ -221,8 +220,9 @@ TEST(DemContact, DampedHeadOnRestitutionAndDuration) {
       const auto params = HertzMindlinContact::Params::fromMaterial(kMaterial, e, 0.5, mode);
       const HertzMindlinContact law(params);
       const Impact imp = collide(params, vn, 0.0, 1000);
-      const Reference ref = reference(law, vn, mStar, Rstar);
-      std::printf("%s e = %.2f: C = %.6f (Tsuji %.6f); DEM e = %.5f (rel %+.2e), duration %.6e; reference ODE e = "
+      const Reference ref = reference(law.normal().effectiveYoungs(), law.damping().prefactor(),
+                                      law.damping().clampsTensile(), vn, mStar, Rstar);
+      std::printf("%s e = %.2f: C = %.8f (Tsuji %.8f); DEM e = %.5f (rel %+.2e), duration %.6e; reference ODE e = "
                   "%.6f, duration %.6e (rel %+.2e)\n",
                   mode == TensileMode::Keep ? "keep " : "clamp", e, law.damping().prefactor(),
                   NormalDamping::tsujiPrefactor(e), imp.restitution, imp.restitution / e - 1.0, imp.duration,
@@ -234,6 +234,22 @@ TEST(DemContact, DampedHeadOnRestitutionAndDuration) {
       const Impact fast = collide(params, 10.0 * vn, 0.0, 400);
       EXPECT_NEAR(fast.restitution / e, 1.0, 0.01) << "v0 = " << 10 * vn;
     }
+  }
+}
+
+TEST(DemContact, TsujiFormReturnsEOnlyWhenTensileForcesAreKept) {
+  // DESIGN.md §4: the LIGGGHTS/Tsuji coefficient C = −2√(5/6) ln e/√(ln²e + π²) gives the
+  // requested e for a Hertz contact when tensile forces are kept, not when clamped. Checked
+  // with the test's own physical-units integration (not the calibration's).
+  const double Estar = kMaterial.effectiveYoungs(), r = 0.5, m = 4.0 / 3.0 * kPi * r * r * r;
+  for (double e : {0.1, 0.3, 0.5, 0.9}) {
+    const double C = NormalDamping::tsujiPrefactor(e);
+    const Reference keep = reference(Estar, C, false, 0.1, 0.5 * m, 0.5 * r);
+    const Reference clamp = reference(Estar, C, true, 0.1, 0.5 * m, 0.5 * r);
+    std::printf("Tsuji C for e = %.2f: keep gives e = %.8f, clamp gives e = %.6f\n", e, keep.restitution,
+                clamp.restitution);
+    EXPECT_NEAR(keep.restitution, e, 1e-6);
+    EXPECT_GT(clamp.restitution, e + 1e-3);  // clamping removes the end-of-contact pull: e rises
   }
 }
 
