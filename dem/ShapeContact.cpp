@@ -22,6 +22,7 @@ struct PairFrame {
   const Superellipsoid& B;
   Mat3 R;
   Vec3 dJ;
+  Mat3 HBconst = Mat3::Zero();  // R H_B Rᵀ, constant for a spheroid B
 
   double valueB(const Vec3& X) const { return B.value(R.transpose() * (X - dJ)); }
   double valueGradientB(const Vec3& X, Vec3& g) const {
@@ -32,6 +33,12 @@ struct PairFrame {
   }
   double valueGradientHessianB(const Vec3& X, Vec3& g, Mat3& H) const {
     Vec3 gy;
+    if (B.isSpheroid()) {
+      const double f = B.valueGradient(R.transpose() * (X - dJ), gy);
+      g = R * gy;
+      H = HBconst;
+      return f;
+    }
     Mat3 hy;
     const double f = B.valueGradientHessian(R.transpose() * (X - dJ), gy, hy);
     g = R * gy;
@@ -205,7 +212,15 @@ double localRadius(const Superellipsoid& shape, const Vec3& Xbody, EffectiveRadi
     }
     case EffectiveRadiusModel::GaussianCurvature:
     default: {
-      const double K = shape.curvatures(Xbody).gaussian;
+      double K;
+      if (shape.isSpheroid()) {  // ellipsoid: K = 1/(a⁴c² (x²/a⁴ + y²/a⁴ + z²/c⁴)²)
+        const double a2 = shape.a() * shape.a(), c2 = shape.c() * shape.c();
+        const double s = (Xbody.x() * Xbody.x() + Xbody.y() * Xbody.y()) / (a2 * a2) +
+                         Xbody.z() * Xbody.z() / (c2 * c2);
+        K = 1.0 / (a2 * a2 * c2 * s * s);
+      } else {
+        K = shape.curvatures(Xbody).gaussian;
+      }
       return K > 1.0 / (rmax * rmax) ? 1.0 / std::sqrt(K) : rmax;
     }
   }
@@ -235,7 +250,13 @@ ShapeContactResult ShapeContact::detect(const Superellipsoid& shapeI, const Quat
     out.status = ShapeContactStatus::Prefiltered;
     return out;
   }
-  const PairFrame P{shapeI, shapeJ, RI.transpose() * RJ, RI.transpose() * d};
+  PairFrame P{shapeI, shapeJ, RI.transpose() * RJ, RI.transpose() * d};
+  if (shapeJ.isSpheroid()) {
+    Vec3 g0;
+    Mat3 h0;
+    shapeJ.valueGradientHessian(Vec3::Zero(), g0, h0);
+    P.HBconst.noalias() = P.R * h0 * P.R.transpose();
+  }
   const double L = std::min(shapeI.a(), shapeJ.a());
 
   State s;

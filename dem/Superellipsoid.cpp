@@ -255,6 +255,7 @@ double Superellipsoid::valueGradientHessian(const Vec3& X, Vec3& grad, Mat3& hes
 }
 
 double Superellipsoid::radialExtent(const Vec3& e) const {
+  if (quadratic_) return 1.0 / std::sqrt(value(e) + 1.0);
   return std::pow(value(e) + 1.0, -1.0 / n1_);
 }
 
