@@ -25,6 +25,7 @@ find_package(nlohmann_json REQUIRED CONFIG)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(MPI REQUIRED COMPONENTS CXX)  # granlc sweep (cli/SweepCommand.cpp)
 
 # SUNDIALS 6.4 exports only *_shared / *_static targets: give them plain names.
 foreach(comp cvode kinsol nvecserial sunlinsolspgmr sunlinsoldense sunmatrixdense

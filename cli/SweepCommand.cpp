@@ -1,0 +1,316 @@
+// `granlc sweep`: a grid of DEM runs (alphas × mus) distributed over MPI ranks, restartable,
+// followed by the calibration of the finished grid (docs/calibration.md).
+//
+// Design: every grid point is run by spawning this same executable (/proc/self/exe) as
+// `granlc dem ... --out <dir>/alpha<a>_mu<m>.h5 --quiet` (a separate process per point: a
+// crash or kill of one run cannot corrupt the sweep, and `granlc dem` writes its file
+// atomically). Under mpirun (OMPI_COMM_WORLD_SIZE / PMI_SIZE set) MPI is initialised and
+// rank r runs the points i with i mod K = r; without it one process runs them all in turn.
+// Finished points (a complete run file, calibration/SweepPlan.hpp) are skipped, so a killed
+// sweep continues where it stopped (an unfinished point is run again from its start).
+// After a barrier rank 0 reads every run and, with calibrate = true and at least five μp
+// values per α, writes the calibration table (calibration/CalibrationTable.hpp) into --out;
+// otherwise --out holds the sweep record only (/sweep). Other ranks write no --out file.
+// --slurm FILE writes a Slurm job-array script (one array task per point, then one
+// calibration step) and the configuration next to it (FILE.toml) instead of running.
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include <mpi.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdint>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "calibration/Calibrator.hpp"
+#include "calibration/SweepPlan.hpp"
+#include "cli/Command.hpp"
+#include "core/Error.hpp"
+#include "core/ParameterSet.hpp"
+#include "io/H5Output.hpp"
+
+extern char** environ;
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct SweepConfig {
+  std::vector<double> alphas{1.0};
+  std::vector<double> mus{0.0, 0.01, 0.1, 0.4, 1.0};
+  std::string shape = "sphere";
+  int grains = 500;
+  double strain_end = 30.0;
+  double strain_stats = 20.0;
+  int snapshots = 1000;
+  std::string dem_args;       // extra arguments for every `granlc dem` run
+  std::string dir = "sweep";  // run files
+  bool calibrate = true;
+  std::string kernel = "auto";
+  int point = -1;             // run only this grid point (Slurm array task); -1: all
+  std::string slurm;          // write a Slurm job-array script instead of running
+  std::string slurm_time = "24:00:00";
+
+  void describe(granlc::ParameterSet& ps) {
+    ps.add("alphas", alphas, "1", "aspect ratios of the grid", granlc::Range::atLeast(1.0));
+    ps.add("mus", mus, "1", "friction coefficients of the grid", granlc::Range::closed(0.0, 100.0));
+    ps.add("shape", shape, "grain shape passed to granlc dem (alpha is passed for non-spheres)",
+           {"sphere", "spheroid", "rod"});
+    ps.add("grains", grains, "1", "grains per run", granlc::Range::atLeast(2));
+    ps.add("strain-end", strain_end, "strain", "total shear strain per run", granlc::Range::positive());
+    ps.add("strain-stats", strain_stats, "strain", "statistics from this strain on", granlc::Range::nonnegative());
+    ps.add("snapshots", snapshots, "1", "snapshots per run", granlc::Range::atLeast(0));
+    ps.add("dem-args", dem_args, "extra arguments for every granlc dem run (space-separated)");
+    ps.add("dir", dir, "directory of the run files");
+    ps.add("calibrate", calibrate, "calibrate from the finished grid (needs >= 5 mus per alpha)");
+    ps.add("kernel", kernel, "excluded-volume kernel of the calibration",
+           {"auto", "none", "spheroid-bp", "rod-onsager", "gaussian-overlap"});
+    ps.add("point", point, "1", "run only this grid point (0-based; Slurm array task), -1: all",
+           granlc::Range::atLeast(-1));
+    ps.add("slurm", slurm, "write a Slurm job-array script to this file instead of running");
+    ps.add("slurm-time", slurm_time, "Slurm --time of each array task");
+  }
+};
+
+std::vector<std::string> splitArgs(const std::string& s) {
+  std::vector<std::string> v;
+  std::string cur;
+  for (char c : s) {
+    if (c == ' ' || c == '\t') {
+      if (!cur.empty()) v.push_back(cur);
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  if (!cur.empty()) v.push_back(cur);
+  return v;
+}
+
+std::string selfExe() {
+  std::error_code ec;
+  const auto p = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) throw granlc::InputError("sweep: cannot locate the granlc executable (/proc/self/exe)");
+  return p.string();
+}
+
+// Runs argv, returns the exit status (or 128 + signal).
+int spawnAndWait(const std::vector<std::string>& args) {
+  std::vector<char*> argv;
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0)
+    throw granlc::InputError("sweep: cannot start " + args[0]);
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0) {
+  }
+  if (WIFEXITED(status)) return WEXITSTATUS(status);
+  return 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+}
+
+bool underMpirun() {
+  return std::getenv("OMPI_COMM_WORLD_SIZE") != nullptr || std::getenv("PMI_SIZE") != nullptr ||
+         std::getenv("PMIX_RANK") != nullptr;
+}
+
+class SweepCommand final : public granlc::cli::Command {
+ public:
+  std::string name() const override { return "sweep"; }
+  std::string description() const override {
+    return "grid of granlc dem runs over alphas x mus (MPI ranks or one process), restartable, then calibrate";
+  }
+  std::string defaultOutput() const override { return "granlc-sweep.h5"; }
+  void describe(granlc::ParameterSet& ps) override {
+    params_ = &ps;
+    cfg_.describe(ps);
+  }
+  void run(granlc::cli::RunContext& ctx) override;
+
+ private:
+  std::vector<std::string> demCommand(const granlc::calibration::SweepPoint& p) const;
+  void writeSlurm(granlc::cli::RunContext& ctx, const granlc::calibration::SweepPlan& plan) const;
+  SweepConfig cfg_;
+  granlc::ParameterSet* params_ = nullptr;
+};
+
+std::vector<std::string> SweepCommand::demCommand(const granlc::calibration::SweepPoint& p) const {
+  std::vector<std::string> a{selfExe(), "dem", "--shape", cfg_.shape};
+  if (cfg_.shape != "sphere") {
+    a.push_back("--alpha");
+    a.push_back(fmt::format("{}", p.alpha));
+  }
+  for (const auto& [k, v] : std::vector<std::pair<std::string, std::string>>{
+           {"--mu", fmt::format("{}", p.mu)},
+           {"--grains", std::to_string(cfg_.grains)},
+           {"--strain-end", fmt::format("{}", cfg_.strain_end)},
+           {"--strain-stats", fmt::format("{}", cfg_.strain_stats)},
+           {"--snapshots", std::to_string(cfg_.snapshots)},
+           {"--seed", std::to_string(1 + p.index)}}) {
+    a.push_back(k);
+    a.push_back(v);
+  }
+  for (const auto& x : splitArgs(cfg_.dem_args)) a.push_back(x);
+  a.push_back("--out");
+  a.push_back(p.file);
+  a.push_back("--quiet");
+  return a;
+}
+
+void SweepCommand::writeSlurm(granlc::cli::RunContext& ctx, const granlc::calibration::SweepPlan& plan) const {
+  const std::string toml = cfg_.slurm + ".toml";
+  {
+    std::ofstream t(toml);
+    if (!t) throw granlc::InputError("slurm: cannot write " + toml);
+    // The same sweep without the Slurm keys (each task selects its point with --point).
+    std::string text = params_->toToml();
+    std::string filtered;
+    std::size_t pos = 0;
+    while (pos < text.size()) {
+      const auto end = text.find('\n', pos);
+      const std::string line = text.substr(pos, end == std::string::npos ? std::string::npos : end - pos + 1);
+      if (line.rfind("slurm", 0) != 0 && line.rfind("point", 0) != 0) filtered += line;
+      pos = end == std::string::npos ? text.size() : end + 1;
+    }
+    t << filtered;
+  }
+  std::ofstream s(cfg_.slurm);
+  if (!s) throw granlc::InputError("slurm: cannot write " + cfg_.slurm);
+  const std::string exe = selfExe();
+  s << "#!/bin/bash\n"
+    << "# granlc sweep as a Slurm job array: one task per grid point (" << plan.points().size() << " points).\n"
+    << "# Submit: sbatch " << cfg_.slurm << "\n"
+    << "# Finished points are skipped when a task is resubmitted. When the array is done, calibrate with\n"
+    << "#   " << exe << " sweep --config " << toml << " --out " << ctx.out.path() << "\n"
+    << "#SBATCH --job-name=granlc-sweep\n"
+    << "#SBATCH --array=0-" << plan.points().size() - 1 << "\n"
+    << "#SBATCH --ntasks=1\n"
+    << "#SBATCH --time=" << cfg_.slurm_time << "\n"
+    << "#SBATCH --output=" << cfg_.dir << "/slurm-%A_%a.log\n"
+    << "mkdir -p '" << cfg_.dir << "'\n"
+    << "exec '" << exe << "' sweep --config '" << toml << "' --point \"${SLURM_ARRAY_TASK_ID}\" --calibrate false "
+    << "--out '" << cfg_.dir << "/sweep-task-${SLURM_ARRAY_TASK_ID}.h5'\n";
+  ctx.summary["slurm_script"] = cfg_.slurm;
+  ctx.summary["slurm_config"] = toml;
+  ctx.summary["points"] = plan.points().size();
+  ctx.log << fmt::format("sweep: wrote Slurm job-array script {} ({} tasks) and {}\n", cfg_.slurm,
+                         plan.points().size(), toml);
+}
+
+void SweepCommand::run(granlc::cli::RunContext& ctx) {
+  using namespace granlc::calibration;
+  const SweepPlan plan(cfg_.alphas, cfg_.mus, cfg_.dir);
+  if (cfg_.point >= static_cast<int>(plan.points().size()))
+    throw granlc::ParameterError("point", fmt::format("in [-1, {}]", plan.points().size() - 1),
+                                 std::to_string(cfg_.point));
+  if (!cfg_.slurm.empty()) {
+    writeSlurm(ctx, plan);
+    return;
+  }
+  std::error_code ec;
+  fs::create_directories(cfg_.dir, ec);
+  if (ec) throw granlc::InputError("dir: cannot create " + cfg_.dir + ": " + ec.message());
+
+  int rank = 0, size = 1;
+  const bool mpi = underMpirun();
+  if (mpi) {
+    int inited = 0;
+    MPI_Initialized(&inited);
+    if (!inited) MPI_Init(nullptr, nullptr);
+    MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+    MPI_Comm_size(MPI_COMM_WORLD, &size);
+  }
+  std::vector<SweepPoint> mine;
+  if (cfg_.point >= 0) mine = {plan.points()[static_cast<std::size_t>(cfg_.point)]};
+  else mine = plan.pointsOfRank(rank, size);
+  long ran = 0, skipped = 0, failed = 0;
+  std::string failures;
+  for (const auto& p : mine) {
+    if (SweepPlan::finished(p.file)) {
+      ++skipped;
+      if (!ctx.quiet) ctx.log << fmt::format("[rank {}] point {}: {} finished, skipped\n", rank, p.index, p.file);
+      continue;
+    }
+    if (!ctx.quiet) ctx.log << fmt::format("[rank {}] point {}: alpha {:g}, mu {:g} -> {}\n", rank, p.index, p.alpha, p.mu, p.file) << std::flush;
+    const int st = spawnAndWait(demCommand(p));
+    if (st == 0 && SweepPlan::finished(p.file)) {
+      ++ran;
+    } else {
+      ++failed;
+      failures += fmt::format("{} (exit {}); ", p.file, st);
+    }
+  }
+  long totals[3] = {ran, skipped, failed};
+  if (mpi) {
+    long local[3] = {ran, skipped, failed};
+    MPI_Allreduce(local, totals, 3, MPI_LONG, MPI_SUM, MPI_COMM_WORLD);
+    if (rank != 0) {
+      // Only rank 0 writes --out: drop this rank's temporary output and leave quietly.
+      MPI_Finalize();
+      const std::string tmp = ctx.out.path() + ".tmp." + std::to_string(static_cast<long>(::getpid()));
+      fs::remove(tmp, ec);
+      std::fflush(nullptr);
+      std::_Exit(failed == 0 ? 0 : 3);
+    }
+  }
+  ctx.summary["points"] = plan.points().size();
+  ctx.summary["ranks"] = size;
+  ctx.summary["ran"] = totals[0];
+  ctx.summary["skipped"] = totals[1];
+  ctx.summary["failed"] = totals[2];
+  ctx.out.attribute("/sweep", "points", static_cast<std::int64_t>(plan.points().size()));
+  ctx.out.attribute("/sweep", "ranks", static_cast<std::int64_t>(size));
+  ctx.out.attribute("/sweep", "ran", static_cast<std::int64_t>(totals[0]));
+  ctx.out.attribute("/sweep", "skipped", static_cast<std::int64_t>(totals[1]));
+  std::vector<double> pa, pm, done;
+  std::string files;
+  for (const auto& p : plan.points()) {
+    pa.push_back(p.alpha);
+    pm.push_back(p.mu);
+    done.push_back(SweepPlan::finished(p.file) ? 1.0 : 0.0);
+    files += p.file + "\n";
+  }
+  ctx.out.write("/sweep/alpha", pa);
+  ctx.out.write("/sweep/mu", pm);
+  ctx.out.write("/sweep/finished", done);
+  ctx.out.attribute("/sweep", "files", files);
+  ctx.log << fmt::format("sweep: {} points on {} rank(s): {} run, {} skipped (finished earlier), {} failed\n",
+                         plan.points().size(), size, totals[0], totals[1], totals[2]);
+  nlohmann::json warnings = nlohmann::json::array();
+  if (mpi) MPI_Finalize();
+  if (totals[2] > 0) {
+    throw granlc::NumericalError(fmt::format("sweep: {} point(s) failed{}", totals[2],
+                                             failures.empty() ? std::string() : ": " + failures));
+  }
+  if (cfg_.calibrate && cfg_.point < 0) {
+    std::vector<RunSummary> runs;
+    for (const auto& p : plan.points()) runs.push_back(RunSummary::read(p.file));
+    try {
+      Calibrator::check(runs);
+    } catch (const granlc::InputError& e) {
+      warnings.push_back(std::string("not calibrated: ") + e.what());
+      ctx.summary["warnings"] = warnings;
+      return;
+    }
+    CalibratorOptions o;
+    o.kernel = cfg_.kernel;
+    Calibrator cal(o, [&](const std::string& s) {
+      if (!ctx.quiet) ctx.log << "  " << s << std::endl;
+    });
+    const CalibrationTable t = cal.calibrate(runs);
+    t.write(ctx.out);
+    ctx.summary["calibrated"] = true;
+    for (const auto& w : cal.warnings) warnings.push_back(w);
+  }
+  ctx.summary["warnings"] = warnings;
+}
+
+}  // namespace
+
+GRANLC_REGISTER_COMMAND(SweepCommand);
