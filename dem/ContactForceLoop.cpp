@@ -2,6 +2,9 @@
 
 #include <algorithm>
 
+#include <cmath>
+
+#include <fmt/format.h>
 #include <omp.h>
 
 #include "core/Error.hpp"
@@ -21,6 +24,9 @@ void ContactForceLoop::compute(Particles& p, const LeesEdwardsBox& box, const Ne
 void ContactForceLoop::compute(Particles& p, const LeesEdwardsBox& box, const PairListView& list, double dt) {
   const std::size_t n = p.size();
   if (list.rows > n) throw InputError("force loop: neighbour list has more rows than grains");
+  if (!(std::isfinite(dt) && dt > 0.0)) throw ParameterError("dt", "finite and > 0", fmt::format("{}", dt));
+  if (p.force.size() != n || p.torque.size() != n || p.radius.size() != n || p.mass.size() != n)
+    throw InputError("force loop: Particles arrays of unequal length (use Particles::resize)");
   history_.bind(p, list);
   const int nThreads = std::max(1, omp_get_max_threads());
   if (buffers_.size() != static_cast<std::size_t>(nThreads)) buffers_.resize(static_cast<std::size_t>(nThreads));

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <utility>
 
+#include <fmt/format.h>
+
 #include "core/Error.hpp"
 #include "dem/Particles.hpp"
 
@@ -15,7 +17,15 @@ void ContactHistory::bind(const Particles& p, const PairListView& list) {
 }
 
 void ContactHistory::remap(const Particles& p, const PairListView& list) {
+  // A new list is validated once (the force loop trusts it afterwards).
   if (list.rows > p.size()) throw InputError("contact history: neighbour list has more rows than grains");
+  if (list.rows > 0 && (list.offsets[0] != 0 || list.offsets[list.rows] != list.pairs))
+    throw InputError("contact history: neighbour list offsets must start at 0 and end at the pair count");
+  for (std::size_t i = 0; i < list.rows; ++i)
+    if (list.offsets[i + 1] < list.offsets[i]) throw InputError("contact history: neighbour list offsets must not decrease");
+  for (std::size_t k = 0; k < list.pairs; ++k)
+    if (list.neighbors[k] >= p.size())
+      throw InputError(fmt::format("contact history: neighbour index {} out of range (N = {})", list.neighbors[k], p.size()));
   Map carry = std::move(pending_);
   pending_ = Map{};
   for (std::size_t k = 0; k < active_.size(); ++k) {

@@ -1,5 +1,9 @@
 #include "dem/HertzMindlinContact.hpp"
 
+#include <fmt/format.h>
+
+#include "core/Error.hpp"
+
 namespace granlc::dem {
 
 HertzMindlinContact::Params HertzMindlinContact::Params::fromMaterial(const MaterialParams& m, double restitution,
@@ -17,6 +21,9 @@ HertzMindlinContact::HertzMindlinContact(const Params& p)
       twoEstar_(2.0 * p.normal.effectiveYoungs),
       eightGstar_(8.0 * p.tangential.effectiveShear),
       C_(damping_.prefactor()),
-      clamp_(damping_.clampsTensile()) {}
+      clamp_(damping_.clampsTensile()) {
+  if (!(std::isfinite(p.normal.effectiveYoungs) && p.normal.effectiveYoungs > 0.0))
+    throw ParameterError("effective_youngs_modulus", "finite and > 0", fmt::format("{}", p.normal.effectiveYoungs));
+}
 
 }  // namespace granlc::dem

@@ -11,6 +11,7 @@
 #include <random>
 #include <vector>
 
+#include "core/Error.hpp"
 #include "dem/ContactForceLoop.hpp"
 #include "dem/LeesEdwardsBox.hpp"
 #include "dem/MaterialParams.hpp"
@@ -235,6 +236,26 @@ TEST(DemForceLoop, HistorySurvivesNeighborListRebuild) {
   }
   EXPECT_EQ(la.history().entries().size(), lb.history().entries().size());
   std::printf("rebuild: %zu active contacts carried from %zu to %zu slots\n", active, nb.pairCount(), nb2.pairCount());
+}
+
+TEST(DemForceLoop, BadInputIsAnInputError) {
+  Particles p;
+  p.resize(2);
+  makeSphere(p, 0, 1, 0.5);
+  makeSphere(p, 1, 2, 0.5);
+  p.x[1] = Vec3(0.9, 0, 0);
+  const LeesEdwardsBox box(Vec3(10, 10, 10), 0.0);
+  ContactForceLoop loop(HertzMindlinContact::Params::fromMaterial(kMaterial, 0.5, 0.5));
+  const std::vector<std::uint32_t> off{0, 1, 1}, nb{1}, badNb{5}, badOff{0, 2, 1};
+  EXPECT_THROW(loop.compute(p, box, PairListView::of(off, nb, 1), 0.0), granlc::ParameterError);
+  EXPECT_THROW(loop.compute(p, box, PairListView::of(off, nb, 1), std::nan("")), granlc::ParameterError);
+  EXPECT_THROW(loop.compute(p, box, PairListView::of(off, badNb, 2), 1e-3), granlc::InputError);
+  EXPECT_THROW(loop.compute(p, box, PairListView::of(badOff, nb, 3), 1e-3), granlc::InputError);
+  auto params = HertzMindlinContact::Params::fromMaterial(kMaterial, 0.5, 0.5);
+  params.normal.effectiveYoungs = -1.0;
+  EXPECT_THROW(HertzMindlinContact{params}, granlc::ParameterError);
+  loop.compute(p, box, PairListView::of(off, nb, 4), 1e-3);  // still usable afterwards
+  EXPECT_EQ(loop.statistics().contacts, 1u);
 }
 
 }  // namespace
