@@ -13,6 +13,7 @@
 //   /profile/theta_deg, omega_tilde         ω̃(ϑ) from the total current
 //   /history/strain, S2, eta_deg            the approach (final L)
 //   /solver/*                               attempts per L, steps, rhs evaluations, wall time
+//   /calibration_source (attributes)        with --calibration: file, format, shape, alpha range, runs
 #include <cmath>
 #include <cstdint>
 #include <ostream>
@@ -22,6 +23,9 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include <CLI/CLI.hpp>
+
+#include "calibration/CalibrationTable.hpp"
 #include "cli/Command.hpp"
 #include "core/ParameterSet.hpp"
 #include "io/H5Input.hpp"
@@ -48,14 +52,45 @@ class SolveCommand final : public granlc::cli::Command {
   }
   std::string defaultOutput() const override { return "granlc-solve.h5"; }
   void describe(granlc::ParameterSet& params) override { config_.describe(params); }
+  void positionals(CLI::App& sub) override { app_ = &sub; }
   void run(granlc::cli::RunContext& ctx) override;
 
  private:
+  // --calibration FILE: set the closure fields from the table (phi too unless --phi given).
+  void applyCalibration(granlc::cli::RunContext& ctx);
   granlc::solver::SolveConfig config_;
+  CLI::App* app_ = nullptr;
+  std::string closures_ = "user";
 };
+
+void SolveCommand::applyCalibration(granlc::cli::RunContext& ctx) {
+  const auto table = granlc::calibration::CalibrationTable::read(config_.calibration);
+  const bool phiGiven = app_ != nullptr && app_->get_option("--phi")->count() > 0;
+  table.apply(config_, phiGiven);
+  closures_ = "calibrated";
+  const std::string g = "/calibration_source";
+  ctx.out.attribute(g, "file", config_.calibration);
+  ctx.out.attribute(g, "format", std::string(granlc::calibration::CalibrationTable::kFormat));
+  ctx.out.attribute(g, "shape", table.shape);
+  ctx.out.attribute(g, "alpha_range", std::vector<double>{table.alphaMin(), table.alphaMax()});
+  ctx.out.attribute(g, "phi_from_table", static_cast<std::int64_t>(phiGiven ? 0 : 1));
+  std::string runs;
+  for (const auto& r : table.runs) runs += r.path + "\n";
+  ctx.out.attribute(g, "runs", runs);
+  ctx.summary["calibration"] = config_.calibration;
+  ctx.summary["calibration_runs"] = table.runs.size();
+  if (!ctx.quiet)
+    ctx.log << fmt::format("calibrated closures from {} ({} runs): c0 = {:.4g}, c2 = {:.4g}, s2 = {:.4g}, C_D = {:.4g}, "
+                           "nu = {:.4g}, phi = {:.4g}\n",
+                           config_.calibration, table.runs.size(), config_.c0, config_.c2, config_.s2, config_.cd,
+                           config_.nu, config_.phi);
+}
 
 void SolveCommand::run(granlc::cli::RunContext& ctx) {
   using namespace granlc::solver;
+  if (!config_.calibration.empty()) applyCalibration(ctx);
+  else if (!config_.uncalibrated()) closures_ = "user";
+  if (config_.uncalibrated()) closures_ = "uncalibrated";
   config_.validate();
   SmoluchowskiSolver solver(config_, [&](const std::string& line) {
     if (!ctx.quiet) ctx.log << "  " << line << std::endl;
@@ -83,7 +118,7 @@ void SolveCommand::run(granlc::cli::RunContext& ctx) {
   out.attribute("/solution", "period", r.steady.period);
   out.attribute("/solution", "stability_growth", r.steady.stability_growth);
   out.attribute("/solution", "rejected_unstable", static_cast<std::int64_t>(r.steady.rejected_unstable));
-  out.attribute("/solution", "closures", std::string(config_.uncalibrated() ? "uncalibrated" : "user"));
+  out.attribute("/solution", "closures", closures_);
 
   const std::string g = "/observables";
   out.write(g + "/S2", o.order.S2);
@@ -156,7 +191,7 @@ void SolveCommand::run(granlc::cli::RunContext& ctx) {
   s["steps"] = r.total_steps;
   s["rhs_evals"] = r.total_rhs;
   s["wall_seconds"] = jsonNumber(r.seconds);
-  s["closures"] = config_.uncalibrated() ? "uncalibrated" : "user";
+  s["closures"] = closures_;
   s["warnings"] = r.warnings;
 
   ctx.log << fmt::format("solve: {} (L = {}, {} at strain {:.4g}, {} steps, {} rhs, {:.3f} s)\n", r.steady.status, r.L,

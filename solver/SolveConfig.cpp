@@ -38,6 +38,9 @@ void SolveConfig::describe(ParameterSet& ps) {
   ps.add("cd-high", cd_high, "1", "C_D at mu -> infinity", Range::positive());
   ps.add("nu-low", nu_low, "1", "nu at mu -> 0", Range::positive());
   ps.add("nu-high", nu_high, "1", "nu at mu -> infinity", Range::positive());
+  ps.add("calibration", calibration,
+         "calibration file of `granlc calibrate`: closures (drive, switch, tube model) for --alpha and --mu, "
+         "phi from the table unless --phi is given");
   auto& pl = ps.add("L", L, "1", "truncation degree (0: chosen from tail-tol)", Range::closed(0, 512));
   pl.even_only = true;
   ps.add("tail-tol", tail_tol, "1", "accepted max |f_LM|/f_00 at l = L", Range::open(0.0, 1.0));

@@ -42,6 +42,9 @@ struct SolveConfig {
   double mu_t = 0.1, k = 1.75;         // switch: S = 1/(1 + (μ/μt)^−k)
   double c0_low = 0.0, c0_high = 0.0, c2_low = 0.0, c2_high = 0.0, s2_low = 0.0, s2_high = 0.0;
   double cd_low = 1.0, cd_high = 1.0, nu_low = 2.0, nu_high = 2.0;
+  // Calibrated closures: a `granlc calibrate` file (calibration/CalibrationTable.hpp). The
+  // command sets the switch fields above from it for (alpha, mu) before solving.
+  std::string calibration;
   // Resolution.
   int L = 0;                           // truncation degree; 0 = chosen from tail-tol
   double tail_tol = 1e-8;              // max |f_LM| / f_00 accepted at l = L
