@@ -5,7 +5,10 @@
 // ~12 partners per grain in total). Lees–Edwards box with a non-zero offset and shear rate.
 // Counter "ns_per_particle_step"; compare LAMMPS pair granular hertz/material + mindlin,
 // ~190 ns per particle-step for its whole step (target here: ≲ 60–80 ns for the force loop).
-//   build/bench/bench_dem_forces --benchmark_repetitions=3
+//   OMP_WAIT_POLICY=passive build/bench/bench_dem_forces --benchmark_repetitions=3
+// On a machine with more runnable threads than cores, libgomp's default spin-waiting at the
+// loop's barriers makes the 2-thread run up to ~80× slower (measured 22 ms vs 0.21 ms per
+// step at load 4 on 2 cores); OMP_WAIT_POLICY=passive (read at program load) avoids it.
 #include <benchmark/benchmark.h>
 
 #include <omp.h>
