@@ -22,17 +22,6 @@ void LeesEdwardsBox::advance(double dt) {
   if (offset_ < 0.0) offset_ += L_.x();
 }
 
-int LeesEdwardsBox::minimumImage(Vec3& d) const {
-  const int n = static_cast<int>(std::nearbyint(d.y() / L_.y()));
-  if (n != 0) {
-    d.x() -= n * offset_;
-    d.y() -= n * L_.y();
-  }
-  d.x() -= L_.x() * std::nearbyint(d.x() / L_.x());
-  d.z() -= L_.z() * std::nearbyint(d.z() / L_.z());
-  return n;
-}
-
 void LeesEdwardsBox::wrap(Vec3& x, Vec3& v) const {
   // y first (it moves x), then x and z.
   while (x.y() >= L_.y()) {
@@ -45,6 +34,7 @@ void LeesEdwardsBox::wrap(Vec3& x, Vec3& v) const {
     x.x() += offset_;
     v.x() += velocityJump();
   }
+  if (x.x() >= 0.0 && x.x() < L_.x() && x.z() >= 0.0 && x.z() < L_.z()) return;  // the common case
   x.x() -= L_.x() * std::floor(x.x() / L_.x());
   x.z() -= L_.z() * std::floor(x.z() / L_.z());
   // floor can round a tiny negative value up to exactly L.

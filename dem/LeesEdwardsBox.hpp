@@ -8,6 +8,8 @@
 // Convention: the image of the box above (y + Ly) is displaced by +offset in x and moves
 // with +γ̇ Ly in x (v = γ̇ y x̂). offset = ∫ γ̇ Ly dt, kept in [0, Lx). Periodic in x and z.
 // Velocities are total (lab) velocities, so the jump is applied to them on crossing.
+#include <cmath>
+
 #include "dem/Vec3.hpp"
 
 namespace granlc::dem {
@@ -39,7 +41,18 @@ class LeesEdwardsBox {
   // Minimum image of the separation d = x_j − x_i (in place); returns the number of
   // y images crossed, n (d was shifted by −n (offset, Ly, 0)); the relative velocity
   // v_j − v_i of the image pair is then (v_j − v_i) − n γ̇ Ly x̂ (see velocityCorrection).
-  int minimumImage(Vec3& d) const;
+  // (Inline: the force loop calls it for every pair.)
+  int minimumImage(Vec3& d) const {
+    int n = 0;
+    if (d.y() > 0.5 * L_.y() || d.y() < -0.5 * L_.y()) {
+      n = static_cast<int>(std::nearbyint(d.y() / L_.y()));
+      d.x() -= n * offset_;
+      d.y() -= n * L_.y();
+    }
+    if (d.x() > 0.5 * L_.x() || d.x() < -0.5 * L_.x()) d.x() -= L_.x() * std::nearbyint(d.x() / L_.x());
+    if (d.z() > 0.5 * L_.z() || d.z() < -0.5 * L_.z()) d.z() -= L_.z() * std::nearbyint(d.z() / L_.z());
+    return n;
+  }
   double velocityCorrection(int n) const { return -n * velocityJump(); }
 
   // Wrap a grain into [0, L): crossing y applies the offset to x and the jump to v_x.

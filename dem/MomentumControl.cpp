@@ -6,15 +6,16 @@
 namespace granlc::dem {
 
 Vec3 MomentumControl::removeDrift(Particles& p, const LeesEdwardsBox& box) {
+  // Σ m v′ = Σ m v − γ̇ (Σ m y − M Ly/2) x̂ (streaming velocity γ̇ (y − Ly/2)).
   const std::size_t n = p.size();
   Vec3 momentum = Vec3::Zero();
-  double mass = 0.0;
+  double mass = 0.0, my = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
-    Vec3 vp = p.v[i];
-    vp.x() -= box.streamingVelocity(p.x[i].y());
-    momentum += p.mass[i] * vp;
+    momentum += p.mass[i] * p.v[i];
     mass += p.mass[i];
+    my += p.mass[i] * p.x[i].y();
   }
+  momentum.x() -= box.shearRate() * (my - 0.5 * mass * box.lengths().y());
   const Vec3 mean = momentum / mass;
   for (std::size_t i = 0; i < n; ++i) p.v[i] -= mean;
   return mean;

@@ -16,13 +16,29 @@ void SphereRotation::drift(Particles& p, double dt) const {
   const std::size_t n = p.size();
   for (std::size_t i = 0; i < n; ++i) {
     const Vec3& w = p.omega[i];
-    const double rate = w.norm();
-    const double angle = rate * dt;
-    if (angle == 0.0) continue;
-    const double half = 0.5 * angle;
-    const double s = std::sin(half) / rate;
-    const Quat r(std::cos(half), s * w.x(), s * w.y(), s * w.z());
-    p.q[i] = (r * p.q[i]).normalized();
+    const double rate2 = w.squaredNorm();
+    if (rate2 == 0.0) continue;
+    // Half angle h = |ω| dt / 2; the rotation quaternion is (cos h, sin h ω/|ω|).
+    const double h2 = 0.25 * rate2 * dt * dt;
+    double c, sOverRate;
+    if (h2 < 1e-4) {
+      // |h| < 0.01: Taylor series of cos h and sin(h)/h to h^10 (remainder < 1e-22, i.e.
+      // exact in double precision) — avoids sin/cos in the common case.
+      c = 1.0 - h2 / 2.0 * (1.0 - h2 / 12.0 * (1.0 - h2 / 30.0 * (1.0 - h2 / 56.0 * (1.0 - h2 / 90.0))));
+      const double sinc = 1.0 - h2 / 6.0 * (1.0 - h2 / 20.0 * (1.0 - h2 / 42.0 * (1.0 - h2 / 72.0 * (1.0 - h2 / 110.0))));
+      sOverRate = 0.5 * dt * sinc;  // sin(h)/|ω| = (dt/2) sin(h)/h
+    } else {
+      const double rate = std::sqrt(rate2);
+      const double half = 0.5 * rate * dt;
+      c = std::cos(half);
+      sOverRate = std::sin(half) / rate;
+    }
+    const Quat r(c, sOverRate * w.x(), sOverRate * w.y(), sOverRate * w.z());
+    Quat q = r * p.q[i];
+    // Renormalise with one Newton step for 1/|q| (|q| − 1 is round-off, so this is exact
+    // to double precision and needs no square root).
+    q.coeffs() *= 0.5 * (3.0 - q.squaredNorm());
+    p.q[i] = q;
   }
 }
 

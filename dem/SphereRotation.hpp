@@ -2,7 +2,8 @@
 // Rotation of spheres (isotropic inertia I = inertia.x(), DESIGN.md §4): the angular
 // velocity is integrated with the torque, ω ← ω + τ (dt/2) / I per half kick (no gyroscopic term for an
 // isotropic body), and the quaternion is rotated exactly by the angle |ω| dt about ω:
-// q ← exp(½ ω dt) q, renormalised. For spheres the orientation never feeds back into the
+// q ← exp(½ ω dt) q, renormalised (sin/cos replaced by their Taylor series to
+// double precision for |ω| dt < 0.02). For spheres the orientation never feeds back into the
 // forces; it is integrated so that u = q·ẑ (snapshots, dumps) follows the grain's spin.
 #include "dem/RotationIntegrator.hpp"
 
