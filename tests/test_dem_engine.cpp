@@ -137,13 +137,15 @@ TEST(NeighborList, RestoreReproducesTheBuild) {
 namespace {
 
 struct GasRun {
-  double maxError = 0.0, rmsError = 0.0;
+  double maxError = 0.0;    // max |E(t) − E0| / E0
+  double fluctuation = 0.0; // rms of the relative error about its mean over blocks of 0.5 time units
+  double drift = 0.0;       // |mean error of the last block − of the first block|
   std::size_t contactsSeen = 0;
 };
 
 // An elastic frictionless gas; relative energy error over `steps` steps of dt.
-GasRun runGas(double dtFraction, long steps) {
-  std::mt19937_64 rng(2024);
+GasRun runGas(double dtFraction, long steps, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
   Particles p = GrainGenerator(300, 0.2).generate(rng);
   LeesEdwardsBox box(Insertion::boxForPackingFraction(p, 0.3), 0.0);
   Insertion::sequential(p, box, rng);
@@ -159,17 +161,31 @@ GasRun runGas(double dtFraction, long steps) {
   engine.initialize();
   const double e0 = engine.totalEnergy();
   GasRun r;
-  double sum2 = 0.0;
+  const long block = std::lround(0.5 / dt);
+  double sum = 0.0, sum2 = 0.0, firstMean = 0.0, lastMean = 0.0, fl2 = 0.0;
+  long inBlock = 0, blocks = 0;
   for (long s = 0; s < steps; ++s) {
     engine.step();
-    const double err = std::abs(engine.totalEnergy() - e0) / e0;
-    r.maxError = std::max(r.maxError, err);
-    sum2 += err * err;
+    const double err = (engine.totalEnergy() - e0) / e0;
+    r.maxError = std::max(r.maxError, std::abs(err));
     r.contactsSeen += engine.forces().statistics().contacts;
+    sum += err;
+    sum2 += err * err;
+    if (++inBlock == block) {
+      const double mean = sum / static_cast<double>(block);
+      fl2 += sum2 / static_cast<double>(block) - mean * mean;
+      if (blocks == 0) firstMean = mean;
+      lastMean = mean;
+      ++blocks;
+      sum = sum2 = 0.0;
+      inBlock = 0;
+    }
   }
-  r.rmsError = std::sqrt(sum2 / static_cast<double>(steps));
-  std::printf("dt = %.3f t_R = %.3g: %ld steps, max |dE|/E = %.3g, rms %.3g, mean contacts %.1f, %llu builds\n",
-              dtFraction, dt, steps, r.maxError, r.rmsError,
+  r.fluctuation = std::sqrt(fl2 / static_cast<double>(blocks));
+  r.drift = std::abs(lastMean - firstMean);
+  std::printf("seed %llu, dt = %.3f t_R = %.3g: %ld steps, max |dE|/E = %.3g, fluctuation %.3g, drift %.3g, "
+              "mean contacts %.1f, %llu builds\n",
+              static_cast<unsigned long long>(seed), dtFraction, dt, steps, r.maxError, r.fluctuation, r.drift,
               static_cast<double>(r.contactsSeen) / static_cast<double>(steps),
               static_cast<unsigned long long>(engine.builds()));
   return r;
@@ -178,14 +194,23 @@ GasRun runGas(double dtFraction, long steps) {
 }  // namespace
 
 TEST(DemEngine, ElasticGasConservesEnergyToSecondOrder) {
-  const GasRun a = runGas(0.06, 100000);
-  const GasRun b = runGas(0.03, 200000);
-  EXPECT_LT(a.maxError, 1e-4);
-  EXPECT_GT(a.contactsSeen, 100000u);  // collisional: on average > 1 contact in every step
-  const double ratioRms = a.rmsError / b.rmsError, ratioMax = a.maxError / b.maxError;
-  std::printf("error ratio dt/(dt/2): rms %.2f, max %.2f (dt^2: 4)\n", ratioRms, ratioMax);
-  EXPECT_GT(ratioRms, 3.0);
-  EXPECT_LT(ratioRms, 5.0);
+  double fa = 0.0, fb = 0.0, ma = 0.0, mb = 0.0, da = 0.0, db = 0.0;
+  for (std::uint64_t seed : {2024u, 77u}) {
+    const GasRun a = runGas(0.06, 100000, seed);
+    const GasRun b = runGas(0.03, 200000, seed);
+    EXPECT_LT(a.maxError, 1e-4);
+    EXPECT_GT(a.contactsSeen, 100000u);  // collisional: on average > 1 contact in every step
+    fa += a.fluctuation;
+    fb += b.fluctuation;
+    ma += a.maxError;
+    mb += b.maxError;
+    da += a.drift;
+    db += b.drift;
+  }
+  std::printf("error ratio dt/(dt/2) over 2 gases: fluctuation %.2f, max %.2f, drift %.2f (dt^2: 4)\n", fa / fb,
+              ma / mb, da / db);
+  EXPECT_GT(fa / fb, 3.0);
+  EXPECT_LT(fa / fb, 5.0);
 }
 
 TEST(DemEngine, GrainCrossingTheBoundaryKeepsItsPeculiarVelocity) {
