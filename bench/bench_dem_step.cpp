@@ -4,7 +4,7 @@
 // benchmark of ../shared/bench/lammps/in.shear_spheres; γ̇ = 0.1; dt = 5e-4), with 1 and 2
 // OpenMP threads: steps/s, ns per particle-step and the 2-thread speed-up.
 //
-//   bench_dem_step [--steps N] [--max-threads 1|2] [--paper]
+//   bench_dem_step [--steps N] [--max-threads 1|2] [--skin S] [--paper]
 // --paper also times the paper protocol with spheres (N = 2000, stress mode, γ = 30 at
 // I = 0.1, all defaults of `granlc dem`): a long run (hours), for the lead.
 #include <omp.h>
@@ -22,8 +22,11 @@ using namespace granlc::dem;
 
 namespace {
 
+double gSkin = 0.3;
+
 DemConfig denseConfig() {
   DemConfig c;
+  c.skin = gSkin;
   c.grains = 2048;
   c.mode = "volume";
   c.phi = 0.6;
@@ -46,16 +49,21 @@ int main(int argc, char** argv) {
   long steps = 20000;
   bool paper = false;
   int maxThreads = 2;
+  double skin = DemConfig{}.skin;
   for (int a = 1; a < argc; ++a) {
     if (!std::strcmp(argv[a], "--steps") && a + 1 < argc) steps = std::stol(argv[++a]);
     if (!std::strcmp(argv[a], "--paper")) paper = true;
     if (!std::strcmp(argv[a], "--max-threads") && a + 1 < argc) maxThreads = std::stoi(argv[++a]);
+    if (!std::strcmp(argv[a], "--skin") && a + 1 < argc) skin = std::stod(argv[++a]);
   }
+  gSkin = skin;
   omp_set_num_threads(1);
   DemSimulation prepared(denseConfig());
   while (prepared.stage() != DemStage::Shear) prepared.advance();
   for (int s = 0; s < 2000; ++s) prepared.advance();  // develop the shear flow a little
   const CheckpointData start = prepared.checkpointData();
+  std::printf("skin %.3g, %.1f listed pairs per grain\n", skin,
+              static_cast<double>(prepared.engine().neighbors().pairCount()) / 2048.0);
   std::printf("N = 2048 dense sheared spheres: phi %.4f, %zu contacts, coordination %.2f, P_yy %.3g\n",
               prepared.packingFraction(), prepared.engine().forces().statistics().contacts,
               2.0 * static_cast<double>(prepared.engine().forces().statistics().contacts) / 2048.0,

@@ -136,8 +136,7 @@ void DemCommand::run(granlc::cli::RunContext& ctx) {
   }
 
   sim->writeResults(ctx.out);
-  MeasurementOptions mo;
-  mo.window.mode = SteadyWindowOptions::Mode::Range;
+  MeasurementOptions mo = config_.measurement.options();
   mo.window.start = config_.shear_steps > 0 ? 0.0 : config_.strain_stats;
   mo.window.end = sim->strainEnd();
   mo.shearRate = sim->shearRate();

@@ -64,6 +64,7 @@ void DemConfig::describe(ParameterSet& ps) {
   ps.add("resume", resume, "continue the run stored in this checkpoint (same configuration)");
   ps.add("stop-after-steps", stop_after_steps, "1",
          "> 0: write the checkpoint and stop after this many steps of this session", Range::atLeast(0));
+  measurement.describe(ps, false);
 }
 
 double DemConfig::youngsModulus() const { return std::pow(kappa, 1.5) * pressure; }
@@ -73,6 +74,7 @@ void DemConfig::validate() const {
     throw ParameterError("kappa", ">= 2000 (DESIGN.md §2; pass force-kappa to accept less)", fmt::format("{}", kappa));
   if (strain_stats >= strain_end && snapshots > 0 && shear_steps == 0)
     throw ParameterError("strain-stats", fmt::format("< strain-end = {}", strain_end), fmt::format("{}", strain_stats));
+  measurement.validate();
   if (!read_data.empty() && shape != "sphere")
     throw ParameterError("shape", "sphere with read-data", shape);
 }
@@ -80,7 +82,16 @@ void DemConfig::validate() const {
 bool DemConfig::isRunControlKey(const std::string& key) {
   static const std::set<std::string> keys = {"resume", "checkpoint", "checkpoint-interval", "stop-after-steps",
                                              "threads", "dump", "dump-every"};
-  return keys.count(key) != 0;
+  if (keys.count(key) != 0) return true;
+  static const std::set<std::string> analysis = [] {
+    MeasurementConfig m;
+    ParameterSet ps("dem");
+    m.describe(ps, false);
+    std::set<std::string> k;
+    for (const Parameter& p : ps.all()) k.insert(p.key);
+    return k;
+  }();
+  return analysis.count(key) != 0;
 }
 
 }  // namespace granlc::dem

@@ -11,6 +11,8 @@
 // controller of dem/StressBarostat.hpp; constant volume: the box stays fixed.
 #include <string>
 
+#include "dem/DemMeasurement.hpp"
+
 namespace granlc {
 class ParameterSet;
 }
@@ -67,11 +69,15 @@ struct DemConfig {
   std::string resume;                  // continue from this checkpoint
   int stop_after_steps = 0;            // > 0: checkpoint and stop after this many steps
                                        // of this session (batch slots, tests)
+  // The steady-state measurement at the end (dem/DemMeasurement.hpp; its window range is
+  // [strain-stats, strain-end) unless window = detect).
+  MeasurementConfig measurement;
 
   void describe(ParameterSet& ps);
   void validate() const;
 
-  // Keys that may differ between a checkpoint and the run that resumes it.
+  // Keys that may differ between a checkpoint and the run that resumes it (run control and
+  // the measurement options, which do not change the trajectory).
   static bool isRunControlKey(const std::string& key);
   double youngsModulus() const;
 };

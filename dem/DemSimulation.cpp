@@ -124,8 +124,8 @@ DemSimulation::DemSimulation(const DemConfig& config, const CheckpointData& ck) 
     if (it->second != value)
       throw InputError(fmt::format(
           "resume: the checkpoint was written with {} = {}, this run has {} = {} (a resumed run must use the same "
-          "configuration; only resume, checkpoint, checkpoint-interval, stop-after-steps, threads, dump and "
-          "dump-every may differ)",
+          "configuration; only resume, checkpoint, checkpoint-interval, stop-after-steps, threads, dump, "
+          "dump-every and the measurement options may differ)",
           key, it->second, key, value));
   }
   const auto scalar = [&](const char* k) {

@@ -24,8 +24,11 @@ void SphereRotation::drift(Particles& p, double dt) const {
     if (h2 < 1e-4) {
       // |h| < 0.01: Taylor series of cos h and sin(h)/h to h^10 (remainder < 1e-22, i.e.
       // exact in double precision) — avoids sin/cos in the common case.
-      c = 1.0 - h2 / 2.0 * (1.0 - h2 / 12.0 * (1.0 - h2 / 30.0 * (1.0 - h2 / 56.0 * (1.0 - h2 / 90.0))));
-      const double sinc = 1.0 - h2 / 6.0 * (1.0 - h2 / 20.0 * (1.0 - h2 / 42.0 * (1.0 - h2 / 72.0 * (1.0 - h2 / 110.0))));
+      // (Multiplications by the reciprocal constants: no divisions in the hot loop.)
+      constexpr double k2 = 1.0 / 2, k12 = 1.0 / 12, k30 = 1.0 / 30, k56 = 1.0 / 56, k90 = 1.0 / 90;
+      constexpr double k6 = 1.0 / 6, k20 = 1.0 / 20, k42 = 1.0 / 42, k72 = 1.0 / 72, k110 = 1.0 / 110;
+      c = 1.0 - h2 * k2 * (1.0 - h2 * k12 * (1.0 - h2 * k30 * (1.0 - h2 * k56 * (1.0 - h2 * k90))));
+      const double sinc = 1.0 - h2 * k6 * (1.0 - h2 * k20 * (1.0 - h2 * k42 * (1.0 - h2 * k72 * (1.0 - h2 * k110))));
       sOverRate = 0.5 * dt * sinc;  // sin(h)/|ω| = (dt/2) sin(h)/h
     } else {
       const double rate = std::sqrt(rate2);
