@@ -87,6 +87,8 @@ void DemCommand::run(granlc::cli::RunContext& ctx) {
   };
 
   const auto wall0 = std::chrono::steady_clock::now();
+  // From here on SIGINT/SIGTERM only set a flag; the step loop sees it after the set-up.
+  SignalGuard guard;
   std::unique_ptr<DemSimulation> sim;
   std::int64_t stepsBefore = 0;
   if (!config_.resume.empty()) {
@@ -119,11 +121,7 @@ void DemCommand::run(granlc::cli::RunContext& ctx) {
   control.checkpointInterval = config_.checkpoint_interval;
   control.stopAfterSteps = config_.stop_after_steps;
 
-  DemSimulation::Outcome outcome;
-  {
-    SignalGuard guard;
-    outcome = sim->run(control);
-  }
+  const DemSimulation::Outcome outcome = sim->run(control);
   progress.finish();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   const std::int64_t sessionSteps = sim->steps() - stepsBefore;

@@ -159,14 +159,17 @@ TEST_F(DemCliTest, StopAndResumeEqualsTheUninterruptedRun) {
 }
 
 TEST_F(DemCliTest, SigtermWritesACheckpointAndExits130) {
-  const std::string cmd = command("--grains 300 --strain-end 50 --quiet --out sig.h5");
+  const std::string cmd = command("--grains 300 --strain-end 50 --out sig.h5");
   const pid_t pid = ::fork();
   ASSERT_GE(pid, 0);
   if (pid == 0) {
     ::execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
     ::_exit(127);
   }
-  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  // Wait until the set-up line is printed (the handlers are installed before it), then a bit.
+  for (int k = 0; k < 600 && !contains(slurp(cap_ / "stdout"), "grains, box"); ++k)
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
   ::kill(pid, SIGTERM);
   int status = 0;
   ::waitpid(pid, &status, 0);
