@@ -102,7 +102,11 @@ void NeighborList::buildFrom(const std::vector<Vec3>& x, const std::vector<doubl
     for (std::uint32_t cell : stencil) {
       for (std::uint32_t k = cellStart_[cell]; k < cellStart_[cell + 1]; ++k) {
         const std::uint32_t j = cellItems_[k];
-        if (j <= i) continue;
+        // Each pair once, in row i if i < j and i + j is odd or i > j and i + j is even:
+        // every row holds about half of its grain's partners, so a static split of the
+        // rows over threads is balanced (a plain j > i list gives row 0 all its partners
+        // and the last row none).
+        if (j == i || ((j > i) != (((i + j) & 1u) == 1))) continue;
         Vec3 d = x[j] - x[i];
         box.minimumImage(d);
         const double rc = radius[i] + radius[j] + skin_;
@@ -134,14 +138,18 @@ bool NeighborList::needsRebuild(const Particles& p, const LeesEdwardsBox& box) c
   const double limit2 = 0.25 * budget * budget;
   const double invLyB = 1.0 / lengthsAtBuild_.y();
   const Vec3 half = 0.5 * L;
-  for (std::size_t i = 0; i < n; ++i) {
+  const long nn = static_cast<long>(n);
+  bool moved = false;
+#pragma omp parallel for schedule(static) reduction(|| : moved) if (nn > 512)
+  for (long ii = 0; ii < nn; ++ii) {
+    const auto i = static_cast<std::size_t>(ii);
     const Vec3& xb = xAtBuild_[i];
     Vec3 d(p.x[i].x() - (xb.x() * scale.x() + (xb.y() * invLyB - 0.5) * dShift), p.x[i].y() - xb.y() * scale.y(),
            p.x[i].z() - xb.z() * scale.z());
     if (std::abs(d.y()) > half.y() || std::abs(d.x()) > half.x() || std::abs(d.z()) > half.z()) box.minimumImage(d);
-    if (d.squaredNorm() > limit2) return true;
+    moved = moved || d.squaredNorm() > limit2;
   }
-  return false;
+  return moved;
 }
 
 NeighborList::BuildState NeighborList::buildState() const {

@@ -2,9 +2,11 @@
 // Verlet neighbour list with a skin, built from a cell list, correct across the
 // Lees–Edwards boundary (every pair distance is a LeesEdwardsBox minimum image).
 //
-// Half list in CSR form: for grain i, its partners j > i (ascending) are
-// neighbors()[offsets()[i] … offsets()[i+1]). A pair (i, j) is listed when the bounding
-// spheres are within radius_i + radius_j + skin. Every build increments version(), so
+// Half list in CSR form: the partners j of row i (ascending) are
+// neighbors()[offsets()[i] … offsets()[i+1]); every pair appears once, in the row of the
+// smaller index when i + j is odd and of the larger one when it is even, so the rows are
+// balanced for a static split over threads (a row may hold j < i). A pair is listed when
+// the bounding spheres are within radius_i + radius_j + skin. Every build increments version(), so
 // users that keep per-pair data (ContactHistory) know to remap it.
 //
 // Cells: a grid of at least the cutoff 2 r_max + skin per side. Across the y boundary the

@@ -6,18 +6,31 @@
 
 namespace granlc::dem {
 
+namespace {
+// Element-wise loops run on the OpenMP threads above this size (the result does not
+// depend on the thread count).
+constexpr long kParallelMin = 512;
+}  // namespace
+
 void SphereRotation::halfKick(Particles& p, double dt) const {
   const std::size_t n = p.size();
   const double h = 0.5 * dt;
-  for (std::size_t i = 0; i < n; ++i) p.omega[i] += (h / p.inertia[i].x()) * p.torque[i];
+  const long nn = static_cast<long>(n);
+#pragma omp parallel for schedule(static) if (nn > kParallelMin)
+  for (long ii = 0; ii < nn; ++ii) {
+    const auto i = static_cast<std::size_t>(ii);
+    p.omega[i] += (h / p.inertia[i].x()) * p.torque[i];
+  }
 }
 
 void SphereRotation::drift(Particles& p, double dt) const {
-  const std::size_t n = p.size();
-  for (std::size_t i = 0; i < n; ++i) {
+  const long nn = static_cast<long>(p.size());
+#pragma omp parallel for schedule(static) if (nn > kParallelMin)
+  for (long ii = 0; ii < nn; ++ii) {
+    const auto i = static_cast<std::size_t>(ii);
     const Vec3& w = p.omega[i];
     const double rate2 = w.squaredNorm();
-    if (rate2 == 0.0) continue;
+    if (rate2 == 0.0) continue;  // (inside an OpenMP loop body: continue is allowed)
     // Half angle h = |ω| dt / 2; the rotation quaternion is (cos h, sin h ω/|ω|).
     const double h2 = 0.25 * rate2 * dt * dt;
     double c, sOverRate;

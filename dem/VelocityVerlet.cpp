@@ -6,10 +6,18 @@
 
 namespace granlc::dem {
 
+namespace {
+// Element-wise loops run on the OpenMP threads above this size (the result does not
+// depend on the thread count).
+constexpr long kParallelMin = 512;
+}  // namespace
+
 void VelocityVerlet::firstHalf(Particles& p, LeesEdwardsBox& box, double dt) const {
-  const std::size_t n = p.size();
+  const long n = static_cast<long>(p.size());
   const double h = 0.5 * dt;
-  for (std::size_t i = 0; i < n; ++i) {
+#pragma omp parallel for schedule(static) if (n > kParallelMin)
+  for (long ii = 0; ii < n; ++ii) {
+    const auto i = static_cast<std::size_t>(ii);
     p.v[i] += (h / p.mass[i]) * p.force[i];
     p.x[i] += dt * p.v[i];
   }
@@ -20,9 +28,13 @@ void VelocityVerlet::firstHalf(Particles& p, LeesEdwardsBox& box, double dt) con
 }
 
 void VelocityVerlet::secondHalf(Particles& p, double dt) const {
-  const std::size_t n = p.size();
+  const long n = static_cast<long>(p.size());
   const double h = 0.5 * dt;
-  for (std::size_t i = 0; i < n; ++i) p.v[i] += (h / p.mass[i]) * p.force[i];
+#pragma omp parallel for schedule(static) if (n > kParallelMin)
+  for (long ii = 0; ii < n; ++ii) {
+    const auto i = static_cast<std::size_t>(ii);
+    p.v[i] += (h / p.mass[i]) * p.force[i];
+  }
   rotation_.halfKick(p, dt);
 }
 

@@ -43,7 +43,10 @@ HertzMindlinContact::Params contact(double e, double mu) {
 std::set<std::pair<std::uint32_t, std::uint32_t>> listed(const NeighborList& nl) {
   std::set<std::pair<std::uint32_t, std::uint32_t>> s;
   for (std::uint32_t i = 0; i + 1 < nl.offsets().size(); ++i)
-    for (std::uint32_t k = nl.offsets()[i]; k < nl.offsets()[i + 1]; ++k) s.insert({i, nl.neighbors()[k]});
+    for (std::uint32_t k = nl.offsets()[i]; k < nl.offsets()[i + 1]; ++k) {
+      const std::uint32_t j = nl.neighbors()[k];
+      EXPECT_TRUE(s.insert({std::min(i, j), std::max(i, j)}).second) << "pair listed twice";
+    }
   return s;
 }
 

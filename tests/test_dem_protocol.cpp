@@ -4,7 +4,7 @@
 //     works at φ = 0.3 and refuses φ = 0.5 with a ParameterError naming phi-insert;
 //   * constant normal stress: in steady shear the time-averaged P_yy is within
 //     max(1 %, 3 block-averaged standard errors) of P, the measured inertial number
-//     I = γ̇ d √(ρ/P_yy) within max(2 %, 3 standard errors) of the target, and the mean
+//     I = γ̇ d √(ρ/⟨P_yy⟩) within max(2 %, 3 standard errors) of the target, and the mean
 //     velocity profile is linear (R² > 0.99);
 //   * constant volume: the compression ends exactly at φ and the box stays fixed;
 //   * resume after an interruption (in the compression and in the shear stage) equals the
@@ -163,12 +163,17 @@ const ShearResult& constantStressRun() {
 TEST(ConstantStress, TimeAveragedNormalStressAndInertialNumber) {
   const ShearResult& r = constantStressRun();
   const auto p = granlc::stats::BlockAverage::compute(r.pyy);
-  const auto I = granlc::stats::BlockAverage::compute(r.inertial);
+  // The measured inertial number of the run, from the time-averaged normal stress:
+  // I = γ̇ d √(ρ/⟨P_yy⟩), error by propagation, δI = (I/2) δP/P. (The mean of the per-sample
+  // γ̇ d √(ρ/P_yy) is biased upward by ≈ (3/8) var(P_yy)/P² — printed for comparison.)
+  const double I = r.shearRate * std::sqrt(1.0 / p.mean);
+  const double Ierr = 0.5 * I * p.error / p.mean;
+  const auto Is = granlc::stats::BlockAverage::compute(r.inertial);
   std::printf("steady shear (strain 2-6, %zu samples): <P_yy> = %.4f +- %.4f (target 1; blocking %s), "
-              "<I> = %.4f +- %.4f (target 0.1)\n",
-              r.pyy.size(), p.mean, p.error, p.converged ? "converged" : "not converged", I.mean, I.error);
+              "I = %.5f +- %.5f (target 0.1); mean of per-sample I %.5f +- %.5f\n",
+              r.pyy.size(), p.mean, p.error, p.converged ? "converged" : "not converged", I, Ierr, Is.mean, Is.error);
   EXPECT_LE(std::abs(p.mean - 1.0), std::max(0.01, 3.0 * p.error));
-  EXPECT_LE(std::abs(I.mean - 0.1), std::max(0.002, 3.0 * I.error));
+  EXPECT_LE(std::abs(I - 0.1), std::max(0.002, 3.0 * Ierr));
   EXPECT_LT(p.error, 0.05);  // the window must be long enough to make the test meaningful
 }
 
