@@ -25,6 +25,7 @@
 #include "dem/DemSimulation.hpp"
 #include "dem/GrainGenerator.hpp"
 #include "dem/Insertion.hpp"
+#include "dem/StressBarostat.hpp"
 #include "stats/BlockAverage.hpp"
 
 using namespace granlc::dem;
@@ -303,4 +304,16 @@ TEST(Resume, PeriodicCheckpointsDoNotPerturbTheTrajectory) {
   std::printf("with periodic checkpoints:\n");
   expectSameState(plain, checked);
   fs::remove(path);
+}
+
+TEST(StressBarostat, ExpandsAboveTheTargetAndIsRateLimited) {
+  const StressBarostat b(1.0, 0.02, 0.05);
+  EXPECT_DOUBLE_EQ(b.rate(1.0), 0.0);
+  EXPECT_DOUBLE_EQ(b.rate(1.5), 0.02 * 0.5);   // P > P0: the box grows
+  EXPECT_DOUBLE_EQ(b.rate(0.5), -0.02 * 0.5);  // P < P0: it shrinks
+  EXPECT_DOUBLE_EQ(b.rate(100.0), 0.05);       // clamped
+  EXPECT_DOUBLE_EQ(b.rate(-100.0), -0.05);
+  EXPECT_DOUBLE_EQ(b.scale(1.5, 0.1), 1.0 + 0.001);
+  EXPECT_THROW(StressBarostat(0.0, 0.02, 0.05), granlc::ParameterError);
+  EXPECT_THROW(StressBarostat(1.0, -1.0, 0.05), granlc::ParameterError);
 }
