@@ -147,8 +147,7 @@ TEST_F(DemCliTest, StopAndResumeEqualsTheUninterruptedRun) {
   ASSERT_EQ(errLines.size(), 1u) << stop.err;
   std::printf("%s\n", errLines[0].c_str());
   EXPECT_TRUE(contains(errLines[0], "--resume part.h5.checkpoint.h5")) << errLines[0];
-  EXPECT_FALSE(fs::exists(dir_ / "part.h5"));
-  ASSERT_TRUE(fs::exists(dir_ / "part.h5.checkpoint.h5"));
+  EXPECT_EQ(entries(), (std::set<std::string>{"full.h5", "part.h5.checkpoint.h5"}));  // no output, no temporary
   const CliRun resumed = run(std::string(kSmall) + "--quiet --resume part.h5.checkpoint.h5 --out part.h5");
   ASSERT_EQ(resumed.code, 0) << resumed.err;
   granlc::io::H5Input a((dir_ / "full.h5").string()), b((dir_ / "part.h5").string());
