@@ -6,13 +6,16 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
+#include <set>
 #include <ostream>
 #include <string>
 #include <vector>
 
 #include "calibration/Calibrator.hpp"
 #include "cli/Command.hpp"
+#include "cli/driver/ProgressLine.hpp"
 #include "core/ParameterSet.hpp"
 #include "io/H5Output.hpp"
 #include "io/JsonSummary.hpp"
@@ -44,13 +47,30 @@ class CalibrateCommand final : public granlc::cli::Command {
   }
   void run(granlc::cli::RunContext& ctx) override {
     using namespace granlc::calibration;
+    // Progress on a terminal (cli/driver/ProgressLine): runs read, then fits done out of
+    // (one drive fit per run + one two-state fit per aspect ratio + two tube fits);
+    // otherwise the fit lines go to the log.
+    granlc::cli::ProgressLine progress(ctx);
     std::vector<RunSummary> runs;
-    for (const auto& p : runs_) runs.push_back(RunSummary::read(p));
+    for (std::size_t i = 0; i < runs_.size(); ++i) {
+      progress.update("calibrate: reading run", i + 1, runs_.size(), runs_[i]);
+      runs.push_back(RunSummary::read(runs_[i]));
+    }
     Calibrator::check(runs);
+    std::set<double> alphas;
+    for (const auto& r : runs) alphas.insert(r.alpha);
+    const std::size_t fits = runs.size() + alphas.size() + 2;
+    progress.finish();
+    granlc::cli::ProgressLine fitProgress(ctx);
+    std::size_t done = 0;
+    fitProgress.update("calibrate: fit", 0, fits, "");
     Calibrator cal(opt_, [&](const std::string& s) {
-      if (!ctx.quiet) ctx.log << "  " << s << std::endl;
+      ++done;
+      if (fitProgress.enabled()) fitProgress.update("calibrate: fit", std::min(done, fits), fits, s.substr(0, 60));
+      else if (!ctx.quiet) ctx.log << "  " << s << std::endl;
     });
     const CalibrationTable t = cal.calibrate(runs);
+    fitProgress.finish();
     t.write(ctx.out);
     auto& s = ctx.summary;
     s["shape"] = t.shape;

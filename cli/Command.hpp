@@ -9,7 +9,9 @@
 //                prints a short human summary to ctx.log.
 // The front end handles: --config FILE.toml, flags overriding TOML, --out, --json, --quiet,
 // error reporting (InputError -> one line, exit 2, no output file), the atomic HDF5 file,
-// the /config attributes, and printing the one-line JSON summary.
+// the /config attributes, and printing the one-line JSON summary. A command that writes no
+// HDF5 result (plot, report, compare-experiment: they write an image or a page at --out)
+// returns false from writesResultFile() and implements runWithoutResultFile() instead.
 //
 // Register with GRANLC_REGISTER_COMMAND(ClassName) at namespace scope in the .cpp file.
 #include <functional>
@@ -41,11 +43,21 @@ class Interrupted : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-struct RunContext {
-  io::H5Output& out;         // the result file (temporary until the run succeeds)
+// What every run gets from the front end.
+struct CommandContext {
   nlohmann::json& summary;   // the JSON summary; printed on one line with --json
   std::ostream& log;         // human-readable progress and summary (stderr when --json)
   bool quiet = false;
+  std::string outPath;       // the --out path (default Command::defaultOutput())
+  // Where a live progress line goes (the front end's error stream) and whether to draw
+  // one: true only when stderr is a terminal and not --quiet (cli/driver/ProgressLine.hpp).
+  std::ostream* progressStream = nullptr;
+  bool progress = false;
+};
+
+// The context of a command that writes the front end's HDF5 result file.
+struct RunContext : CommandContext {
+  io::H5Output& out;         // the result file at outPath (temporary until the run succeeds)
 };
 
 class Command {
@@ -56,7 +68,15 @@ class Command {
   virtual std::string defaultOutput() const = 0;   // "granlc-solve.h5"
   virtual void describe(ParameterSet& params) = 0;
   virtual void positionals(CLI::App& /*sub*/) {}
+  // Whether the front end writes its HDF5 result file at --out (asked after the options
+  // are parsed, before the run). When false, no H5Output is created or committed, --out
+  // is the command's own output path (ctx.outPath: an image, a page, or nothing), and the
+  // front end calls runWithoutResultFile() instead of run().
+  virtual bool writesResultFile() const { return true; }
   virtual void run(RunContext& ctx) = 0;
+  virtual void runWithoutResultFile(CommandContext& /*ctx*/) {
+    throw std::logic_error("command '" + name() + "' writes no result file but has no runWithoutResultFile()");
+  }
 };
 
 using CommandFactory = std::function<std::unique_ptr<Command>()>;

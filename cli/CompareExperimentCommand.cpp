@@ -10,10 +10,10 @@
 // √JSD (base 2, solver/JensenShannon) between the histogram's bin masses and the theory's
 // exact bin averages on the same bins. The CSV format is in cli/plot/AngleHistogramCsv.hpp.
 //
-// Outputs: the figure, its data as CSV (same basename), and the HDF5 record (same basename,
-// .h5): /experiment/{theta2d_deg, edges_deg, density} (normalised, per degree),
-// /theory/{theta2d_deg, g, g_upper} (per degree), /observables/{sqrt_jsd, sqrt_jsd_upper,
-// mean_angle_deg, S2eq, S2eq_upper, U2, U4, phi_upper}.
+// Outputs (no HDF5 file: Command::writesResultFile() is false): the figure at --out and its
+// data as CSV beside it (same basename): the experiment's density and the theory g (and
+// g at φ(1 + u)) per degree; the numbers (sqrt_jsd, sqrt_jsd_upper, mean_angle_deg, S2eq,
+// S2eq_upper, U2, U4, phi_upper) in the JSON summary.
 #include <cmath>
 #include <numbers>
 #include <ostream>
@@ -31,7 +31,6 @@
 #include "cli/plot/PythonRunner.hpp"
 #include "core/Error.hpp"
 #include "core/ParameterSet.hpp"
-#include "io/H5Output.hpp"
 #include "io/JsonSummary.hpp"
 #include "solver/EquilibriumConfig.hpp"
 #include "solver/EquilibriumSolver.hpp"
@@ -80,7 +79,7 @@ class CompareExperimentCommand final : public granlc::cli::Command {
   std::string description() const override {
     return "measured in-plane histogram vs the projected equilibrium theory, with sqrt(JSD) (paper Fig. 3c)";
   }
-  std::string defaultOutput() const override { return ImageOutput::recordPath(image_.path()); }
+  std::string defaultOutput() const override { return image_.path(); }
   void describe(granlc::ParameterSet& ps) override {
     ps.add("hist", hist_, "CSV of the measured in-plane histogram: angle_deg, density (required)");
     ps.add("alpha", alpha_, "1", "aspect ratio of the grains (required, >= 1)", granlc::Range::atLeast(0.0));
@@ -92,7 +91,9 @@ class CompareExperimentCommand final : public granlc::cli::Command {
     size_.describe(ps);
   }
   void positionals(CLI::App& sub) override { image_.bind(sub); }
-  void run(granlc::cli::RunContext& ctx) override;
+  bool writesResultFile() const override { return false; }
+  void run(granlc::cli::RunContext& ctx) override { runWithoutResultFile(ctx); }
+  void runWithoutResultFile(granlc::cli::CommandContext& ctx) override;
 
  private:
   std::string hist_;
@@ -104,7 +105,7 @@ class CompareExperimentCommand final : public granlc::cli::Command {
   ImageOutput image_{"granlc-compare-experiment.png", {".png", ".pdf"}};
 };
 
-void CompareExperimentCommand::run(granlc::cli::RunContext& ctx) {
+void CompareExperimentCommand::runWithoutResultFile(granlc::cli::CommandContext& ctx) {
   if (hist_.empty()) throw granlc::ParameterError("hist", "a CSV file (angle_deg, density)", "nothing");
   if (!(alpha_ >= 1.0)) throw granlc::ParameterError("alpha", ">= 1 (required)", fmt::format("{}", alpha_));
   if (!(phi_ > 0.0 && phi_ < 1.0)) throw granlc::ParameterError("phi", "in (0, 1) (required)", fmt::format("{}", phi_));
@@ -128,23 +129,6 @@ void CompareExperimentCommand::run(granlc::cli::RunContext& ctx) {
   std::vector<double> densNorm(hm.size());
   for (std::size_t i = 0; i < hm.size(); ++i) densNorm[i] = hm[i] / (h.edges_deg[i + 1] - h.edges_deg[i]);
 
-  auto& out = ctx.out;
-  out.write("/experiment/theta2d_deg", h.centres_deg);
-  out.write("/experiment/edges_deg", h.edges_deg);
-  out.write("/experiment/density", densNorm);
-  out.attribute("/experiment", "source", hist_);
-  out.write("/theory/theta2d_deg", lineDeg);
-  out.write("/theory/g", p.line);
-  if (phiUnc_ > 0.0) out.write("/theory/g_upper", up.line);
-  out.write("/observables/sqrt_jsd", sj);
-  out.write("/observables/sqrt_jsd_upper", sjUp);
-  out.write("/observables/mean_angle_deg", mean);
-  out.write("/observables/S2eq", p.S2eq);
-  out.write("/observables/S2eq_upper", phiUnc_ > 0.0 ? up.S2eq : std::nan(""));
-  out.write("/observables/U2", p.U2);
-  out.write("/observables/U4", p.U4);
-  out.write("/observables/phi_upper", phiUp);
-
   nlohmann::json job = {{"task", "experiment"}, {"out", image_.path()}};
   size_.addTo(job);
   job["experiment"] = {{"alpha", alpha_},         {"phi", phi_},
@@ -162,8 +146,10 @@ void CompareExperimentCommand::run(granlc::cli::RunContext& ctx) {
   s["S2eq_upper"] = phiUnc_ > 0.0 ? jsonNumber(up.S2eq) : nlohmann::json(nullptr);
   s["U2"] = jsonNumber(p.U2);
   s["U4"] = jsonNumber(p.U4);
+  s["phi_upper"] = phiUnc_ > 0.0 ? jsonNumber(phiUp) : nlohmann::json(nullptr);
   s["bins"] = h.centres_deg.size();
   s["image"] = image_.path();
+  s["output"] = image_.path();
   s["csv"] = result.value("csv", "");
   s["pixels"] = result.value("pixels", nlohmann::json::array());
   s["panels"] = result.value("panels", nlohmann::json::array());

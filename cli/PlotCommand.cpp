@@ -2,8 +2,9 @@
 // files (`granlc solve`, `granlc dem`), drawn with matplotlib (scripts/plot/, embedded; run by
 // cli/plot/PythonRunner with /usr/bin/python3). docs/plots.md lists the kinds.
 //
-// Outputs: the image; its data as CSV beside it (same basename, .csv; comment lines name each
-// panel's axis labels); and the HDF5 record (same basename, .h5: /config, /plot attributes).
+// Outputs: the image at --out and its data as CSV beside it (same basename, .csv; comment
+// lines name each panel's axis labels). No HDF5 file (Command::writesResultFile() is false);
+// the theory numbers per input (S2eq, sqrt_jsd) are in the JSON summary ("theory").
 // The theory lines are computed here with the solver's code (cli/plot/RunTheory.hpp).
 // Bad input (a file that is missing, not HDF5, or lacks a dataset the kind needs) exits 2
 // with a message naming the file and the dataset; no image or CSV is left behind.
@@ -24,7 +25,7 @@
 #include "cli/plot/RunTheory.hpp"
 #include "core/Error.hpp"
 #include "core/ParameterSet.hpp"
-#include "io/H5Output.hpp"
+#include "io/JsonSummary.hpp"
 
 namespace {
 
@@ -40,7 +41,7 @@ class PlotCommand final : public granlc::cli::Command {
   std::string description() const override {
     return "figures of the paper from result files (PNG/PDF, with the data as CSV)";
   }
-  std::string defaultOutput() const override { return ImageOutput::recordPath(image_.path()); }
+  std::string defaultOutput() const override { return image_.path(); }
   void describe(granlc::ParameterSet& ps) override {
     ps.add("kind", kind_, "figure kind (see docs/plots.md)", kKinds);
     size_.describe(ps);
@@ -49,7 +50,9 @@ class PlotCommand final : public granlc::cli::Command {
     sub.add_option("files", files_, "granlc result files (.h5) to draw from")->type_name("FILE");
     image_.bind(sub);
   }
-  void run(granlc::cli::RunContext& ctx) override;
+  bool writesResultFile() const override { return false; }
+  void run(granlc::cli::RunContext& ctx) override { runWithoutResultFile(ctx); }
+  void runWithoutResultFile(granlc::cli::CommandContext& ctx) override;
 
  private:
   std::string kind_ = "distribution";
@@ -58,7 +61,7 @@ class PlotCommand final : public granlc::cli::Command {
   ImageOutput image_{"granlc-plot.png", {".png", ".pdf"}};
 };
 
-void PlotCommand::run(granlc::cli::RunContext& ctx) {
+void PlotCommand::runWithoutResultFile(granlc::cli::CommandContext& ctx) {
   if (files_.empty()) throw granlc::InputError("no input files: granlc plot FILE... --kind " + kind_);
   RunTheory theory;
   nlohmann::json runs = nlohmann::json::array();
@@ -73,25 +76,22 @@ void PlotCommand::run(granlc::cli::RunContext& ctx) {
   if (kind_ == "s2-alpha" || kind_ == "biaxiality") job["jeffery_curve"] = RunTheory::jefferyCurve(alphaMax * 1.1);
   const nlohmann::json result = PythonRunner::run(job);
 
-  auto& out = ctx.out;
-  out.attribute("/plot", "kind", kind_);
-  out.attribute("/plot", "image", image_.path());
-  out.attribute("/plot", "csv", result.value("csv", std::string()));
-  std::string inputs;
-  for (const auto& f : files_) inputs += f + "\n";
-  out.attribute("/plot", "inputs", inputs);
   std::vector<double> sqrtJsd, s2eq;
   for (const auto& r : runs) {
     const auto& t = r["theory"];
     sqrtJsd.push_back(t.contains("sqrt_jsd") ? t["sqrt_jsd"].get<double>() : std::nan(""));
     s2eq.push_back(t.contains("S2eq") ? t["S2eq"].get<double>() : std::nan(""));
   }
-  out.write("/plot/S2eq", s2eq);
-  out.write("/plot/sqrt_jsd", sqrtJsd);
 
   auto& s = ctx.summary;
   s["kind"] = kind_;
   s["image"] = image_.path();
+  s["output"] = image_.path();
+  nlohmann::json theoryJson = nlohmann::json::array();
+  for (std::size_t i = 0; i < runs.size(); ++i)
+    theoryJson.push_back({{"file", files_[i]}, {"S2eq", granlc::io::jsonNumber(s2eq[i])},
+                          {"sqrt_jsd", granlc::io::jsonNumber(sqrtJsd[i])}});
+  s["theory"] = theoryJson;
   s["csv"] = result.value("csv", "");
   s["pixels"] = result.value("pixels", nlohmann::json::array());
   s["panels"] = result.value("panels", nlohmann::json::array());

@@ -6,8 +6,8 @@
 // Runs of `solve` and `dem` feed the figures (every kind of `granlc plot` that their datasets
 // support); other granlc files (equilibrium, jeffery, calibrations, ...) are listed with
 // their scalar results; files that are not granlc results are listed as skipped. A directory
-// without any granlc result file is an input error (exit 2). The HDF5 record goes beside
-// the page (same basename, .h5) and is itself never reported.
+// without any granlc result file is an input error (exit 2). No HDF5 file is written
+// (Command::writesResultFile() is false): --out is the page.
 #include <algorithm>
 #include <filesystem>
 #include <ostream>
@@ -27,7 +27,6 @@
 #include "core/ParameterSet.hpp"
 #include "core/Version.hpp"
 #include "io/H5Input.hpp"
-#include "io/H5Output.hpp"
 
 namespace {
 
@@ -40,7 +39,7 @@ class ReportCommand final : public granlc::cli::Command {
   std::string description() const override {
     return "self-contained HTML report (figures and tables) of a directory of result files";
   }
-  std::string defaultOutput() const override { return ImageOutput::recordPath(page_.path()); }
+  std::string defaultOutput() const override { return page_.path(); }
   void describe(granlc::ParameterSet& ps) override {
     ps.add("width", size_.width, "in", "width of each figure", granlc::Range::closed(1.0, 20.0));
     ps.add("dpi", size_.dpi, "1", "resolution of the embedded PNG figures", granlc::Range::closed(30.0, 600.0));
@@ -49,7 +48,9 @@ class ReportCommand final : public granlc::cli::Command {
     sub.add_option("dir", dir_, "directory of granlc result files (.h5)")->type_name("DIR");
     page_.bind(sub);
   }
-  void run(granlc::cli::RunContext& ctx) override;
+  bool writesResultFile() const override { return false; }
+  void run(granlc::cli::RunContext& ctx) override { runWithoutResultFile(ctx); }
+  void runWithoutResultFile(granlc::cli::CommandContext& ctx) override;
 
  private:
   std::string dir_;
@@ -57,19 +58,17 @@ class ReportCommand final : public granlc::cli::Command {
   ImageOutput page_{"granlc-report.html", {".html", ".htm"}};
 };
 
-void ReportCommand::run(granlc::cli::RunContext& ctx) {
+void ReportCommand::runWithoutResultFile(granlc::cli::CommandContext& ctx) {
   if (dir_.empty()) throw granlc::InputError("no directory given: granlc report DIR --out report.html");
   std::error_code ec;
   if (!fs::is_directory(dir_, ec)) throw granlc::InputError(dir_ + ": not a directory");
-  const fs::path record = fs::weakly_canonical(ImageOutput::recordPath(page_.path()), ec);
-  std::vector<fs::path> files;
+    std::vector<fs::path> files;
   for (auto it = fs::recursive_directory_iterator(dir_, fs::directory_options::skip_permission_denied, ec);
        it != fs::recursive_directory_iterator(); it.increment(ec)) {
     if (ec) break;
     const fs::path& p = it->path();
     if (!it->is_regular_file() || p.extension() != ".h5") continue;
     if (p.filename().string().find(".tmp.") != std::string::npos) continue;
-    if (fs::weakly_canonical(p, ec) == record) continue;
     files.push_back(p);
   }
   std::sort(files.begin(), files.end());
@@ -108,14 +107,9 @@ void ReportCommand::run(granlc::cli::RunContext& ctx) {
   if (!runs.empty()) job["jeffery_curve"] = RunTheory::jefferyCurve(alphaMax * 1.1);
   const nlohmann::json result = PythonRunner::run(job);
 
-  auto& out = ctx.out;
-  out.attribute("/report", "page", page_.path());
-  out.attribute("/report", "dir", dir_);
-  out.write("/report/figures", static_cast<std::int64_t>(result.value("figures", 0)));
-  out.write("/report/runs", static_cast<std::int64_t>(runs.size()));
-
   auto& s = ctx.summary;
   s["report"] = page_.path();
+  s["output"] = page_.path();
   s["figures"] = result.value("figures", 0);
   s["runs"] = runs.size();
   s["others"] = others.size();

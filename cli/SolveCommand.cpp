@@ -27,6 +27,7 @@
 
 #include "calibration/CalibrationTable.hpp"
 #include "cli/Command.hpp"
+#include "cli/driver/ProgressLine.hpp"
 #include "core/ParameterSet.hpp"
 #include "io/H5Input.hpp"
 #include "io/H5Output.hpp"
@@ -92,8 +93,12 @@ void SolveCommand::run(granlc::cli::RunContext& ctx) {
   else if (!config_.uncalibrated()) closures_ = "user";
   if (config_.uncalibrated()) closures_ = "uncalibrated";
   config_.validate();
+  // One progress line per L attempt of the automatic-L continuation: drawn in place on a
+  // terminal (cli/driver/ProgressLine), otherwise written to the log.
+  granlc::cli::ProgressLine progress(ctx);
   SmoluchowskiSolver solver(config_, [&](const std::string& line) {
-    if (!ctx.quiet) ctx.log << "  " << line << std::endl;
+    if (progress.enabled()) progress.update("solve: " + line);
+    else if (!ctx.quiet) ctx.log << "  " << line << std::endl;
   });
   if (config_.initial == "file") {
     granlc::io::H5Input in(config_.initial_file);
@@ -103,6 +108,7 @@ void SolveCommand::run(granlc::cli::RunContext& ctx) {
                                   in.readDoubles("/solution/coefficients"));
   }
   const SolveResult r = solver.solve();
+  progress.finish();
   const Observables& o = r.observables;
   auto& out = ctx.out;
 

@@ -10,7 +10,10 @@
 // sweep continues where it stopped (an unfinished point is run again from its start).
 // After a barrier rank 0 reads every run and, with calibrate = true and at least five μp
 // values per α, writes the calibration table (calibration/CalibrationTable.hpp) into --out;
-// otherwise --out holds the sweep record only (/sweep). Other ranks write no --out file.
+// otherwise --out holds the sweep record only (/sweep). Other ranks write no --out file
+// (writesResultFile() is false there: the front end creates none) and finalise MPI normally.
+// Progress (cli/driver/ProgressLine, terminal only, rank 0): points done/total of this
+// rank, the current point, elapsed time and the time left from the mean time per point run.
 // --slurm FILE writes a Slurm job-array script (one array task per point, then one
 // calibration step) and the configuration next to it (FILE.toml) instead of running.
 #include <CLI/CLI.hpp>
@@ -31,6 +34,7 @@
 #include "calibration/Calibrator.hpp"
 #include "calibration/SweepPlan.hpp"
 #include "cli/Command.hpp"
+#include "cli/driver/ProgressLine.hpp"
 #include "core/Error.hpp"
 #include "core/ParameterSet.hpp"
 #include "io/H5Output.hpp"
@@ -120,6 +124,13 @@ bool underMpirun() {
          std::getenv("PMIX_RANK") != nullptr;
 }
 
+// The rank given by the MPI launcher (OpenMPI, PMIx, MPICH/PMI), 0 without one.
+int launcherRank() {
+  for (const char* v : {"OMPI_COMM_WORLD_RANK", "PMIX_RANK", "PMI_RANK"})
+    if (const char* r = std::getenv(v)) return std::atoi(r);
+  return 0;
+}
+
 class SweepCommand final : public granlc::cli::Command {
  public:
   std::string name() const override { return "sweep"; }
@@ -131,11 +142,16 @@ class SweepCommand final : public granlc::cli::Command {
     params_ = &ps;
     cfg_.describe(ps);
   }
-  void run(granlc::cli::RunContext& ctx) override;
+  // Under mpirun only rank 0 writes --out (the rank is known from the launcher's
+  // environment before MPI_Init; run() checks it against MPI_Comm_rank).
+  bool writesResultFile() const override { return launcherRank() == 0; }
+  void run(granlc::cli::RunContext& ctx) override { sweep(ctx, &ctx.out); }
+  void runWithoutResultFile(granlc::cli::CommandContext& ctx) override { sweep(ctx, nullptr); }
 
  private:
+  void sweep(granlc::cli::CommandContext& ctx, granlc::io::H5Output* out);
   std::vector<std::string> demCommand(const granlc::calibration::SweepPoint& p) const;
-  void writeSlurm(granlc::cli::RunContext& ctx, const granlc::calibration::SweepPlan& plan) const;
+  void writeSlurm(granlc::cli::CommandContext& ctx, const granlc::calibration::SweepPlan& plan) const;
   SweepConfig cfg_;
   granlc::ParameterSet* params_ = nullptr;
 };
@@ -163,7 +179,7 @@ std::vector<std::string> SweepCommand::demCommand(const granlc::calibration::Swe
   return a;
 }
 
-void SweepCommand::writeSlurm(granlc::cli::RunContext& ctx, const granlc::calibration::SweepPlan& plan) const {
+void SweepCommand::writeSlurm(granlc::cli::CommandContext& ctx, const granlc::calibration::SweepPlan& plan) const {
   const std::string toml = cfg_.slurm + ".toml";
   {
     std::ofstream t(toml);
@@ -187,7 +203,7 @@ void SweepCommand::writeSlurm(granlc::cli::RunContext& ctx, const granlc::calibr
     << "# granlc sweep as a Slurm job array: one task per grid point (" << plan.points().size() << " points).\n"
     << "# Submit: sbatch " << cfg_.slurm << "\n"
     << "# Finished points are skipped when a task is resubmitted. When the array is done, calibrate with\n"
-    << "#   " << exe << " sweep --config " << toml << " --out " << ctx.out.path() << "\n"
+    << "#   " << exe << " sweep --config " << toml << " --out " << ctx.outPath << "\n"
     << "#SBATCH --job-name=granlc-sweep\n"
     << "#SBATCH --array=0-" << plan.points().size() - 1 << "\n"
     << "#SBATCH --ntasks=1\n"
@@ -203,7 +219,7 @@ void SweepCommand::writeSlurm(granlc::cli::RunContext& ctx, const granlc::calibr
                          plan.points().size(), toml);
 }
 
-void SweepCommand::run(granlc::cli::RunContext& ctx) {
+void SweepCommand::sweep(granlc::cli::CommandContext& ctx, granlc::io::H5Output* out) {
   using namespace granlc::calibration;
   const SweepPlan plan(cfg_.alphas, cfg_.mus, cfg_.dir);
   if (cfg_.point >= static_cast<int>(plan.points().size()))
@@ -226,19 +242,35 @@ void SweepCommand::run(granlc::cli::RunContext& ctx) {
     MPI_Comm_rank(MPI_COMM_WORLD, &rank);
     MPI_Comm_size(MPI_COMM_WORLD, &size);
   }
+  if ((out != nullptr) != (rank == 0)) {
+    if (mpi) MPI_Abort(MPI_COMM_WORLD, 4);
+    throw std::logic_error(fmt::format("sweep: MPI rank {} differs from the launcher's rank {}", rank, launcherRank()));
+  }
   std::vector<SweepPoint> mine;
   if (cfg_.point >= 0) mine = {plan.points()[static_cast<std::size_t>(cfg_.point)]};
   else mine = plan.pointsOfRank(rank, size);
   long ran = 0, skipped = 0, failed = 0;
   std::string failures;
+  // On a terminal the progress line replaces the per-point log lines (rank 0 only).
+  granlc::cli::ProgressLine progress(ctx.progressStream, ctx.progress && rank == 0);
+  const bool logPoints = !ctx.quiet && !progress.enabled();
+  double runSeconds = 0.0;
+  std::size_t handled = 0;
   for (const auto& p : mine) {
     if (SweepPlan::finished(p.file)) {
       ++skipped;
-      if (!ctx.quiet) ctx.log << fmt::format("[rank {}] point {}: {} finished, skipped\n", rank, p.index, p.file);
+      ++handled;
+      if (logPoints) ctx.log << fmt::format("[rank {}] point {}: {} finished, skipped\n", rank, p.index, p.file);
       continue;
     }
-    if (!ctx.quiet) ctx.log << fmt::format("[rank {}] point {}: alpha {:g}, mu {:g} -> {}\n", rank, p.index, p.alpha, p.mu, p.file) << std::flush;
+    if (logPoints) ctx.log << fmt::format("[rank {}] point {}: alpha {:g}, mu {:g} -> {}\n", rank, p.index, p.alpha, p.mu, p.file) << std::flush;
+    const double perPoint = ran + failed > 0 ? runSeconds / static_cast<double>(ran + failed) : -1.0;
+    progress.update("sweep: point", handled, mine.size(), fmt::format("(now alpha {:g}, mu {:g})", p.alpha, p.mu),
+                    perPoint >= 0.0 ? perPoint * static_cast<double>(mine.size() - handled) : -1.0);
+    const double t0 = progress.elapsedSeconds();
     const int st = spawnAndWait(demCommand(p));
+    runSeconds += progress.elapsedSeconds() - t0;
+    ++handled;
     if (st == 0 && SweepPlan::finished(p.file)) {
       ++ran;
     } else {
@@ -246,17 +278,24 @@ void SweepCommand::run(granlc::cli::RunContext& ctx) {
       failures += fmt::format("{} (exit {}); ", p.file, st);
     }
   }
+  if (progress.enabled()) {
+    progress.update("sweep: point", handled, mine.size(), "done", 0.0);
+    progress.finish();
+  }
   long totals[3] = {ran, skipped, failed};
   if (mpi) {
     long local[3] = {ran, skipped, failed};
     MPI_Allreduce(local, totals, 3, MPI_LONG, MPI_SUM, MPI_COMM_WORLD);
     if (rank != 0) {
-      // Only rank 0 writes --out: drop this rank's temporary output and leave quietly.
+      // Only rank 0 writes --out; this rank reports its own points and finishes.
       MPI_Finalize();
-      const std::string tmp = ctx.out.path() + ".tmp." + std::to_string(static_cast<long>(::getpid()));
-      fs::remove(tmp, ec);
-      std::fflush(nullptr);
-      std::_Exit(failed == 0 ? 0 : 3);
+      ctx.summary["rank"] = rank;
+      ctx.summary["ran"] = ran;
+      ctx.summary["skipped"] = skipped;
+      ctx.summary["failed"] = failed;
+      if (failed > 0)
+        throw granlc::NumericalError(fmt::format("sweep (rank {}): {} point(s) failed: {}", rank, failed, failures));
+      return;
     }
   }
   ctx.summary["points"] = plan.points().size();
@@ -264,10 +303,10 @@ void SweepCommand::run(granlc::cli::RunContext& ctx) {
   ctx.summary["ran"] = totals[0];
   ctx.summary["skipped"] = totals[1];
   ctx.summary["failed"] = totals[2];
-  ctx.out.attribute("/sweep", "points", static_cast<std::int64_t>(plan.points().size()));
-  ctx.out.attribute("/sweep", "ranks", static_cast<std::int64_t>(size));
-  ctx.out.attribute("/sweep", "ran", static_cast<std::int64_t>(totals[0]));
-  ctx.out.attribute("/sweep", "skipped", static_cast<std::int64_t>(totals[1]));
+  out->attribute("/sweep", "points", static_cast<std::int64_t>(plan.points().size()));
+  out->attribute("/sweep", "ranks", static_cast<std::int64_t>(size));
+  out->attribute("/sweep", "ran", static_cast<std::int64_t>(totals[0]));
+  out->attribute("/sweep", "skipped", static_cast<std::int64_t>(totals[1]));
   std::vector<double> pa, pm, done;
   std::string files;
   for (const auto& p : plan.points()) {
@@ -276,10 +315,10 @@ void SweepCommand::run(granlc::cli::RunContext& ctx) {
     done.push_back(SweepPlan::finished(p.file) ? 1.0 : 0.0);
     files += p.file + "\n";
   }
-  ctx.out.write("/sweep/alpha", pa);
-  ctx.out.write("/sweep/mu", pm);
-  ctx.out.write("/sweep/finished", done);
-  ctx.out.attribute("/sweep", "files", files);
+  out->write("/sweep/alpha", pa);
+  out->write("/sweep/mu", pm);
+  out->write("/sweep/finished", done);
+  out->attribute("/sweep", "files", files);
   ctx.log << fmt::format("sweep: {} points on {} rank(s): {} run, {} skipped (finished earlier), {} failed\n",
                          plan.points().size(), size, totals[0], totals[1], totals[2]);
   nlohmann::json warnings = nlohmann::json::array();
@@ -304,7 +343,7 @@ void SweepCommand::run(granlc::cli::RunContext& ctx) {
       if (!ctx.quiet) ctx.log << "  " << s << std::endl;
     });
     const CalibrationTable t = cal.calibrate(runs);
-    t.write(ctx.out);
+    t.write(*out);
     ctx.summary["calibrated"] = true;
     for (const auto& w : cal.warnings) warnings.push_back(w);
   }

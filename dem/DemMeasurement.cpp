@@ -179,21 +179,24 @@ DemMeasurement measure(const SnapshotSeries& s, const TimeSeriesColumns& series,
   m.mu_eff = average("mu_eff");
   m.Pyy = average("Pyy");
   m.coordination = average("coordination");
-  if (series.count("inertial_number")) {
-    m.inertial_number = average("inertial_number");
-  } else {
+  {
+    // I = γ̇ d √(ρ/⟨P_yy⟩) (ρ = 1, DESIGN.md §2) from the window mean of P_yy, with its error
+    // propagated from ⟨P_yy⟩'s block-averaged error: δI = I δP / (2⟨P⟩). (The mean of
+    // per-sample γ̇ d/√P would overstate I by ≈ (3/8) var(P)/⟨P⟩².) A column
+    // "inertial_number" is used only when P_yy or the rate is unavailable.
     double rate = opt.shearRate;
     const auto t = column(series, "time", inWindow);
     const auto g = column(series, "strain", inWindow);
     if (std::isnan(rate) && t.size() >= 2 && t.size() == g.size() && t.back() > t.front())
       rate = (g.back() - g.front()) / (t.back() - t.front());
-    const auto pyy = column(series, "Pyy", inWindow);
-    std::vector<double> I;
-    if (std::isfinite(rate))
-      for (double p : pyy)
-        if (p > 0.0) I.push_back(rate * opt.diameter / std::sqrt(p));
-    if (I.empty()) missing.push_back("inertial_number");
-    m.inertial_number = blocked(I);
+    if (std::isfinite(rate) && m.Pyy.value > 0.0) {
+      m.inertial_number.value = rate * opt.diameter / std::sqrt(m.Pyy.value);
+      m.inertial_number.error = 0.5 * m.inertial_number.value * m.Pyy.error / m.Pyy.value;
+    } else if (series.count("inertial_number")) {
+      m.inertial_number = average("inertial_number");
+    } else {
+      missing.push_back("inertial_number");
+    }
   }
   if (!missing.empty())
     m.warnings.push_back(fmt::format("no time-series samples in the window for: {}", fmt::join(missing, ", ")));

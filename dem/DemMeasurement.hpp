@@ -15,10 +15,12 @@
 //                                      over blocks of time origins, i.e. the window split)
 //   phi, mu_eff, Pyy, coordination     means of the time-series columns of the same names over
 //                                      the window (shear-stage samples, "stage" == 2 if present)
-//   inertial_number                    column "inertial_number" if present, else per sample
-//                                      I = γ̇ d √(ρ/P_yy) (ρ = 1; DESIGN.md §2) with γ̇ = options
-//                                      shearRate, or the slope of strain against "time" over the
-//                                      window, and d = options.diameter (1: volume-equivalent)
+//   inertial_number                    I = γ̇ d √(ρ/⟨P_yy⟩) from the window mean of P_yy (ρ = 1;
+//                                      DESIGN.md §2), error δI = I δ⟨P_yy⟩/(2⟨P_yy⟩), with γ̇ =
+//                                      options shearRate, or the slope of strain against "time"
+//                                      over the window, and d = options.diameter (1: volume-
+//                                      equivalent); the column "inertial_number" only when P_yy
+//                                      or γ̇ is unavailable
 //   window                             the requested range (or detected plateau) clipped to the
 //                                      strains of the snapshots it contains: time-series averages
 //                                      and snapshot statistics cover the same strain range

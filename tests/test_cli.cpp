@@ -19,6 +19,7 @@
 
 #include "cli/Command.hpp"
 #include "cli/driver/Driver.hpp"
+#include "cli/driver/ProgressLine.hpp"
 #include "core/Error.hpp"
 #include "core/ParameterSet.hpp"
 #include "core/Version.hpp"
@@ -454,6 +455,92 @@ TEST_F(CliTest, BrokenCommandDefinitionsAreInternalErrors) {
       [] { return std::unique_ptr<granlc::cli::Command>(new ProbeCommand()); }};
   EXPECT_EQ(runWith({"probe"}, &twice).code, 4);
   expectNoOutput();
+}
+
+TEST_F(CliTest, UnknownOptionIsOneLineNamingTheFlag) {
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"probe", "--out", out_, "--foo"},
+        std::vector<std::string>{"probe", "--foo", "1", "--out", out_}}) {
+    const Result r = runWith(args);
+    expectFailure(r, 2);
+    EXPECT_EQ(r.err, "granlc probe: error: unknown option --foo (see granlc probe --help)\n");
+  }
+  // Other usage errors: one line too, with the same pointer to --help.
+  const Result missing = runWith({"probe", "--out", out_, "--phi"});
+  expectFailure(missing, 2);
+  EXPECT_TRUE(contains(missing.err, "--phi")) << missing.err;
+  EXPECT_TRUE(contains(missing.err, "(see granlc probe --help)")) << missing.err;
+  EXPECT_FALSE(contains(missing.err, "Run with")) << missing.err;
+  const Result extra = runWith({"probe", "a.h5", "b.h5", "--out", out_});
+  expectFailure(extra, 2);
+  EXPECT_EQ(extra.err, "granlc probe: error: unexpected argument b.h5 (see granlc probe --help)\n");
+}
+
+namespace {
+
+// A command that writes its own file at --out and no HDF5 result; it reports the progress
+// flag it was given and draws a progress line through cli/driver/ProgressLine.
+class ImageProbeCommand : public granlc::cli::Command {
+ public:
+  std::string name() const override { return "image-probe"; }
+  std::string description() const override { return "test-only command without a result file"; }
+  std::string defaultOutput() const override { return "probe.txt"; }
+  void describe(granlc::ParameterSet& ps) override { ps.add("steps", steps_, "1", "progress steps", granlc::Range::atLeast(0)); }
+  bool writesResultFile() const override { return false; }
+  void run(granlc::cli::RunContext&) override { throw std::logic_error("run() called"); }
+  void runWithoutResultFile(granlc::cli::CommandContext& ctx) override {
+    granlc::cli::ProgressLine progress(ctx);
+    for (int i = 0; i < steps_; ++i) progress.update("step", static_cast<std::size_t>(i + 1), static_cast<std::size_t>(steps_), "");
+    progress.finish();
+    std::ofstream(ctx.outPath) << "own output\n";
+    ctx.summary["progress"] = ctx.progress;
+    ctx.summary["out_path"] = ctx.outPath;
+  }
+
+ private:
+  int steps_ = 3;
+};
+
+}  // namespace
+
+TEST_F(CliTest, CommandWithoutResultFileGetsItsOutPathAndNoHdf5) {
+  const std::vector<granlc::cli::CommandFactory> cmds{
+      [] { return std::unique_ptr<granlc::cli::Command>(new ImageProbeCommand()); }};
+  const std::string txt = (dir_ / "own.txt").string();
+  const Result r = runWith({"image-probe", "--out", txt, "--json"}, &cmds);
+  ASSERT_EQ(r.code, 0) << r.err;
+  expectNoOutput({"own.txt"});  // no .h5, no temporary file
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j.at("out_path"), txt);
+  EXPECT_EQ(j.at("output"), txt);
+  EXPECT_EQ(j.at("command"), "image-probe");
+  // Not a terminal (a string stream): no progress line, no '\r' anywhere.
+  EXPECT_EQ(j.at("progress"), false);
+  EXPECT_FALSE(contains(r.err, "\r")) << r.err;
+  EXPECT_FALSE(contains(r.err, "granlc image-probe: wrote")) << r.err;
+}
+
+TEST(ProgressLine, DrawsOnlyWhenEnabledAndEndsTheLine) {
+  std::ostringstream on, off;
+  {
+    granlc::cli::ProgressLine p(&on, true);
+    p.update("sweep: point", 1, 4, "(alpha 2)");
+    p.update("sweep: point", 2, 4, "");
+    p.finish();
+    granlc::cli::ProgressLine q(&off, false);
+    q.update("sweep: point", 1, 4, "(alpha 2)");
+    q.update("text");
+  }
+  EXPECT_TRUE(off.str().empty()) << off.str();
+  const std::string s = on.str();
+  EXPECT_EQ(s.front(), '\r');
+  EXPECT_EQ(s.back(), '\n');
+  EXPECT_TRUE(contains(s, "sweep: point 1/4 (alpha 2)  elapsed 0s  left ")) << s;
+  EXPECT_TRUE(contains(s, "sweep: point 2/4")) << s;
+  EXPECT_EQ(lineCount(s), 1u);
+  EXPECT_EQ(granlc::cli::ProgressLine::duration(65.0), "1m05s");
+  EXPECT_EQ(granlc::cli::ProgressLine::duration(3725.0), "1h02m");
+  EXPECT_EQ(granlc::cli::ProgressLine::duration(-1.0), "?");
 }
 
 // The real executable: the same front end with the commands compiled into it.

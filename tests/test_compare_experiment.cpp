@@ -140,11 +140,11 @@ TEST_F(CompareExperimentTest, SampledHistogramsRecoverTheirSqrtJsd) {
 
 TEST_F(CompareExperimentTest, WritesFigureCsvAndRecord) {
   const CliRun r = compare("--hist " + quoted(fixtures_ / "vm_sampled.csv") +
-                           " --alpha 5 --phi 0.6 --dpi 100 --width 3.4 --height 2.4 --out c.png");
+                           " --alpha 5 --phi 0.6 --dpi 100 --width 3.4 --height 2.4 --out c.png --json");
   ASSERT_EQ(r.code, 0) << r.err;
   ASSERT_TRUE(fs::exists(dir_ / "c.png"));
   ASSERT_TRUE(fs::exists(dir_ / "c.csv"));
-  ASSERT_TRUE(fs::exists(dir_ / "c.h5"));
+  EXPECT_FALSE(fs::exists(dir_ / "c.h5"));  // the numbers are in the CSV and the summary
   std::string cmd = "/usr/bin/python3 ";
   cmd += quoted(fs::path(GRANLC_SOURCE_DIR) / "tests/fixtures/check_image.py");
   cmd += ' ';
@@ -160,13 +160,25 @@ TEST_F(CompareExperimentTest, WritesFigureCsvAndRecord) {
   ASSERT_EQ(px["panels"].size(), 1u);
   EXPECT_FALSE(px["panels"][0]["xlabel"].get<std::string>().empty());
   EXPECT_FALSE(px["panels"][0]["ylabel"].get<std::string>().empty());
-  granlc::io::H5Input in((dir_ / "c.h5").string());
-  EXPECT_EQ(in.attributeString("/config", "command"), "compare-experiment");
-  EXPECT_NEAR(in.readDouble("/observables/sqrt_jsd"), expected_["vm_sampled"]["sqrt_jsd"].get<double>(), 1e-6);
-  // theory g per degree is normalised over [-90, 90]
-  const auto g = in.readDoubles("/theory/g");
+  const auto s = nlohmann::json::parse(r.out);
+  EXPECT_EQ(s["output"], "c.png");
+  EXPECT_NEAR(s["sqrt_jsd"].get<double>(), expected_["vm_sampled"]["sqrt_jsd"].get<double>(), 1e-6);
+  // theory g per degree (CSV series "theory g [1/deg]") is normalised over [-90, 90]
+  std::ifstream csv(dir_ / "c.csv");
+  std::string line;
+  std::vector<double> x, g;
+  while (std::getline(csv, line)) {
+    if (line.rfind("0,theory g [1/deg],", 0) != 0) continue;
+    std::stringstream ls(line.substr(std::string("0,theory g [1/deg],").size()));
+    std::string a, b;
+    std::getline(ls, a, ',');
+    std::getline(ls, b, ',');
+    x.push_back(std::stod(a));
+    g.push_back(std::stod(b));
+  }
+  ASSERT_EQ(g.size(), 361u);
   double sum = 0.0;
-  for (std::size_t i = 0; i + 1 < g.size(); ++i) sum += 0.5 * (g[i] + g[i + 1]) * 0.5;
+  for (std::size_t i = 0; i + 1 < g.size(); ++i) sum += 0.5 * (g[i] + g[i + 1]) * (x[i + 1] - x[i]);
   EXPECT_NEAR(sum, 1.0, 1e-3);
 }
 

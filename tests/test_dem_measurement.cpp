@@ -542,6 +542,46 @@ TEST(DemMeasurement, WriterProducesEveryDocumentedDataset) {
   std::filesystem::remove(path);
 }
 
+// I = γ̇ d √(ρ/⟨P_yy⟩) from the window mean of a strongly fluctuating P_yy (uniform on
+// [0.5, 1.5]: var/P² = 1/12), computed here independently from the same samples; the mean of
+// the per-sample γ̇ d/√P would be larger by ≈ (3/8) var/P² ≈ 3 %.
+TEST(DemMeasurement, InertialNumberFromTheMeanPressure) {
+  const auto s = smallRun(100, 50, 5);
+  auto ts = approachSeries(0.5, 0.01, 9);  // γ̇ = 0.1 (time = strain / 0.1)
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> u(0.5, 1.5);
+  for (auto& p : ts["Pyy"]) p = u(rng);
+  MeasurementOptions opt;
+  opt.window.start = 20.0;
+  opt.diameter = 2.0;
+  const auto m = measure(s, ts, opt);
+  double sum = 0.0, sumI = 0.0, sum2 = 0.0;
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < ts["strain"].size(); ++i) {
+    const double g = ts["strain"][i];
+    if (g < m.window.start || g > m.window.end) continue;
+    const double p = ts["Pyy"][i];
+    sum += p;
+    sum2 += p * p;
+    sumI += 0.1 * 2.0 / std::sqrt(p);
+    ++n;
+  }
+  ASSERT_GT(n, 50u);
+  const double meanP = sum / static_cast<double>(n);
+  const double varP = sum2 / static_cast<double>(n) - meanP * meanP;
+  const double expected = 0.1 * 2.0 / std::sqrt(meanP);
+  EXPECT_NEAR(m.Pyy.value, meanP, 1e-12);
+  EXPECT_NEAR(m.inertial_number.value, expected, 1e-12 * expected);
+  // The per-sample mean is biased upwards by about (3/8) var/P² (here ≈ 3 %).
+  const double perSample = sumI / static_cast<double>(n);
+  EXPECT_GT(perSample / expected - 1.0, 0.5 * 0.375 * varP / (meanP * meanP));
+  // δI = I δ⟨P⟩ / (2⟨P⟩), and δ⟨P⟩ is of the order of the i.i.d. value sd/√n.
+  EXPECT_NEAR(m.inertial_number.error, 0.5 * expected * m.Pyy.error / m.Pyy.value, 1e-12);
+  const double iid = std::sqrt(varP / static_cast<double>(n));
+  EXPECT_GT(m.Pyy.error, 0.5 * iid);
+  EXPECT_LT(m.Pyy.error, 2.0 * iid);
+}
+
 TEST(RunFileReader, RoundTripAndRemeasure) {
   const auto s = smallRun(60, 200, 12);
   const auto ts = approachSeries(0.5, 0.01, 9);

@@ -114,7 +114,8 @@ TEST_P(PlotKindTest, RendersNonBlankImageOfRequestedSizeWithLabelledAxes) {
   EXPECT_EQ(summary["kind"], kind);
   ASSERT_TRUE(fs::exists(dir_ / "fig.png"));
   ASSERT_TRUE(fs::exists(dir_ / "fig.csv"));
-  ASSERT_TRUE(fs::exists(dir_ / "fig.h5"));
+  EXPECT_FALSE(fs::exists(dir_ / "fig.h5"));  // plot writes no HDF5 file
+  EXPECT_EQ(summary["output"], "fig.png");
   const auto px = check("fig.png", "fig.csv");
   EXPECT_EQ(px["width"], 340);
   EXPECT_EQ(px["height"], 250);

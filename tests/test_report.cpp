@@ -141,7 +141,7 @@ TEST_F(ReportTest, SelfContainedPageLoadsInChromiumWithEveryFigureAndNoConsoleEr
   for (const char* section : {"Configurations", "Measured values", "Diagnostics", "±", "dem_a5_mu0.1.h5",
                               "solve_a5.h5", "fig-distribution", "fig-jsd-map"})
     EXPECT_NE(page.find(section), std::string::npos) << section;
-  EXPECT_TRUE(fs::exists(out_ / "report.h5"));
+  EXPECT_FALSE(fs::exists(out_ / "report.h5"));  // report writes no HDF5 file
   // loads in headless Chromium without console messages and shows every figure it lists
   const BrowserView v = browse(out_ / "report.html");
   EXPECT_EQ(v.listed, 11);

@@ -2,12 +2,15 @@
 #include "cli/driver/Driver.hpp"
 
 #include <algorithm>
+#include <iostream>
 #include <cmath>
 #include <memory>
 #include <ostream>
 #include <set>
 #include <stdexcept>
 #include <string>
+
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -140,6 +143,14 @@ void applyConfiguration(const CommandEntry& e) {
   e.params->checkAll();
 }
 
+std::string oneLine(std::string s) {
+  std::replace(s.begin(), s.end(), '\n', ' ');
+  while (!s.empty() && s.back() == ' ') s.pop_back();
+  return s;
+}
+
+bool stderrIsTerminal() { return ::isatty(STDERR_FILENO) != 0; }
+
 void printWarnings(const nlohmann::json& summary, const std::string& prefix, std::ostream& err) {
   const auto it = summary.find("warnings");
   if (it == summary.end() || !it->is_array()) return;
@@ -158,31 +169,58 @@ int execute(CommandEntry& e, std::ostream& out, std::ostream& err) {
   std::ostream& log = e.quiet ? static_cast<std::ostream&>(devnull) : (e.json ? err : out);
   const std::string name = e.command->name();
   nlohmann::json summary = nlohmann::json::object();
-  {
+  // Progress lines only on a terminal: `err` must be the process's stderr and a tty.
+  const bool progress = !e.quiet && &err == &std::cerr && stderrIsTerminal();
+  CommandContext base{summary, log, e.quiet, e.outFile, &err, progress};
+  const bool resultFile = e.command->writesResultFile();
+  if (resultFile) {
     // Destroyed (temporary file removed) before the caller reports an exception.
     io::H5Output h5(e.outFile);
-    RunContext ctx{h5, summary, log, e.quiet};
+    RunContext ctx{base, h5};
     e.command->run(ctx);
     h5.writeConfig(*e.params);
     h5.commit();
+  } else {
+    e.command->runWithoutResultFile(base);
   }
   if (!summary.is_object()) summary = nlohmann::json{{"result", summary}};
   summary["command"] = name;
-  summary["output"] = e.outFile;
+  if (!summary.contains("output")) summary["output"] = e.outFile;
   summary["granlc_version"] = kVersion;
   if (!summary.contains("config")) summary["config"] = io::configToJson(*e.params);
   printWarnings(summary, "granlc " + name, err);
-  if (!e.quiet) log << "granlc " << name << ": wrote " << e.outFile << '\n';
+  if (!e.quiet && resultFile) log << "granlc " << name << ": wrote " << e.outFile << '\n';
   if (e.json)
     out << summary.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) << '\n';
   out.flush();
   return 0;
 }
 
-std::string oneLine(std::string s) {
-  std::replace(s.begin(), s.end(), '\n', ' ');
-  while (!s.empty() && s.back() == ' ') s.pop_back();
-  return s;
+
+// The subcommand named on the command line (the first argument that is one), or null.
+const CommandEntry* namedCommand(int argc, char** argv,
+                                 const std::vector<std::unique_ptr<CommandEntry>>& entries) {
+  for (int i = 1; i < argc; ++i)
+    for (const auto& e : entries)
+      if (e->command->name() == argv[i]) return e.get();
+  return nullptr;
+}
+
+// One line for a CLI11 usage error: "granlc <cmd>: error: unknown option --foo (see
+// granlc <cmd> --help)". CLI11's own text would add "Run with --help ..." on a second line.
+std::string usageError(const CLI::ParseError& pe, int argc, char** argv,
+                       const std::vector<std::unique_ptr<CommandEntry>>& entries) {
+  const CommandEntry* e = namedCommand(argc, argv, entries);
+  const std::string prog = e ? "granlc " + e->command->name() : std::string("granlc");
+  std::string message = oneLine(pe.what());
+  if (dynamic_cast<const CLI::ExtrasError*>(&pe) != nullptr) {
+    // "The following argument(s) was/were not expected: --foo 1"
+    const auto colon = message.find(": ");
+    std::string first = colon == std::string::npos ? message : message.substr(colon + 2);
+    first = first.substr(0, first.find(' '));
+    message = (!first.empty() && first[0] == '-' ? "unknown option " : "unexpected argument ") + first;
+  }
+  return prog + ": error: " + message + " (see " + prog + " --help)";
 }
 
 }  // namespace
@@ -206,9 +244,13 @@ int runGranlc(int argc, char** argv, std::ostream& out, std::ostream& err,
     try {
       app.parse(argc, argv);
     } catch (const CLI::ParseError& pe) {
-      const int code = app.exit(pe, out, err);
-      out.flush();
-      return code == 0 ? 0 : 2;
+      if (pe.get_exit_code() == 0) {  // --help, --version
+        app.exit(pe, out, err);
+        out.flush();
+        return 0;
+      }
+      err << usageError(pe, argc, argv, entries) << '\n';
+      return 2;
     }
     for (auto& e : entries) {
       if (!e->app->parsed()) continue;

@@ -9,7 +9,13 @@
 // TOML file (--config) overrides them, flags override the file. Then checkAll(), then
 // Command::run with an H5Output on --out (default Command::defaultOutput()); on success
 // the /config attributes are written, the file is committed (renamed into place) and,
-// with --json, the summary is printed to `out` as one line of JSON. The summary always
+// with --json, the summary is printed to `out` as one line of JSON. A command whose
+// writesResultFile() is false gets no H5Output: runWithoutResultFile() is called with
+// --out in ctx.outPath (its own image/page path), and nothing else is written here.
+// Unknown options: one line "granlc <cmd>: error: unknown option --foo (see granlc <cmd>
+// --help)", exit 2; other usage errors likewise end with "(see granlc <cmd> --help)".
+// The progress flag of the context is set when `err` is std::cerr, stderr is a terminal
+// (isatty) and not --quiet; progress lines go to `err`. The summary always
 // contains "command", "output", "granlc_version" and "config" (unless run() set it).
 // The human log (RunContext::log) is `out`, or `err` with --json, or discarded with
 // --quiet. Strings in summary["warnings"] (if run() adds them) are printed to `err`

@@ -25,7 +25,6 @@ std::string withExtension(const std::string& p, const std::string& ext) {
 ImageOutput::ImageOutput(std::string defaultPath, std::vector<std::string> extensions)
     : path_(std::move(defaultPath)), extensions_(std::move(extensions)) {}
 
-std::string ImageOutput::recordPath(const std::string& image) { return withExtension(image, ".h5"); }
 std::string ImageOutput::csvPath(const std::string& image) { return withExtension(image, ".csv"); }
 
 void ImageOutput::bind(CLI::App& sub) {
@@ -34,14 +33,13 @@ void ImageOutput::bind(CLI::App& sub) {
   std::string allowed;
   for (const auto& e : extensions_) allowed += (allowed.empty() ? "" : " or ") + e;
   out->description("output file (" + allowed + ", default " + path_ +
-                   "); the configuration and the numbers drawn also go to the same name with .h5");
-  out->transform(CLI::Validator(
+                   "); the data drawn go to the same name with .csv");
+  out->check(CLI::Validator(
       [this, allowed](std::string& value) -> std::string {
         const std::string ext = lowerExtension(value);
         if (std::find(extensions_.begin(), extensions_.end(), ext) == extensions_.end())
           return "must be a " + allowed + " file, got '" + value + "'";
         path_ = value;
-        value = recordPath(value);
         return std::string();
       },
       "FILE"));
