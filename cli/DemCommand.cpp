@@ -1,4 +1,5 @@
-// `granlc dem`: the Discrete Element run of DESIGN.md §4 (spheres in this version) —
+// `granlc dem`: the Discrete Element run of DESIGN.md §4 (spheres, spheroids and
+// superellipsoid rods: docs/dem-shapes.md) —
 // insertion, compression, shear in a Lees–Edwards box at constant normal stress or volume,
 // the time series, the snapshots and the steady-state measurement (docs/dem.md, output
 // layout; docs/dem-command.md for the user's view).
@@ -66,7 +67,8 @@ class DemCommand final : public granlc::cli::Command {
  public:
   std::string name() const override { return "dem"; }
   std::string description() const override {
-    return "Discrete Element shear run of frictional spheres at constant normal stress or volume (Lees-Edwards box)";
+    return "Discrete Element shear run of frictional spheres, spheroids or rods at constant normal stress or volume "
+           "(Lees-Edwards box)";
   }
   std::string defaultOutput() const override { return "granlc-dem.h5"; }
   void describe(granlc::ParameterSet& params) override { config_.describe(params); }
@@ -156,6 +158,11 @@ void DemCommand::run(granlc::cli::RunContext& ctx) {
   s["strain"] = sim->strain();
   s["grains"] = sim->engine().particles().size();
   s["neighbor_builds"] = sim->engine().builds();
+  s["shape"] = config_.shape;
+  s["newton_failures"] = sim->engine().totalNewtonFailures();
+  if (sim->engine().totalNewtonFailures() > 0)
+    s["warnings"].push_back(fmt::format("{} contact detections failed (Newton); those pairs got no force in that step",
+                                        sim->engine().totalNewtonFailures()));
   s["wall_seconds"] = wall;
   s["steps_per_second"] = granlc::io::jsonNumber(static_cast<double>(sessionSteps) / wall);
   s["phi_final"] = sim->packingFraction();

@@ -73,15 +73,29 @@ void Checkpoint::write(const std::string& path, const CheckpointData& d) {
   out.write("neighbor/version", static_cast<std::int64_t>(d.neighbor.version));
 
   std::vector<std::int64_t> idI, idJ;
-  std::vector<Vec3> spring;
+  std::vector<Vec3> spring, warmPoint;
+  std::vector<std::int64_t> active, warmOwner;
+  std::vector<double> warmMu;
+  bool anyWarm = false;
   for (const auto& e : d.contacts) {
     idI.push_back(static_cast<std::int64_t>(e.idI));
     idJ.push_back(static_cast<std::int64_t>(e.idJ));
     spring.push_back(e.state.spring);
+    active.push_back(e.active ? 1 : 0);
+    warmOwner.push_back(e.warm.valid ? static_cast<std::int64_t>(e.warmOwner) : 0);
+    warmPoint.push_back(e.warm.pointInBodyI);
+    warmMu.push_back(e.warm.mu);
+    anyWarm = anyWarm || e.warm.valid || !e.active;
   }
   out.write("contacts/id_i", idI);
   out.write("contacts/id_j", idJ);
   writeVec3(out, "contacts/spring", spring);
+  if (anyWarm) {  // non-spherical grains: the warm starts (docs/dem-shapes.md)
+    out.write("contacts/active", active);
+    out.write("contacts/warm_owner", warmOwner);  // 0: no warm start
+    writeVec3(out, "contacts/warm_point", warmPoint);
+    out.write("contacts/warm_mu", warmMu);
+  }
 
   for (const auto& [k, v] : d.scalars) out.write("state/" + k, v);
   for (const auto& [k, v] : d.counters) out.write("state/counter_" + k, v);
@@ -148,11 +162,32 @@ CheckpointData Checkpoint::read(const std::string& path) {
   const std::vector<std::int64_t> idI = in.readInts("contacts/id_i"), idJ = in.readInts("contacts/id_j");
   if (idJ.size() != idI.size()) throw InputError(path + ": checkpoint contact arrays differ in size");
   const std::vector<Vec3> spring = unflatten(in.readDoubles("contacts/spring"), idI.size(), "contacts/spring", path);
+  const bool warm = in.exists("contacts/warm_owner");
+  std::vector<std::int64_t> active, owner;
+  std::vector<Vec3> warmPoint;
+  std::vector<double> warmMu;
+  if (warm) {
+    active = in.readInts("contacts/active");
+    owner = in.readInts("contacts/warm_owner");
+    warmPoint = unflatten(in.readDoubles("contacts/warm_point"), idI.size(), "contacts/warm_point", path);
+    warmMu = in.readDoubles("contacts/warm_mu");
+    if (active.size() != idI.size() || owner.size() != idI.size() || warmMu.size() != idI.size())
+      throw InputError(path + ": checkpoint warm-start arrays differ in size");
+  }
   for (std::size_t k = 0; k < idI.size(); ++k) {
     ContactHistory::Entry e;
     e.idI = static_cast<std::uint64_t>(idI[k]);
     e.idJ = static_cast<std::uint64_t>(idJ[k]);
     e.state.spring = spring[k];
+    if (warm) {
+      e.active = active[k] != 0;
+      if (owner[k] != 0) {
+        e.warm.valid = true;
+        e.warm.pointInBodyI = warmPoint[k];
+        e.warm.mu = warmMu[k];
+        e.warmOwner = static_cast<std::uint64_t>(owner[k]);
+      }
+    }
     d.contacts.push_back(e);
   }
 

@@ -28,17 +28,43 @@ void ContactHistory::remap(const Particles& p, const PairListView& list) {
       throw InputError(fmt::format("contact history: neighbour index {} out of range (N = {})", list.neighbors[k], p.size()));
   Map carry = std::move(pending_);
   pending_ = Map{};
+  // Old slots → canonical carried entries (imports take precedence: emplace keeps them).
+  const bool warmOld = warmEnabled_ && warm_.size() == active_.size() && rowId_.size() == active_.size();
   for (std::size_t k = 0; k < active_.size(); ++k) {
-    if (!active_[k]) continue;
-    const std::uint64_t a = keyI_[k], b = keyJ_[k];
-    ContactState s = state_[k];
-    if (a > b) s.spring = -s.spring;
-    carry.emplace(std::make_pair(std::min(a, b), std::max(a, b)), s);  // imports take precedence
+    const bool w = warmOld && warm_[k].valid;
+    if (!active_[k] && !w) continue;
+    Carried c;
+    std::uint64_t a = 0, b = 0;
+    if (active_[k]) {
+      a = keyI_[k];
+      b = keyJ_[k];
+      c.state = state_[k];
+      if (a > b) c.state.spring = -c.state.spring;
+    } else {
+      a = rowId_[k];
+      b = colId_[k];
+      c.active = false;
+    }
+    if (w) {
+      c.warm = warm_[k];
+      c.warmOwner = rowId_[k];
+    }
+    carry.emplace(std::make_pair(std::min(a, b), std::max(a, b)), c);
   }
   state_.assign(list.pairs, ContactState{});
   active_.assign(list.pairs, 0);
   keyI_.assign(list.pairs, 0);
   keyJ_.assign(list.pairs, 0);
+  if (warmEnabled_) {
+    warm_.assign(list.pairs, ContactWarmStart{});
+    rowId_.assign(list.pairs, 0);
+    colId_.assign(list.pairs, 0);
+    for (std::size_t i = 0; i < list.rows; ++i)
+      for (std::uint32_t k = list.offsets[i]; k < list.offsets[i + 1]; ++k) {
+        rowId_[k] = p.id[i];
+        colId_[k] = p.id[list.neighbors[k]];
+      }
+  }
   std::size_t found = 0;
   if (!carry.empty()) {
     for (std::size_t i = 0; i < list.rows; ++i) {
@@ -47,19 +73,32 @@ void ContactHistory::remap(const Particles& p, const PairListView& list) {
         const std::uint64_t a = p.id[i], b = p.id[j];
         auto it = carry.find(std::make_pair(std::min(a, b), std::max(a, b)));
         if (it == carry.end()) continue;
-        active_[k] = 1;
-        keyI_[k] = a;
-        keyJ_[k] = b;
-        state_[k] = it->second;
-        if (a > b) state_[k].spring = -state_[k].spring;
-        ++found;
+        const Carried& c = it->second;
+        if (c.active) {
+          ++found;
+          active_[k] = 1;
+          keyI_[k] = a;
+          keyJ_[k] = b;
+          state_[k] = c.state;
+          if (a > b) state_[k].spring = -state_[k].spring;
+        }
+        // the warm point lives in the body frame of its owner: kept only if that is still i
+        if (warmEnabled_ && c.warm.valid && c.warmOwner == a) warm_[k] = c.warm;
       }
     }
   }
-  dropped_ = carry.size() - std::min(found, carry.size());
+  std::size_t activeCarried = 0;
+  for (const auto& kv : carry) activeCarried += kv.second.active ? 1u : 0u;
+  dropped_ = activeCarried - std::min(found, activeCarried);
   bound_ = true;
   version_ = list.version;
   rows_ = list.rows;
+}
+
+std::size_t ContactHistory::validWarmCount() const {
+  std::size_t n = 0;
+  for (const ContactWarmStart& w : warm_) n += w.valid ? 1u : 0u;
+  return n;
 }
 
 std::size_t ContactHistory::activeCount() const {
@@ -68,9 +107,24 @@ std::size_t ContactHistory::activeCount() const {
 
 std::vector<ContactHistory::Entry> ContactHistory::entries() const {
   std::vector<Entry> out;
+  const bool warm = warmEnabled_ && warm_.size() == active_.size() && rowId_.size() == active_.size();
   for (std::size_t k = 0; k < active_.size(); ++k) {
-    if (!active_[k]) continue;
-    Entry e{keyI_[k], keyJ_[k], state_[k]};
+    const bool w = warm && warm_[k].valid;
+    if (!active_[k] && !w) continue;
+    Entry e;
+    if (active_[k]) {
+      e.idI = keyI_[k];
+      e.idJ = keyJ_[k];
+      e.state = state_[k];
+    } else {
+      e.idI = rowId_[k];
+      e.idJ = colId_[k];
+      e.active = false;
+    }
+    if (w) {
+      e.warm = warm_[k];
+      e.warmOwner = rowId_[k];
+    }
     if (e.idI > e.idJ) {
       std::swap(e.idI, e.idJ);
       e.state.spring = -e.state.spring;
@@ -78,7 +132,10 @@ std::vector<ContactHistory::Entry> ContactHistory::entries() const {
     // Pending imports replace the active entry at the next bind().
     if (!pending_.count(std::make_pair(e.idI, e.idJ))) out.push_back(e);
   }
-  for (const auto& [key, s] : pending_) out.push_back(Entry{key.first, key.second, s});
+  for (const auto& [key, c] : pending_) {
+    Entry e{key.first, key.second, c.state, c.active, c.warm, c.warmOwner};
+    out.push_back(e);
+  }
   std::sort(out.begin(), out.end(), [](const Entry& x, const Entry& y) {
     return x.idI != y.idI ? x.idI < y.idI : x.idJ < y.idJ;
   });
@@ -87,9 +144,17 @@ std::vector<ContactHistory::Entry> ContactHistory::entries() const {
 
 void ContactHistory::insert(const Entry& e) {
   if (e.idI == e.idJ) throw InputError("contact history: an entry needs two distinct grain ids");
-  ContactState s = e.state;
-  if (e.idI > e.idJ) s.spring = -s.spring;
-  pending_[std::make_pair(std::min(e.idI, e.idJ), std::max(e.idI, e.idJ))] = s;
+  Carried c;
+  c.state = e.state;
+  c.active = e.active;
+  if (e.warm.valid) {
+    if (e.warmOwner != e.idI && e.warmOwner != e.idJ)
+      throw InputError("contact history: a warm start's owner must be one of the pair's grains");
+    c.warm = e.warm;
+    c.warmOwner = e.warmOwner;
+  }
+  if (e.idI > e.idJ) c.state.spring = -c.state.spring;
+  pending_[std::make_pair(std::min(e.idI, e.idJ), std::max(e.idI, e.idJ))] = c;
 }
 
 void ContactHistory::clear() {
@@ -98,6 +163,9 @@ void ContactHistory::clear() {
   keyI_.clear();
   keyJ_.clear();
   pending_.clear();
+  warm_.clear();
+  rowId_.clear();
+  colId_.clear();
   bound_ = false;
   dropped_ = 0;
 }

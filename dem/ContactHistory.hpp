@@ -13,12 +13,21 @@
 // lists the pair the other way round, the spring changes sign. entries() exports the
 // canonical form id_i < id_j (ξ = displacement of id_j relative to id_i); insert()
 // imports the same (for checkpoints) and takes effect at the next bind().
+//
+// Warm starts (non-spherical grains, docs/dem-shapes.md): enableWarmStarts() allocates a
+// separate array of ContactWarmStart, one per slot, independent of `active` (a pair that
+// passed the prefilter but does not touch keeps its midway point too). The point is in the
+// body frame of the list's i (ShapeContact); Entry::warmOwner records that grain's id.
+// bind() carries valid warm starts over by key; when the new list has the pair the other
+// way round the warm start is dropped (a cold start is always correct). entries() exports
+// them with their owner, insert() imports them, so a checkpoint restores them exactly.
 #include <cstddef>
 #include <cstdint>
 #include <unordered_map>
 #include <vector>
 
 #include "dem/NeighborList.hpp"
+#include "dem/ShapeContact.hpp"
 #include "dem/Vec3.hpp"
 
 namespace granlc::dem {
@@ -56,6 +65,9 @@ class ContactHistory {
   struct Entry {
     std::uint64_t idI = 0, idJ = 0;  // entries(): idI < idJ
     ContactState state;
+    bool active = true;            // false: only a warm start is carried (no spring)
+    ContactWarmStart warm;         // valid only with warm starts enabled
+    std::uint64_t warmOwner = 0;   // id of the grain whose body frame holds warm.pointInBodyI
   };
 
   // Make the slots match the list (remap by key when list.version/size changed or imports
@@ -78,9 +90,17 @@ class ContactHistory {
     state_[k] = ContactState{};
   }
 
+  // Warm starts (allocated once enabled; call before bind()).
+  void enableWarmStarts() { warmEnabled_ = true; }
+  bool warmStartsEnabled() const { return warmEnabled_; }
+  ContactWarmStart& warm(std::size_t k) { return warm_[k]; }
+  const ContactWarmStart& warm(std::size_t k) const { return warm_[k]; }
+  std::size_t validWarmCount() const;
+
   std::size_t slots() const { return active_.size(); }
   std::size_t activeCount() const;
-  // Active entries in canonical form, sorted by (idI, idJ) (deterministic).
+  // Active entries (and, with warm starts, the slots holding only a valid warm start,
+  // active = false) in canonical form, sorted by (idI, idJ) (deterministic).
   std::vector<Entry> entries() const;
   // Queue an entry (any orientation; stored canonically) for the next bind().
   void insert(const Entry& e);
@@ -94,13 +114,23 @@ class ContactHistory {
       return std::hash<std::uint64_t>()(k.first * 0x9E3779B97F4A7C15ull ^ k.second);
     }
   };
-  using Map = std::unordered_map<std::pair<std::uint64_t, std::uint64_t>, ContactState, KeyHash>;
+  struct Carried {
+    ContactState state;
+    bool active = true;
+    ContactWarmStart warm;
+    std::uint64_t warmOwner = 0;
+  };
+  using Map = std::unordered_map<std::pair<std::uint64_t, std::uint64_t>, Carried, KeyHash>;
 
   void remap(const Particles& p, const PairListView& list);
 
   std::vector<ContactState> state_;
   std::vector<std::uint8_t> active_;
   std::vector<std::uint64_t> keyI_, keyJ_;
+  // warm starts: per slot, and the ids of the slot's row i and partner j at the last bind
+  bool warmEnabled_ = false;
+  std::vector<ContactWarmStart> warm_;
+  std::vector<std::uint64_t> rowId_, colId_;
   Map pending_;
   bool bound_ = false;
   std::uint64_t version_ = 0;

@@ -11,10 +11,27 @@
 namespace granlc::dem {
 
 void DemConfig::describe(ParameterSet& ps) {
-  ps.add("shape", shape, "grain shape (spheres in this version)", {"sphere"});
+  ps.add("shape", shape,
+         "grain shape: sphere, spheroid (prolate, aspect alpha), superellipsoid (exponents n1, n2) or rod "
+         "(= superellipsoid, default n1 = 5, n2 = 2)",
+         {"sphere", "spheroid", "superellipsoid", "rod"});
+  ps.add("alpha", alpha, "1", "aspect ratio c/a of spheroids and superellipsoids", Range::closed(1.0, 10.0));
+  ps.add("n1", n1, "1", "superellipsoid exponent along the axis (profile; rods 5)", Range::closed(2.0, 100.0));
+  ps.add("n2", n2, "1", "superellipsoid exponent of the cross-section (2: circular)", Range::closed(2.0, 100.0));
+  ps.add("radius-model", radius_model,
+         "R* of non-spherical contacts: curvature (Gaussian curvature, capped; the authors' choice), "
+         "mean-curvature, or volume-equivalent (constant per pair, energy-conserving)",
+         {"curvature", "mean-curvature", "volume-equivalent"});
+  ps.add("radius-cap", radius_cap, "1", "local contact radius <= radius-cap x the long semi-axis", Range::positive());
+  ps.add("newton-tolerance", newton_tolerance, "1", "midway-point Newton tolerance (scaled residual)",
+         Range::open(0.0, 1e-3));
+  ps.add("newton-max-iterations", newton_max_iterations, "1", "midway-point Newton iterations before a failure",
+         Range::closed(5, 1000));
   ps.add("grains", grains, "1", "number of grains N", Range::atLeast(2));
-  ps.add("polydispersity", polydispersity, "1", "diameters uniform in [1-d, 1+d] x nominal (number-mean 1)",
-         Range{0.0, 1.0, false, true});
+  ps.add("polydispersity", polydispersity, "1",
+         "volume-equivalent diameters uniform in [1-d, 1+d] x nominal (number-mean 1); -1: automatic (0.2, "
+         "superellipsoids/rods 0)",
+         Range{-1.0, 1.0, false, true});
   ps.add("read-data", read_data, "start from this LAMMPS data file (atom style sphere) instead of inserting grains");
   ps.add("mode", mode, "stress: constant normal stress P_yy = pressure; volume: constant packing fraction phi",
          {"stress", "volume"});
@@ -67,6 +84,14 @@ void DemConfig::describe(ParameterSet& ps) {
   measurement.describe(ps, false);
 }
 
+double DemConfig::effectivePolydispersity() const {
+  if (polydispersity >= 0.0) return polydispersity;
+  return (shape == "superellipsoid" || shape == "rod") ? 0.0 : 0.2;
+}
+
+double DemConfig::shapeN1() const { return (shape == "superellipsoid" || shape == "rod") ? n1 : 2.0; }
+double DemConfig::shapeN2() const { return (shape == "superellipsoid" || shape == "rod") ? n2 : 2.0; }
+
 double DemConfig::youngsModulus() const { return std::pow(kappa, 1.5) * pressure; }
 
 void DemConfig::validate() const {
@@ -75,6 +100,8 @@ void DemConfig::validate() const {
   if (strain_stats >= strain_end && snapshots > 0 && shear_steps == 0)
     throw ParameterError("strain-stats", fmt::format("< strain-end = {}", strain_end), fmt::format("{}", strain_stats));
   measurement.validate();
+  if (polydispersity < 0.0 && polydispersity != -1.0)
+    throw ParameterError("polydispersity", "-1 (automatic) or in [0, 1)", fmt::format("{}", polydispersity));
   if (!read_data.empty() && shape != "sphere")
     throw ParameterError("shape", "sphere with read-data", shape);
 }

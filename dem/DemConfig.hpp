@@ -21,9 +21,16 @@ namespace granlc::dem {
 
 struct DemConfig {
   // Grains.
-  std::string shape = "sphere";        // sphere (spheroids and rods: DEM part 2)
+  std::string shape = "sphere";        // sphere | spheroid | superellipsoid | rod (= superellipsoid)
+  double alpha = 3.0;                  // aspect ratio c/a of spheroids and rods, [1, 10]
+  double n1 = 5.0, n2 = 2.0;           // superellipsoid exponents (rods: 5, 2), [2, 100]
+  std::string radius_model = "curvature";  // R*: curvature (Gaussian, capped) | mean-curvature | volume-equivalent
+  double radius_cap = 1.0;             // local radius ≤ cap × max(a, c)
+  double newton_tolerance = 1e-11;     // ShapeContactOptions::tolerance
+  int newton_max_iterations = 40;      // ShapeContactOptions::maxIterations
   int grains = 2000;                   // N >= 2
-  double polydispersity = 0.2;         // δ: diameters uniform in [1 − δ, 1 + δ] × nominal
+  double polydispersity = -1.0;        // δ: diameters uniform in [1 − δ, 1 + δ] × nominal;
+                                       // −1: automatic (0.2; 0 for superellipsoids/rods)
   std::string read_data;               // start from a LAMMPS data file (atom style sphere)
   // Box and loading.
   std::string mode = "stress";         // stress (constant P_yy) | volume (constant φ)
@@ -80,6 +87,11 @@ struct DemConfig {
   // the measurement options, which do not change the trajectory).
   static bool isRunControlKey(const std::string& key);
   double youngsModulus() const;
+  bool shaped() const { return shape != "sphere"; }
+  double effectivePolydispersity() const;
+  // The grain shape of the run (volume-equivalent diameter 1; spheres: radius 1/2).
+  double shapeN1() const;
+  double shapeN2() const;
 };
 
 }  // namespace granlc::dem

@@ -11,13 +11,24 @@ DemEngine::DemEngine(Particles particles, const LeesEdwardsBox& box, const Hertz
       options_(options),
       list_(options.skin),
       forces_(contact),
-      verlet_(rotation_) {}
+      shapeForces_(p_.shaped() ? std::make_unique<ShapeForceLoop>(contact, options.shapeContact) : nullptr),
+      verlet_(p_.shaped() ? static_cast<const RotationIntegrator&>(noSquish_)
+                          : static_cast<const RotationIntegrator&>(rotation_)) {
+  if (p_.shaped()) NoSquishRotation::validate(p_);
+}
+
+void DemEngine::computeForces() {
+  if (shapeForces_)
+    shapeForces_->compute(p_, box_, list_, options_.dt);
+  else
+    forces_.compute(p_, box_, list_, options_.dt);
+}
 
 void DemEngine::initialize() {
   box_.wrapAll(p_);
   list_.build(p_, box_);
   ++builds_;
-  forces_.compute(p_, box_, list_, options_.dt);
+  computeForces();
 }
 
 void DemEngine::step() {
@@ -27,17 +38,17 @@ void DemEngine::step() {
     list_.build(p_, box_);
     ++builds_;
   }
-  forces_.compute(p_, box_, list_, dt);
+  computeForces();
   verlet_.secondHalf(p_, dt);
   if (options_.momentumRemoval) MomentumControl::removeDrift(p_, box_);
 }
 
 Mat3 DemEngine::pressureTensor() const {
-  return (MomentumControl::kineticTensor(p_, box_) + forces_.statistics().virial) / box_.volume();
+  return (MomentumControl::kineticTensor(p_, box_) + contactStatistics().virial) / box_.volume();
 }
 
 double DemEngine::pressureYY() const {
-  return (MomentumControl::kineticYY(p_) + forces_.statistics().virial(1, 1)) / box_.volume();
+  return (MomentumControl::kineticYY(p_) + contactStatistics().virial(1, 1)) / box_.volume();
 }
 
 double DemEngine::pressureMean() const {
@@ -46,12 +57,12 @@ double DemEngine::pressureMean() const {
     double vx = p_.v[i].x() - box_.streamingVelocity(p_.x[i].y());
     k += p_.mass[i] * (vx * vx + p_.v[i].y() * p_.v[i].y() + p_.v[i].z() * p_.v[i].z());
   }
-  return (k + forces_.statistics().virial.trace()) / (3.0 * box_.volume());
+  return (k + contactStatistics().virial.trace()) / (3.0 * box_.volume());
 }
 
 double DemEngine::totalEnergy() const {
   const auto [t, r] = MomentumControl::kineticEnergies(p_, box_);
-  return t + r + forces_.statistics().normalEnergy;
+  return t + r + contactStatistics().normalEnergy;
 }
 
 }  // namespace granlc::dem

@@ -8,13 +8,22 @@
 //   needsRebuild() → forces (ContactForceLoop) → secondHalf (kick) → remove the momentum
 //   drift (optional).
 // No allocation happens per step (the list and the force loop keep their buffers).
+//
+// Shapes (docs/dem-shapes.md): when the grains carry shapes (Particles::shaped()), the
+// forces come from ShapeForceLoop (prefilter → midway-point Newton → the same contact law)
+// and the rotation from NoSquishRotation; spheres keep ContactForceLoop and SphereRotation.
+// contactStatistics() and history() give the active loop's.
 #include <cstdint>
+#include <memory>
 
 #include "dem/ContactForceLoop.hpp"
 #include "dem/HertzMindlinContact.hpp"
 #include "dem/LeesEdwardsBox.hpp"
 #include "dem/NeighborList.hpp"
 #include "dem/Particles.hpp"
+#include "dem/NoSquishRotation.hpp"
+#include "dem/ShapeContact.hpp"
+#include "dem/ShapeForceLoop.hpp"
 #include "dem/SphereRotation.hpp"
 #include "dem/VelocityVerlet.hpp"
 
@@ -26,6 +35,7 @@ class DemEngine {
     double dt = 1e-3;
     double skin = 0.3;
     bool momentumRemoval = true;
+    ShapeContactOptions shapeContact;  // used only for shaped grains
   };
 
   DemEngine(Particles particles, const LeesEdwardsBox& box, const HertzMindlinContact::Params& contact,
@@ -44,6 +54,19 @@ class DemEngine {
   const NeighborList& neighbors() const { return list_; }
   ContactForceLoop& forces() { return forces_; }
   const ContactForceLoop& forces() const { return forces_; }
+  // The shape loop (null for spheres).
+  bool shaped() const { return shapeForces_ != nullptr; }
+  ShapeForceLoop* shapeForces() { return shapeForces_.get(); }
+  const ShapeForceLoop* shapeForces() const { return shapeForces_.get(); }
+  // The active loop's statistics and contact history.
+  const ContactStatistics& contactStatistics() const {
+    return shapeForces_ ? shapeForces_->statistics() : forces_.statistics();
+  }
+  ContactHistory& history() { return shapeForces_ ? shapeForces_->history() : forces_.history(); }
+  const ContactHistory& history() const { return shapeForces_ ? shapeForces_->history() : forces_.history(); }
+  // Newton failures of the shape loop: last step, and in total (0 for spheres).
+  std::size_t newtonFailures() const { return shapeForces_ ? shapeForces_->shapeStatistics().newtonFailures : 0; }
+  std::size_t totalNewtonFailures() const { return shapeForces_ ? shapeForces_->totalFailures() : 0; }
   const Options& options() const { return options_; }
   double dt() const { return options_.dt; }
 
@@ -64,9 +87,13 @@ class DemEngine {
   Options options_;
   NeighborList list_;
   ContactForceLoop forces_;
+  std::unique_ptr<ShapeForceLoop> shapeForces_;
   SphereRotation rotation_;
+  NoSquishRotation noSquish_;
   VelocityVerlet verlet_;
   std::uint64_t builds_ = 0;
+
+  void computeForces();
 };
 
 }  // namespace granlc::dem

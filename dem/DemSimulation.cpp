@@ -23,13 +23,37 @@ namespace granlc::dem {
 
 namespace {
 
+ShapeContactOptions shapeOptions(const DemConfig& c) {
+  ShapeContactOptions o;
+  o.tolerance = c.newton_tolerance;
+  o.maxIterations = c.newton_max_iterations;
+  o.radiusCap = c.radius_cap;
+  o.radius = c.radius_model == "volume-equivalent" ? EffectiveRadiusModel::VolumeEquivalent
+             : c.radius_model == "mean-curvature"  ? EffectiveRadiusModel::MeanCurvature
+                                                   : EffectiveRadiusModel::GaussianCurvature;
+  return o;
+}
+
+DemEngine::Options engineOptions(const DemConfig& c, double dt) {
+  DemEngine::Options o{dt, c.skin, c.momentum_removal, shapeOptions(c)};
+  return o;
+}
+
 HertzMindlinContact::Params contactParams(const DemConfig& c) {
   const MaterialParams material(c.youngsModulus(), c.poisson);
   return HertzMindlinContact::Params::fromMaterial(material, c.restitution, c.mu,
                                                    c.tensile == "clamp" ? TensileMode::Clamp : TensileMode::Keep);
 }
 
-double smallestRadius(const Particles& p) { return *std::min_element(p.radius.begin(), p.radius.end()); }
+// The grain size of the time step: the smallest radius (spheres) or semi-axis a (shapes).
+double smallestRadius(const Particles& p) {
+  if (p.shaped()) {
+    double a = p.semiAxes[0].x();
+    for (const Vec3& s : p.semiAxes) a = std::min(a, s.x());
+    return a;
+  }
+  return *std::min_element(p.radius.begin(), p.radius.end());
+}
 
 }  // namespace
 
@@ -59,8 +83,11 @@ DemSimulation::DemSimulation(const DemConfig& config) : config_(config), rng_(st
       notes_.push_back(fmt::format("{} grains from {} (the grains parameter is not used)", p.size(), config_.read_data));
     if (p.size() < 2) throw ParameterError("grains", ">= 2", std::to_string(p.size()));
   } else {
-    p = GrainGenerator(static_cast<std::size_t>(config_.grains), config_.polydispersity).generate(rng_);
-    L = Insertion::boxForPackingFraction(p, config_.phi_insert);
+    GrainGenerator gen(static_cast<std::size_t>(config_.grains), config_.effectivePolydispersity());
+    if (config_.shaped()) gen.withShape(config_.alpha, config_.shapeN1(), config_.shapeN2());
+    p = gen.generate(rng_);
+    L = config_.shaped() ? Insertion::boxForBoundingPackingFraction(p, config_.phi_insert)
+                         : Insertion::boxForPackingFraction(p, config_.phi_insert);
     const LeesEdwardsBox box(L, 0.0);
     if (config_.insertion == "sequential") {
       Insertion::sequential(p, box, rng_);
@@ -91,11 +118,11 @@ DemSimulation::DemSimulation(const DemConfig& config) : config_(config), rng_(st
   double dt = config_.dt;
   if (dt == 0.0) {
     const double vref = std::max(shearRate_ * L.y(), std::sqrt(config_.pressure));
-    const double density = p.mass[0] / (4.0 / 3.0 * std::numbers::pi * std::pow(p.radius[0], 3));
+    const double density = p.shaped() ? p.mass[0] / p.shape[0].volume()
+                                      : p.mass[0] / (4.0 / 3.0 * std::numbers::pi * std::pow(p.radius[0], 3));
     dt = TimeStep::automatic(config_.dt_fraction, rmin, density, config_.youngsModulus(), config_.poisson, vref);
   }
-  engine_ = std::make_unique<DemEngine>(std::move(p), box, contactParams(config_),
-                                        DemEngine::Options{dt, config_.skin, config_.momentum_removal});
+  engine_ = std::make_unique<DemEngine>(std::move(p), box, contactParams(config_), engineOptions(config_, dt));
   setupCommon();
   engine_->initialize();
   targetVolume_ = solidVolume_ / config_.phi;
@@ -146,11 +173,17 @@ DemSimulation::DemSimulation(const DemConfig& config, const CheckpointData& ck) 
   targetVolume_ = scalar("target_volume");
   solidVolume_ = scalar("solid_volume");
   strain_ = scalar("strain");
-  engine_ = std::make_unique<DemEngine>(ck.particles, box, contactParams(config_),
-                                        DemEngine::Options{scalar("dt"), config_.skin, config_.momentum_removal});
+  Particles particles = ck.particles;
+  if (config_.shaped()) particles.setShapes(config_.shapeN1(), config_.shapeN2());
+  engine_ = std::make_unique<DemEngine>(std::move(particles), box, contactParams(config_),
+                                        engineOptions(config_, scalar("dt")));
   setupCommon();
   engine_->neighbors().restore(engine_->particles(), ck.neighbor);
-  for (const auto& e : ck.contacts) engine_->forces().history().insert(e);
+  for (const auto& e : ck.contacts) engine_->history().insert(e);
+  if (engine_->shapeForces()) {
+    const auto it = ck.counters.find("newton_failures");
+    engine_->shapeForces()->setTotalFailures(it == ck.counters.end() ? 0 : static_cast<std::size_t>(it->second));
+  }
   engine_->setBuilds(static_cast<std::uint64_t>(counter("builds")));
   step_ = counter("step");
   stageStep_ = counter("stage_step");
@@ -257,7 +290,7 @@ void DemSimulation::sample() {
   const Particles& p = e.particles();
   const LeesEdwardsBox& box = e.box();
   const Mat3 P = e.pressureTensor();
-  const ContactStatistics& cs = e.forces().statistics();
+  const ContactStatistics& cs = e.contactStatistics();
   const auto [ket, ker] = MomentumControl::kineticEnergies(p, box);
   std::vector<Eigen::Vector3d> u(p.size());
   for (std::size_t i = 0; i < p.size(); ++i) u[i] = p.axis(i);
@@ -284,7 +317,7 @@ void DemSimulation::sample() {
   set("ke_rot", ker);
   set("max_overlap", cs.maxOverlap);
   set("neighbor_builds", static_cast<double>(e.builds()));
-  set("newton_failures", 0.0);
+  set("newton_failures", static_cast<double>(e.totalNewtonFailures()));  // cumulative
   set("S2", order.S2);
   set("eta_deg", order.eta_deg);
   set("r", order.r);
@@ -354,7 +387,7 @@ CheckpointData DemSimulation::checkpointData() const {
   d.shift = e.box().shift();
   d.shearRate = e.box().shearRate();
   d.neighbor = e.neighbors().buildState();
-  d.contacts = e.forces().history().entries();
+  d.contacts = e.history().entries();
   d.scalars = {{"dt", e.dt()},
                {"shear_rate", shearRate_},
                {"diameter", diameter_},
@@ -368,7 +401,8 @@ CheckpointData DemSimulation::checkpointData() const {
                 {"shear_step", shearStep_},
                 {"settled", settled_},
                 {"next_snapshot", nextSnapshot_},
-                {"stage", static_cast<std::int64_t>(stage_)}};
+                {"stage", static_cast<std::int64_t>(stage_)},
+                {"newton_failures", static_cast<std::int64_t>(e.totalNewtonFailures())}};
   std::ostringstream rs;
   rs << rng_;
   d.rng = rs.str();
@@ -396,6 +430,7 @@ void DemSimulation::writeResults(io::H5Output& out) const {
   out.write("run/steps", static_cast<std::int64_t>(step_));
   out.write("run/neighbor_builds", static_cast<std::int64_t>(engine_->builds()));
   out.write("run/strain", strain_);
+  out.write("run/newton_failures", static_cast<std::int64_t>(engine_->totalNewtonFailures()));
   out.attribute("/run", "diameter_convention", config_.diameter_convention);
 }
 

@@ -19,6 +19,14 @@ Vec3 Insertion::boxForPackingFraction(const Particles& p, double phi) {
   return Vec3(lx, aspect * lx, lx);
 }
 
+Vec3 Insertion::boxForBoundingPackingFraction(const Particles& p, double phi) {
+  double v = 0.0;
+  for (double r : p.radius) v += 4.0 / 3.0 * std::numbers::pi * r * r * r;
+  const double aspect = 2.0 * std::numbers::sqrt2;
+  const double lx = std::cbrt(v / phi / aspect);
+  return Vec3(lx, aspect * lx, lx);
+}
+
 void Insertion::random(Particles& p, const LeesEdwardsBox& box, std::mt19937_64& rng) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   const Vec3& L = box.lengths();

@@ -17,6 +17,10 @@ class Insertion {
  public:
   // Box lengths of the default aspect holding the grains at packing fraction phi.
   static Vec3 boxForPackingFraction(const Particles& p, double phi);
+  // The same for the bounding spheres (radius = Particles::radius) of non-spherical grains:
+  // their total volume / phi (insertion and relaxOverlaps work on bounding spheres,
+  // docs/dem-shapes.md).
+  static Vec3 boxForBoundingPackingFraction(const Particles& p, double phi);
 
   static void random(Particles& p, const LeesEdwardsBox& box, std::mt19937_64& rng);
   // maxAttempts per grain; throws ParameterError("phi-insert", …) when a grain cannot be placed.

@@ -14,6 +14,16 @@ void Particles::resize(std::size_t n) {
   inertia.resize(n, Vec3::Zero());
   force.resize(n, Vec3::Zero());
   torque.resize(n, Vec3::Zero());
+  if (!shape.empty()) shape.resize(n, Superellipsoid::sphere(1.0));
+}
+
+void Particles::setShapes(double n1, double n2) {
+  shape.clear();
+  shape.reserve(size());
+  for (std::size_t i = 0; i < size(); ++i) {
+    shape.emplace_back(semiAxes[i].x(), semiAxes[i].z(), n1, n2);
+    radius[i] = shape.back().boundingRadius();
+  }
 }
 
 }  // namespace granlc::dem

@@ -10,11 +10,15 @@
 //   semiAxes  (a, b, c) in the body frame (a = b = c = radius for spheres);
 //   radius    bounding-sphere radius (= a for spheres), used by the neighbour search;
 //   mass, inertia  (principal moments in the body frame), density ρ = 1 by default;
-//   force, torque  lab frame, accumulated by the force loop, zeroed by it each step.
+//   force, torque  lab frame, accumulated by the force loop, zeroed by it each step;
+//   shape  per-grain Superellipsoid (semi-axes a = semiAxes.x = semiAxes.y, c = semiAxes.z,
+//          exponents n1, n2; docs/shapes.md) — EMPTY for spheres (the sphere fast path);
+//          filled by setShapes() for spheroids and rods (docs/dem-shapes.md).
 #include <cstddef>
 #include <cstdint>
 #include <vector>
 
+#include "dem/Superellipsoid.hpp"
 #include "dem/Vec3.hpp"
 
 namespace granlc::dem {
@@ -27,8 +31,13 @@ struct Particles {
   std::vector<double> radius, mass;
   std::vector<Vec3> inertia;
   std::vector<Vec3> force, torque;
+  std::vector<Superellipsoid> shape;  // empty: spheres
 
   std::size_t size() const { return x.size(); }
+  bool shaped() const { return !shape.empty(); }
+  // Build shape[i] from semiAxes[i] (a = x, c = z) and the exponents (ParameterError from
+  // Superellipsoid for invalid values); radius[i] becomes the bounding radius.
+  void setShapes(double n1, double n2);
   void resize(std::size_t n);  // every array to n (new entries zero / identity)
   Vec3 axis(std::size_t i) const { return q[i] * Vec3::UnitZ(); }
 };

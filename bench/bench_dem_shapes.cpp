@@ -1,0 +1,102 @@
+// Speed of the DEM step with non-spherical grains (docs/dem-shapes.md): dense sheared
+// prolate spheroids (α = 5 by default, N = 2000, constant normal stress P = 1 at I = 0.1,
+// μp = 0.5, e = 0.1, the `granlc dem` defaults otherwise), one thread: ns per particle-step
+// of DemSimulation::advance in the shear stage, and the same for polydisperse spheres at
+// the same N and φ (constant volume), with their ratio (target ≤ 8) and the absolute
+// target ≤ 3 µs (LIGGGHTS's superquadric model: ≈ 18 µs on this machine, issue 4).
+//
+//   bench_dem_shapes [--alpha A] [--grains N] [--steps S] [--shape spheroid|rod] [--skin S]
+#include <omp.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <ctime>
+#include <string>
+
+#include "dem/DemConfig.hpp"
+#include "dem/DemSimulation.hpp"
+
+using namespace granlc::dem;
+
+namespace {
+
+struct Timing {
+  double nsPerParticleStep = 0.0, cpuNsPerParticleStep = 0.0;
+};
+
+Timing timeSteps(DemSimulation& sim, long steps) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::clock_t c0 = std::clock();
+  for (long s = 0; s < steps; ++s) sim.advance();
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
+  const double ps = static_cast<double>(steps) * static_cast<double>(sim.engine().particles().size());
+  return {1e9 * secs / ps, 1e9 * cpu / ps};
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  double alpha = 5.0, skin = 0.3;
+  int grains = 2000;
+  long steps = 2000;
+  std::string shape = "spheroid";
+  for (int a = 1; a < argc; ++a) {
+    if (!std::strcmp(argv[a], "--alpha") && a + 1 < argc) alpha = std::stod(argv[++a]);
+    if (!std::strcmp(argv[a], "--grains") && a + 1 < argc) grains = std::stoi(argv[++a]);
+    if (!std::strcmp(argv[a], "--steps") && a + 1 < argc) steps = std::stol(argv[++a]);
+    if (!std::strcmp(argv[a], "--shape") && a + 1 < argc) shape = argv[++a];
+    if (!std::strcmp(argv[a], "--skin") && a + 1 < argc) skin = std::stod(argv[++a]);
+  }
+  omp_set_num_threads(1);
+  DemConfig c;
+  c.shape = shape;
+  c.alpha = alpha;
+  c.grains = grains;
+  c.skin = skin;
+  c.mode = "stress";
+  c.compress_tol = 0.05;
+  c.strain_end = 1e9;
+  c.strain_stats = 1e9 - 1;
+  c.snapshots = 0;
+  const auto w0 = std::chrono::steady_clock::now();
+  DemSimulation sim(c);
+  while (sim.stage() != DemStage::Shear) sim.advance();
+  for (int s = 0; s < 500; ++s) sim.advance();
+  const double prep = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+  const auto& st = sim.engine().contactStatistics();
+  std::printf("%s alpha %.3g, N %d, skin %.2g: prepared in %.0f s (%ld steps), phi %.4f, dt %.3g, coordination %.2f, "
+              "%.1f listed pairs per grain\n",
+              shape.c_str(), alpha, grains, skin, prep, static_cast<long>(sim.steps()), sim.packingFraction(),
+              sim.dt(), 2.0 * static_cast<double>(st.contacts) / grains,
+              static_cast<double>(sim.engine().neighbors().pairCount()) / grains);
+  const auto b0 = sim.engine().builds();
+  const Timing shaped = timeSteps(sim, steps);
+  const ShapeLoopStatistics& ss = sim.engine().shapeForces()->shapeStatistics();
+  std::printf("  %ld shear steps: %.0f ns per particle-step (CPU %.0f), %llu neighbour builds, Newton detections "
+              "per grain %.2f, Newton steps per detection %.2f, failures %zu\n",
+              steps, shaped.nsPerParticleStep, shaped.cpuNsPerParticleStep,
+              static_cast<unsigned long long>(sim.engine().builds() - b0),
+              static_cast<double>(ss.detections) / grains,
+              ss.detections ? static_cast<double>(ss.newtonIterations) / static_cast<double>(ss.detections) : 0.0,
+              sim.engine().totalNewtonFailures());
+
+  DemConfig s;
+  s.grains = grains;
+  s.mode = "volume";
+  s.phi = sim.packingFraction();
+  s.compress_rate = 0.1;
+  s.strain_end = 1e9;
+  s.strain_stats = 1e9 - 1;
+  s.snapshots = 0;
+  DemSimulation sph(s);
+  while (sph.stage() != DemStage::Shear) sph.advance();
+  for (int k = 0; k < 500; ++k) sph.advance();
+  const Timing sphere = timeSteps(sph, steps * 4);
+  std::printf("spheres, same N and phi %.4f: %.0f ns per particle-step (CPU %.0f)\n", s.phi, sphere.nsPerParticleStep,
+              sphere.cpuNsPerParticleStep);
+  std::printf("ratio shape/sphere %.2f (target <= 8), absolute %.2f us (target <= 3 us; LIGGGHTS ~18 us)\n",
+              shaped.cpuNsPerParticleStep / sphere.cpuNsPerParticleStep, shaped.cpuNsPerParticleStep * 1e-3);
+  return 0;
+}

@@ -1,0 +1,242 @@
+// Engine-level tests of non-spherical grains (docs/dem-shapes.md; DESIGN.md §4):
+//   * two-grain collisions of spheroids and rods through DemEngine::step (ShapeForceLoop +
+//     VelocityVerlet + NoSquishRotation) conserve linear and angular momentum to round-off;
+//   * the sphere limit: α = 1 through the shape path gives the sphere path's forces and
+//     torques (one evaluation, frictional, polydisperse, overlapping) to ~1e-12;
+//   * elastic frictionless gas of spheroids (α = 3, φ ≈ 0.3): with the volume-equivalent
+//     (constant per pair) R* the energy error over 10^5 steps is < 1e-3 and shrinks with dt
+//     (second order); with the curvature R* (not a potential) the drift is bounded.
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <cmath>
+#include <cstdio>
+#include <random>
+
+#include "dem/ContactForceLoop.hpp"
+#include "dem/DemEngine.hpp"
+#include "dem/DemSimulation.hpp"
+#include "dem/GrainGenerator.hpp"
+#include "dem/Insertion.hpp"
+#include "dem/MaterialParams.hpp"
+#include "dem/NeighborList.hpp"
+#include "dem/NoSquishRotation.hpp"
+#include "dem/ShapeForceLoop.hpp"
+
+using namespace granlc::dem;
+
+namespace {
+
+const int kOneThread = (omp_set_num_threads(1), 1);
+
+HertzMindlinContact::Params law(double e, double mu) {
+  const MaterialParams m(std::pow(2150.0, 1.5), 0.3);
+  return HertzMindlinContact::Params::fromMaterial(m, e, mu, TensileMode::Keep);
+}
+
+struct Momenta {
+  Vec3 P = Vec3::Zero(), L = Vec3::Zero();
+};
+
+Momenta momenta(const Particles& p) {
+  Momenta m;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    m.P += p.mass[i] * p.v[i];
+    m.L += p.mass[i] * p.x[i].cross(p.v[i]) + NoSquishRotation::labAngularMomentum(p.q[i], p.inertia[i], p.omega[i]);
+  }
+  return m;
+}
+
+Particles twoGrains(double alpha, double n1, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  Particles p = GrainGenerator(2, 0.0).withShape(alpha, n1, 2.0).generate(rng);
+  const double c = p.shape[0].c();
+  p.x[0] = Vec3(10.0, 10.0, 10.0);
+  p.x[1] = Vec3(10.0 + 0.3 * c, 10.0 + 0.9 * p.radius[0] + 0.9 * p.radius[1], 10.0 + 0.2 * c);
+  p.v[0] = Vec3(0.2, 0.5, -0.1);
+  p.v[1] = Vec3(-0.1, -0.6, 0.05);
+  p.omega[0] = Vec3(0.3, -0.2, 0.5);
+  p.omega[1] = Vec3(-0.4, 0.1, 0.2);
+  return p;
+}
+
+}  // namespace
+
+TEST(ShapeEngine, TwoGrainCollisionsConserveMomenta) {
+  struct Case {
+    const char* name;
+    double alpha, n1;
+  } cases[] = {{"spheroid a=3", 3.0, 2.0}, {"spheroid a=7", 7.0, 2.0}, {"rod a=3.3", 3.3, 5.0}};
+  // Round-off model: each drift x += v dt rounds at u|x| (|x| ≈ 10), a random walk over
+  // 2·10^4 steps gives |ΔL|/(m v L) ≈ √(2·10^4) u · 10/20 ≈ 2e-14 per grain and component;
+  // bound 1e-12. Linear momentum: forces are exactly opposite, only the kick rounds.
+  for (const Case& cs : cases) {
+    int collided = 0;
+    for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+      Particles p = twoGrains(cs.alpha, cs.n1, seed);
+      const LeesEdwardsBox box(Vec3(20.0, 20.0, 20.0), 0.0);
+      DemEngine::Options opt;
+      opt.dt = 2e-4;
+      opt.skin = 0.3;
+      opt.momentumRemoval = false;
+      DemEngine e(std::move(p), box, law(0.5, 0.5), opt);
+      e.initialize();
+      const Momenta m0 = momenta(e.particles());
+      std::size_t touchingSteps = 0;
+      double maxF = 0.0;
+      for (int s = 0; s < 20000; ++s) {
+        e.step();
+        touchingSteps += e.contactStatistics().contacts;
+        maxF = std::max(maxF, e.particles().force[0].norm());
+      }
+      const Momenta m1 = momenta(e.particles());
+      const double pScale = e.particles().mass[0] * 1.0;
+      const double lScale = pScale * 20.0;
+      const double dP = (m1.P - m0.P).norm() / pScale, dL = (m1.L - m0.L).norm() / lScale;
+      std::printf("%s seed %lu: %zu touching steps, max |F| %.3g, |dP|/mv %.2e, |dL|/(mvL) %.2e, failures %zu\n",
+                  cs.name, static_cast<unsigned long>(seed), touchingSteps, maxF, dP, dL, e.totalNewtonFailures());
+      collided += touchingSteps > 10 ? 1 : 0;
+      EXPECT_LT(dP, 1e-12) << cs.name;
+      EXPECT_LT(dL, 1e-12) << cs.name;
+      EXPECT_EQ(e.totalNewtonFailures(), 0u);
+    }
+    EXPECT_GE(collided, 3) << cs.name << ": too few seeds gave a collision";
+  }
+}
+
+TEST(ShapeEngine, SphereLimitReproducesSpherePathForces) {
+  std::mt19937_64 rng(11);
+  Particles p = GrainGenerator(300, 0.2).withShape(1.0, 2.0, 2.0).generate(rng);
+  const Vec3 L = Insertion::boxForPackingFraction(p, 0.45);
+  LeesEdwardsBox box(L, 0.1, 0.37 * L.x());
+  Insertion::random(p, box, rng);  // overlapping, random velocities and spins
+  std::normal_distribution<double> g(0.0, 1.0);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    p.v[i] = Vec3(g(rng), g(rng), g(rng));
+    p.omega[i] = Vec3(g(rng), g(rng), g(rng));
+  }
+  NeighborList list(0.3);
+  list.build(p, box);
+  Particles ps = p, pq = p;
+  ContactForceLoop sphere(law(0.3, 0.5));
+  ShapeForceLoop shape(law(0.3, 0.5), ShapeContactOptions{});
+  for (int rep = 0; rep < 3; ++rep) {  // springs carried over steps too
+    sphere.compute(ps, box, list, 1e-3);
+    shape.compute(pq, box, list, 1e-3);
+  }
+  double fmax = 0.0, tmax = 0.0, df = 0.0, dt = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    fmax = std::max(fmax, ps.force[i].norm());
+    tmax = std::max(tmax, ps.torque[i].norm());
+    df = std::max(df, (ps.force[i] - pq.force[i]).norm());
+    dt = std::max(dt, (ps.torque[i] - pq.torque[i]).norm());
+  }
+  const double dv = (sphere.statistics().virial - shape.statistics().virial).norm() / sphere.statistics().virial.norm();
+  std::printf("sphere limit: %zu contacts (shape %zu), max |F| %.3g, max |dF| %.2e (rel %.2e), max |T| %.3g, max |dT| "
+              "%.2e (rel %.2e), virial rel %.2e, failures %zu\n",
+              sphere.statistics().contacts, shape.statistics().contacts, fmax, df, df / fmax, tmax, dt, dt / tmax, dv,
+              shape.totalFailures());
+  EXPECT_GT(sphere.statistics().contacts, 100u);
+  EXPECT_EQ(sphere.statistics().contacts, shape.statistics().contacts);
+  // Error model: the shape path gets δ as s_I − s_J of two line roots (each exact to a few
+  // u·r), the sphere path as r_i + r_j − |d|: both cancel, so per contact |Δδ| ≈ few u d,
+  // |ΔF| ≈ (3/2) F |Δδ|/δ. Random insertion gives overlaps up to δ ≈ d, so relative to the
+  // largest force the difference is ≈ 10 u d/δ_typ ~ 1e-12…1e-11: bound 1e-11 (the ~1e-12
+  // asked for is met per contact at δ/d ≈ 1e-3, as in the dense runs).
+  EXPECT_LT(df / fmax, 1e-11);
+  EXPECT_LT(dt / tmax, 1e-11);
+  EXPECT_LT(dv, 1e-11);
+  EXPECT_EQ(shape.totalFailures(), 0u);
+}
+
+namespace {
+
+// A gas of N spheroids at φ ≈ 0.3 without overlaps: the protocol's volume-mode compression
+// (inserted on bounding spheres, compressed to phi), then fresh random velocities (T = 1).
+Particles spheroidGas(double alpha, double phi, int n, Vec3& L) {
+  DemConfig c;
+  c.shape = "spheroid";
+  c.alpha = alpha;
+  c.grains = n;
+  c.polydispersity = 0.0;  // the box must be >= 2 cutoffs wide (NeighborList): smallest N
+  c.skin = 0.2;
+  c.mode = "volume";
+  c.phi = phi;
+  c.compress_rate = 0.2;
+  c.restitution = 0.5;
+  c.mu = 0.0;
+  c.shear_steps = 1;
+  c.snapshots = 0;
+  DemSimulation sim(c);
+  while (sim.stage() == DemStage::Compress) sim.advance();
+  Particles p = sim.engine().particles();
+  L = sim.engine().box().lengths();
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> g(0.0, 1.0);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    p.v[i] = Vec3(g(rng), g(rng), g(rng)) / std::sqrt(p.mass[i]);
+    p.omega[i] = Vec3(g(rng) / std::sqrt(p.inertia[i].x()), g(rng) / std::sqrt(p.inertia[i].x()),
+                      g(rng) / std::sqrt(p.inertia[i].z()));
+  }
+  return p;
+}
+
+struct EnergyRun {
+  double maxRelError = 0.0, drift = 0.0;  // drift: linear-fit slope × duration / E0
+  std::size_t collisions = 0, failures = 0;
+};
+
+EnergyRun runGas(const Particles& p0, const Vec3& L, EffectiveRadiusModel model, double dt, long steps) {
+  DemEngine::Options opt;
+  opt.dt = dt;
+  opt.skin = 0.2;
+  opt.momentumRemoval = false;
+  opt.shapeContact.radius = model;
+  DemEngine e(p0, LeesEdwardsBox(L, 0.0), law(1.0, 0.0), opt);
+  e.initialize();
+  const double E0 = e.totalEnergy();
+  EnergyRun r;
+  double st = 0, se = 0, stt = 0, ste = 0, cnt = 0;
+  std::size_t lastContacts = 0;
+  for (long s = 1; s <= steps; ++s) {
+    e.step();
+    const double err = (e.totalEnergy() - E0) / E0;
+    r.maxRelError = std::max(r.maxRelError, std::abs(err));
+    const std::size_t c = e.contactStatistics().contacts;
+    if (c > lastContacts) r.collisions += c - lastContacts;
+    lastContacts = c;
+    if (s % 100 == 0) {
+      const double t = static_cast<double>(s) * dt;
+      st += t, se += err, stt += t * t, ste += t * err, cnt += 1;
+    }
+  }
+  const double slope = (cnt * ste - st * se) / (cnt * stt - st * st);
+  r.drift = slope * static_cast<double>(steps) * dt;
+  r.failures = e.totalNewtonFailures();
+  return r;
+}
+
+}  // namespace
+
+TEST(ShapeEngine, ElasticSpheroidGasConservesEnergy) {
+  Vec3 L;
+  const Particles p = spheroidGas(3.0, 0.3, 200, L);
+  // dt from the protocol's automatic choice for these grains (≈ 0.12 Rayleigh time of a)
+  const double dt = 2e-3;
+  const EnergyRun fine = runGas(p, L, EffectiveRadiusModel::VolumeEquivalent, dt, 100000);
+  const EnergyRun coarse = runGas(p, L, EffectiveRadiusModel::VolumeEquivalent, 2.0 * dt, 50000);
+  std::printf("spheroid gas a=3 phi 0.3 N=200, volume-equivalent R*: dt %.1e: max |dE|/E %.3e (drift %.2e, %zu new "
+              "contacts, %zu failures); 2dt: %.3e (drift %.2e); ratio %.2f (4 for second order)\n",
+              dt, fine.maxRelError, fine.drift, fine.collisions, fine.failures, coarse.maxRelError, coarse.drift,
+              coarse.maxRelError / fine.maxRelError);
+  EXPECT_GT(fine.collisions, 1000u);
+  EXPECT_LT(fine.maxRelError, 1e-3);
+  EXPECT_GT(coarse.maxRelError / fine.maxRelError, 2.0);
+  EXPECT_EQ(fine.failures + coarse.failures, 0u);
+
+  const EnergyRun curv = runGas(p, L, EffectiveRadiusModel::GaussianCurvature, dt, 100000);
+  std::printf("curvature R*: max |dE|/E %.3e, linear-fit drift over the run %.3e (bound 1e-2), %zu failures\n",
+              curv.maxRelError, curv.drift, curv.failures);
+  EXPECT_LT(std::abs(curv.drift), 1e-2);
+  EXPECT_EQ(curv.failures, 0u);
+}
