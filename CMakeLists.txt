@@ -12,6 +12,10 @@ endif()
 option(GRANLC_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(GRANLC_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(GRANLC_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+# sqrt/floor/… without errno: the compiler inlines them without a library fallback (no other
+# effect: granlc never reads errno). No -march=native: it did not speed up the DEM step
+# measurably here (docs/lammps.md, "Performance").
+add_compile_options(-fno-math-errno)
 
 # ---- dependencies (all Debian 12 packages, see scripts/install-deps.sh) ----
 find_package(SUNDIALS 6.4 REQUIRED CONFIG)

@@ -21,21 +21,55 @@ void ContactForceLoop::compute(Particles& p, const LeesEdwardsBox& box, const Ne
   compute(p, box, PairListView::of(list), dt);
 }
 
+void ContactForceLoop::refreshPairData(const Particles& p, const PairListView& list) {
+  if (pairsValid_ && list.version == pairsVersion_ && list.rows == pairsRows_ && list.pairs == pairsCount_ &&
+      p.size() == pairsGrains_)
+    return;
+  pairs_.resize(list.pairs);
+  maxRow_ = 0;
+  for (std::size_t i = 0; i < list.rows; ++i) {
+    maxRow_ = std::max<std::size_t>(maxRow_, list.offsets[i + 1] - list.offsets[i]);
+    for (std::uint32_t k = list.offsets[i]; k < list.offsets[i + 1]; ++k) {
+      const std::size_t j = list.neighbors[k];
+      PairData& d = pairs_[k];
+      d.radiusSum = p.radius[i] + p.radius[j];
+      d.Rstar = p.radius[i] * p.radius[j] / d.radiusSum;
+      d.c = law_.pairConstants(d.Rstar, p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]));
+    }
+  }
+  pairsValid_ = true;
+  pairsVersion_ = list.version;
+  pairsRows_ = list.rows;
+  pairsCount_ = list.pairs;
+  pairsGrains_ = p.size();
+}
+
 void ContactForceLoop::compute(Particles& p, const LeesEdwardsBox& box, const PairListView& list, double dt) {
   const std::size_t n = p.size();
   if (list.rows > n) throw InputError("force loop: neighbour list has more rows than grains");
   if (!(std::isfinite(dt) && dt > 0.0)) throw ParameterError("dt", "finite and > 0", fmt::format("{}", dt));
   if (p.force.size() != n || p.torque.size() != n || p.radius.size() != n || p.mass.size() != n)
     throw InputError("force loop: Particles arrays of unequal length (use Particles::resize)");
-  history_.bind(p, list);
+  history_.bind(p, list);  // validates a new list
+  refreshPairData(p, list);
   const int nThreads = std::max(1, omp_get_max_threads());
   if (buffers_.size() != static_cast<std::size_t>(nThreads)) buffers_.resize(static_cast<std::size_t>(nThreads));
-  for (std::size_t t = 1; t < buffers_.size(); ++t) {
-    buffers_[t].force.resize(n);
-    buffers_[t].torque.resize(n);
+  for (std::size_t t = 0; t < buffers_.size(); ++t) {
+    ThreadBuffer& b = buffers_[t];
+    if (t > 0) {
+      b.force.resize(n);
+      b.torque.resize(n);
+    }
+    if (b.hitSlot.size() < maxRow_) {
+      b.hitSlot.resize(maxRow_);
+      b.hitSeparation.resize(maxRow_);
+      b.hitDistance2.resize(maxRow_);
+      b.hitImages.resize(maxRow_);
+    }
   }
   const std::uint32_t* offsets = list.offsets;
   const std::uint32_t* nbr = list.neighbors;
+  const PairData* pd = pairs_.data();
   const long rows = static_cast<long>(list.rows);
   const HertzMindlinContact& law = law_;
   ContactHistory& hist = history_;
@@ -53,30 +87,47 @@ void ContactForceLoop::compute(Particles& p, const LeesEdwardsBox& box, const Pa
     const Vec3* v = p.v.data();
     const Vec3* w = p.omega.data();
     const double* r = p.radius.data();
-    const double* m = p.mass.data();
     const std::uint64_t* id = p.id.data();
+    std::uint32_t* hitSlot = buf.hitSlot.data();
+    Vec3* hitD = buf.hitSeparation.data();
+    double* hitD2 = buf.hitDistance2.data();
+    int* hitImg = buf.hitImages.data();
+    const Vec3 L = box.lengths();
     ContactGeometry g;
-    Vec3 d;
-    int images = 0;
 
 #pragma omp for schedule(static)
     for (long ii = 0; ii < rows; ++ii) {
       const auto i = static_cast<std::size_t>(ii);
       const Vec3 xi = x[i];
       const double ri = r[i];
-      Vec3 fi = Vec3::Zero(), ti = Vec3::Zero();
+      // Pass 1: screen the row, pack the touching partners (no branch on "touching").
+      std::size_t hits = 0;
       for (std::uint32_t k = offsets[i]; k < offsets[i + 1]; ++k) {
+        Vec3 d = x[nbr[k]] - xi;
+        int images = 0;
+        if (!SphereContact::inPrimaryImage(d, L)) images = box.minimumImage(d);
+        const double d2 = d.squaredNorm();
+        const double rs = pd[k].radiusSum;
+        const bool touching = d2 < rs * rs;
+        hitSlot[hits] = k;
+        hitD[hits] = d;
+        hitD2[hits] = d2;
+        hitImg[hits] = images;
+        hits += touching ? 1u : 0u;
+        if (!touching & hist.active(k)) hist.erase(k);  // separated
+      }
+      // Pass 2: forces of the touching pairs.
+      Vec3 fi = Vec3::Zero(), ti = Vec3::Zero();
+      for (std::size_t h = 0; h < hits; ++h) {
+        const std::uint32_t k = hitSlot[h];
         const std::size_t j = nbr[k];
-        if (!SphereContact::detect(xi, ri, x[j], r[j], box, g, d, images)) {
-          if (hist.active(k)) hist.erase(k);
-          continue;
-        }
+        const Vec3& d = hitD[h];
+        SphereContact::fromTouchingSeparation(d, hitD2[h], ri, r[j], pd[k].Rstar, g);
         if (!hist.active(k)) hist.touch(k, id[i], id[j]);
         Vec3 vRel = v[j] - v[i];
-        if (images != 0) vRel.x() += box.velocityCorrection(images);
-        const double mStar = m[i] * m[j] / (m[i] + m[j]);
+        if (hitImg[h] != 0) vRel.x() += box.velocityCorrection(hitImg[h]);
         Vec3& spring = hist.state(k).spring;
-        const ContactForce c = law.compute(g, vRel, w[i], w[j], mStar, spring, dt);
+        const ContactForce c = law.compute(g, pd[k].c, vRel, w[i], w[j], spring, dt);
         F[j] += c.forceJ;
         T[j] += c.torqueJ;
         fi -= c.forceJ;

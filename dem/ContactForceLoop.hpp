@@ -12,7 +12,18 @@
 // thread order — so a run is bitwise reproducible for a given thread count.
 //
 // Spheres only (part 1): grains are spheres of Particles::radius.
+//
+// Speed (docs/lammps.md, "Performance"): each row is done in two passes. The first screens
+// every listed partner without a data-dependent branch (squared distance against
+// (r_i + r_j)², the minimum image only for pairs not inside the primary image) and packs the
+// touching ones; the second computes their forces, so the CPU can overlap the square roots
+// and divisions of successive contacts instead of mispredicting "touching?" on every pair.
+// The pair factors that do not change while a pair touches (r_i + r_j, R*,
+// HertzMindlinContact::PairConstants from R* and m*) are computed once per list version
+// (NeighborList::version; also when the pair or grain count changes): radii and masses
+// must not change under one list version (the engine never changes them).
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include "dem/ContactHistory.hpp"
@@ -55,7 +66,25 @@ class ContactForceLoop {
   struct ThreadBuffer {
     std::vector<Vec3> force, torque;
     ContactStatistics stats;
+    // touching partners of the current row (first pass → second pass)
+    std::vector<std::uint32_t> hitSlot;
+    std::vector<Vec3> hitSeparation;
+    std::vector<double> hitDistance2;
+    std::vector<int> hitImages;
   };
+  // Per listed pair, fixed while the list is.
+  struct PairData {
+    double radiusSum = 0.0;  // r_i + r_j
+    double Rstar = 0.0;      // r_i r_j/(r_i + r_j)
+    HertzMindlinContact::PairConstants c;
+  };
+  void refreshPairData(const Particles& p, const PairListView& list);
+
+  std::vector<PairData> pairs_;
+  std::size_t maxRow_ = 0;
+  bool pairsValid_ = false;
+  std::uint64_t pairsVersion_ = 0;
+  std::size_t pairsRows_ = 0, pairsCount_ = 0, pairsGrains_ = 0;
 
   HertzMindlinContact law_;
   ContactHistory history_;

@@ -45,27 +45,55 @@ class MindlinTangential {
   // etaN the normal damping coefficient, fnCoulomb = max(F_n total, 0).
   Result update(Vec3& spring, const Vec3& n, const Vec3& vt, double kt, double etaN, double fnCoulomb,
                 double dt) const {
+    Result r;
+    r.sliding = updateLane(spring.x(), spring.y(), spring.z(), n.x(), n.y(), n.z(), vt.x(), vt.y(), vt.z(), kt, etaN,
+                           fnCoulomb, dt, r.force.x(), r.force.y(), r.force.z());
+    return r;
+  }
+
+  // The same step on plain scalars, without data-dependent branches (selects only), so a
+  // SIMD loop over many contacts can inline it (ContactForceLoop). Returns "sliding".
+  bool updateLane(double& sx, double& sy, double& sz, double nx, double ny, double nz, double vtx, double vty,
+                  double vtz, double kt, double etaN, double fnCoulomb, double dt, double& fx, double& fy,
+                  double& fz) const {
     // 1. rotate into the tangent plane, keeping |ξ|.
-    const double s2 = spring.squaredNorm();
-    if (s2 > 0.0) {
-      spring -= spring.dot(n) * n;
-      const double p2 = spring.squaredNorm();
-      if (p2 > 0.0) spring *= std::sqrt(s2 / p2);
-    }
+    const double s2 = sx * sx + sy * sy + sz * sz;
+    const double sn = sx * nx + sy * ny + sz * nz;
+    sx -= sn * nx;
+    sy -= sn * ny;
+    sz -= sn * nz;
+    const double p2 = sx * sx + sy * sy + sz * sz;
+    // (Every operation is evaluated unconditionally and only its result selected, so the
+    // compiler can if-convert the lane without speculating a possibly trapping division.)
+    const bool rescale = (s2 > 0.0) & (p2 > 0.0);
+    const double keep = std::sqrt((rescale ? s2 : 1.0) / (rescale ? p2 : 1.0));
+    sx *= keep;
+    sy *= keep;
+    sz *= keep;
     // 2. accumulate.
-    spring += vt * dt;
+    sx += vtx * dt;
+    sy += vty * dt;
+    sz += vtz * dt;
     // 3. force.
     const double etaT = p_.dampingRatio * etaN;
-    Vec3 f = -kt * spring - etaT * vt;
-    // 4. Coulomb.
+    fx = -kt * sx - etaT * vtx;
+    fy = -kt * sy - etaT * vty;
+    fz = -kt * sz - etaT * vtz;
+    // 4. Coulomb (f2 > fmax² ≥ 0 implies f2 > 0).
     const double fmax = p_.friction * fnCoulomb;
-    const double f2 = f.squaredNorm();
-    if (f2 > fmax * fmax) {
-      if (f2 > 0.0) f *= fmax / std::sqrt(f2);
-      spring = (f + etaT * vt) * (-1.0 / kt);
-      return {f, true};
-    }
-    return {f, false};
+    const double f2 = fx * fx + fy * fy + fz * fz;
+    const bool sliding = f2 > fmax * fmax;
+    const double limited = (sliding ? fmax : 1.0) / std::sqrt(sliding ? f2 : 1.0);
+    const double scale = sliding ? limited : 1.0;
+    fx *= scale;
+    fy *= scale;
+    fz *= scale;
+    const double back = -1.0 / kt;
+    const double rx = (fx + etaT * vtx) * back, ry = (fy + etaT * vty) * back, rz = (fz + etaT * vtz) * back;
+    sx = sliding ? rx : sx;
+    sy = sliding ? ry : sy;
+    sz = sliding ? rz : sz;
+    return sliding;
   }
 
  private:

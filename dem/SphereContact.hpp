@@ -9,7 +9,9 @@
 //   armI = (r_i − δ/2) n,  armJ = −(r_j − δ/2) n,  x_i + armI = x_j + armJ (image of j).
 // The image pair's relative velocity is v_j − v_i + box.velocityCorrection(images) x̂.
 // Coincident centres (|d| = 0, never physical) get n = x̂.
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "dem/ContactGeometry.hpp"
 #include "dem/LeesEdwardsBox.hpp"
@@ -39,6 +41,42 @@ class SphereContact {
     return true;
   }
 
+  // Geometry of a pair already known to touch: d the minimum-imaged separation, d2 = |d|²
+  // < (r_i + r_j)², R* of the pair given (the force loop keeps it per listed pair). The
+  // same geometry as fromSeparation (one division less).
+  static void fromTouchingSeparation(const Vec3& d, double d2, double ri, double rj, double Rstar,
+                                     ContactGeometry& g) {
+    const double dist = std::sqrt(d2);
+    g.touching = true;
+    g.normal = dist > 0.0 ? Vec3(d * (1.0 / dist)) : Vec3(Vec3::UnitX());
+    g.overlap = ri + rj - dist;
+    g.armI = (ri - 0.5 * g.overlap) * g.normal;
+    g.armJ = -(rj - 0.5 * g.overlap) * g.normal;
+    g.effectiveRadius = Rstar;
+  }
+
+  // The same on plain scalars without branches (for SIMD loops): n, δ, armI, armJ.
+  static void touchingLane(double dx, double dy, double dz, double d2, double ri, double rj, double& nx, double& ny,
+                           double& nz, double& overlap, double& aIx, double& aIy, double& aIz, double& aJx,
+                           double& aJy, double& aJz) {
+    const double dist = std::sqrt(d2);
+    const bool apart = dist > 0.0;
+    const double inv = 1.0 / std::max(dist, std::numeric_limits<double>::min());
+    const double ux = dx * inv, uy = dy * inv, uz = dz * inv;
+    nx = apart ? ux : 1.0;  // coincident centres: n = x̂
+    ny = apart ? uy : 0.0;
+    nz = apart ? uz : 0.0;
+    overlap = ri + rj - dist;
+    const double a = ri - 0.5 * overlap, b = -(rj - 0.5 * overlap);
+    aIx = a * nx, aIy = a * ny, aIz = a * nz;
+    aJx = b * nx, aJy = b * ny, aJz = b * nz;
+  }
+
+  // True when the minimum image of d is d itself (|d_α| < L_α/2 for every α; one branch).
+  static bool inPrimaryImage(const Vec3& d, const Vec3& L) {
+    return (std::abs(d.x()) < 0.5 * L.x()) & (std::abs(d.y()) < 0.5 * L.y()) & (std::abs(d.z()) < 0.5 * L.z());
+  }
+
   // Full detection: d = x_j − x_i is minimum-imaged through the box (returned in d, with
   // the number of y images crossed in images, see LeesEdwardsBox::minimumImage). Fast path:
   // when |d_α| < L_α/2 for every α, minimumImage would return n = 0 and leave d unchanged
@@ -47,7 +85,7 @@ class SphereContact {
                      ContactGeometry& g, Vec3& d, int& images) {
     d = xj - xi;
     const Vec3& L = box.lengths();
-    if (std::abs(d.x()) < 0.5 * L.x() && std::abs(d.y()) < 0.5 * L.y() && std::abs(d.z()) < 0.5 * L.z())
+    if (inPrimaryImage(d, L))
       images = 0;
     else
       images = box.minimumImage(d);
