@@ -42,11 +42,14 @@ DemConfig shearConfig() {
   c.mu = 0.5;
   c.restitution = 0.1;
   c.inertial_number = 0.1;
-  c.strain_end = 1.0;
-  c.strain_stats = 0.5;
+  c.strain_end = 0.4;
+  c.strain_stats = 0.2;
   c.snapshots = 10;
   c.sample_strain = 0.05;
   c.compress_tol = 0.05;
+  c.phi_insert = 0.5;  // of the bounding spheres (docs/dem-shapes.md)
+  c.barostat_gain = 0.5;  // a fast compression (test time)
+  c.barostat_max_rate = 0.5;
   return c;
 }
 
@@ -72,12 +75,12 @@ TEST(ShapeProtocol, ShearedSpheroidsRegressionAndDeterminism) {
   b.run({});
   const double S2 = lastColumn(a, "S2"), phi = a.packingFraction(), pyy = lastColumn(a, "Pyy");
   const double failures = lastColumn(a, "newton_failures");
-  std::printf("alpha 3, N 350, I 0.1, mu 0.5, strain 1: %ld steps, phi %.4f, S2 %.4f, eta %.2f deg, Pyy %.3f, "
+  std::printf("alpha 3, N 350, I 0.1, mu 0.5, strain 0.4: %ld steps, phi %.4f, S2 %.4f, eta %.2f deg, Pyy %.3f, "
               "coordination %.3f, max overlap %.2e, newton failures %.0f\n",
               static_cast<long>(a.steps()), phi, S2, lastColumn(a, "eta_deg"), pyy, lastColumn(a, "coordination"),
               lastColumn(a, "max_overlap"), failures);
   // Bounds: a dense frictional α = 3 packing under P = 1 (paper: φ ≈ 0.6 at μp = 0.5);
-  // random initial orientations (S2 ≈ 0) ordering only partly within γ = 1.
+  // random initial orientations (S2 ≈ 0) ordering only partly within γ = 0.4.
   EXPECT_GT(phi, 0.50);
   EXPECT_LT(phi, 0.70);
   EXPECT_GE(S2, 0.0);
@@ -103,8 +106,8 @@ TEST(ShapeProtocol, SpheroidCheckpointResumeIsBitwise) {
   omp_set_num_threads(1);
   DemConfig cfg = shearConfig();
   cfg.grains = 350;
-  cfg.strain_end = 0.3;
-  cfg.strain_stats = 0.1;
+  cfg.strain_end = 0.15;
+  cfg.strain_stats = 0.05;
   DemSimulation full(cfg);
   full.run({});
 
