@@ -60,7 +60,11 @@ void Calibrator::check(const std::vector<RunSummary>& runs) {
     need(std::isfinite(r.phi) && r.phi > 0 && r.phi < 1, "phi", r.phi);
     need(std::isfinite(r.S2), "S2", r.S2);
     need(std::isfinite(r.omega_tilde), "omega_tilde", r.omega_tilde);
-    need(std::isfinite(r.dr) && r.dr > 0, "dr", r.dr);
+    if (!(std::isfinite(r.dr) && r.dr > 0))
+      throw InputError(fmt::format("{}: D_r not measured (dr = {}): the statistics window is too short for the "
+                                   "autocorrelation fit; run longer (strain-end - strain-stats) or re-measure with "
+                                   "`granlc analyze` over a longer window",
+                                   r.path, r.dr));
     need(std::isfinite(r.alpha) && r.alpha >= 1, "alpha", r.alpha);
     need(std::isfinite(r.mu) && r.mu >= 0, "mu", r.mu);
   }

@@ -32,7 +32,8 @@ RunSummary RunSummary::read(const std::string& path) {
     if (!in.hasAttribute(cfg, need)) throw InputError(path + ": " + cfg + " has no attribute '" + need + "'");
   r.shape = in.attributeString(cfg, "shape");
   r.mu = in.attributeDouble(cfg, "mu");
-  r.alpha = in.hasAttribute(cfg, "alpha") ? in.attributeDouble(cfg, "alpha") : 1.0;
+  // A sphere is α = 1 (its /config keeps the unused alpha default of `granlc dem`).
+  r.alpha = r.shape != "sphere" && in.hasAttribute(cfg, "alpha") ? in.attributeDouble(cfg, "alpha") : 1.0;
   if (r.shape != "sphere" && !in.hasAttribute(cfg, "alpha"))
     throw InputError(path + ": " + cfg + " has no attribute 'alpha' for shape " + r.shape);
   if (in.hasAttribute(cfg, "config_toml")) r.config_toml = in.attributeString(cfg, "config_toml");

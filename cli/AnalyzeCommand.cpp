@@ -61,6 +61,7 @@ class AnalyzeCommand final : public granlc::cli::Command {
       if (in.hasAttribute("/config", "strain-stats")) strainStats = in.attributeDouble("/config", "strain-stats");
       if (in.hasAttribute("/config", "config_toml")) toml = in.attributeString("/config", "config_toml");
     }
+    if (shape == "sphere") alpha = 1.0;  // /config keeps dem's unused alpha default for spheres
     const granlc::dem::RunFile rf = granlc::dem::RunFileReader::read(run_);
     granlc::dem::MeasurementOptions opt = cfg_.options();
     if (cfg_.window == "range" && cfg_.window_start == 0.0 && cfg_.window_end == 0.0) opt.window.start = strainStats;

@@ -25,6 +25,7 @@
 #include "cli/plot/RunTheory.hpp"
 #include "core/Error.hpp"
 #include "core/ParameterSet.hpp"
+#include "io/H5Input.hpp"
 #include "io/JsonSummary.hpp"
 
 namespace {
@@ -99,6 +100,18 @@ void PlotCommand::runWithoutResultFile(granlc::cli::CommandContext& ctx) {
   nlohmann::json warnings = nlohmann::json::array();
   for (const auto& n : result.value("notes", nlohmann::json::array())) warnings.push_back(n);
   if (!warnings.empty()) s["notes"] = warnings;
+  // A run whose window was too short for the autocorrelation fit has D_r = NaN: it is drawn
+  // without the fit (autocorrelation) or left out (Π, Pe), and said so here.
+  if (kind_ == "autocorrelation" || kind_ == "pi-mu" || kind_ == "deviation") {
+    nlohmann::json missing = nlohmann::json::array();
+    for (const auto& f : files_) {
+      granlc::io::H5Input in(f);
+      if (in.isDataset("/observables/dr") && !std::isfinite(in.readDouble("/observables/dr")))
+        missing.push_back(f + ": D_r not measured (statistics window too short for the autocorrelation fit): " +
+                          (kind_ == "autocorrelation" ? "no fit drawn" : "left out"));
+    }
+    if (!missing.empty()) s["warnings"] = missing;
+  }
   const auto px = s["pixels"];
   ctx.log << fmt::format("plot: {} from {} file(s): wrote {} ({} x {} px) and {}\n", kind_, files_.size(),
                          image_.path(), px.size() == 2 ? px[0].get<int>() : 0, px.size() == 2 ? px[1].get<int>() : 0,

@@ -191,3 +191,84 @@ TEST(ReportInput, EmptyDirectoryIsAnInputErrorAndLeavesNothing) {
 }
 
 }  // namespace
+
+// On REAL `granlc dem` output (not fixtures): one tiny sphere run (150 grains, strain 3,
+// a few seconds), then `granlc analyze`, `granlc plot --kind transients|omega-profile` and
+// `granlc report` on its directory; then the clear errors of analyze/calibrate on a run
+// whose statistics window is too short for D_r.
+class RealDemRunTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = makeTempDir("granlc-real-dem");
+    fs::create_directories(dir_ / "runs");
+    cap0_ = makeTempDir("granlc-real-dem-cap0");
+    std::string cmd = "'" GRANLC_BINARY "' dem --grains 150 --strain-end 3 --strain-stats 1 --snapshots 100 --mu 0.1 --out ";
+    cmd += quoted(dir_ / "runs" / "run_mu0.1.h5");
+    dem_ = shell(cmd, cap0_);
+  }
+  static void TearDownTestSuite() {
+    std::error_code ec;
+    fs::remove_all(dir_, ec);
+    fs::remove_all(cap0_, ec);
+  }
+  void SetUp() override {
+    ASSERT_EQ(dem_.code, 0) << dem_.err;
+    cap_ = makeTempDir("granlc-real-dem-cap");
+  }
+  void TearDown() override {
+    std::error_code ec;
+    fs::remove_all(cap_, ec);
+  }
+  CliRun granlc(const std::string& args) { return shell("cd " + quoted(dir_) + " && '" GRANLC_BINARY "' " + args, cap_); }
+  static inline fs::path dir_, cap0_;
+  static inline CliRun dem_;
+  fs::path cap_;
+};
+
+TEST_F(RealDemRunTest, PlotsTransientsAndOmegaProfileAndReportsTheDirectory) {
+  for (const char* kind : {"transients", "omega-profile"}) {
+    const std::string png = std::string("fig-") + kind + ".png";
+    const CliRun r = granlc("plot runs/run_mu0.1.h5 --kind " + std::string(kind) + " --dpi 60 --out " + png + " --json");
+    ASSERT_EQ(r.code, 0) << kind << ": " << r.err;
+    EXPECT_TRUE(fs::exists(dir_ / png)) << kind;
+    EXPECT_FALSE(fs::exists(dir_ / (std::string("fig-") + kind + ".h5"))) << kind;
+    const std::string csv = slurp(dir_ / (std::string("fig-") + kind + ".csv"));
+    EXPECT_NE(csv.find("\n0,"), std::string::npos) << kind << ": no data rows in the CSV\n" << csv.substr(0, 400);
+    EXPECT_GT(nlohmann::json::parse(r.out)["pixels"][0].get<int>(), 0) << kind;
+  }
+  const CliRun rep = granlc("report runs --dpi 50 --out report.html --json");
+  ASSERT_EQ(rep.code, 0) << rep.err;
+  const auto s = nlohmann::json::parse(rep.out);
+  EXPECT_EQ(s["runs"], 1);
+  EXPECT_GE(s["figures"].get<int>(), 3) << rep.out;
+  const std::string page = slurp(dir_ / "report.html");
+  EXPECT_NE(page.find("run_mu0.1.h5"), std::string::npos);
+  EXPECT_NE(page.find("<img "), std::string::npos);
+}
+
+TEST_F(RealDemRunTest, AnalyzeEndToEndAndClearErrorsForATooShortWindow) {
+  const CliRun a = granlc("analyze runs/run_mu0.1.h5 --out analyzed.h5 --json");
+  ASSERT_EQ(a.code, 0) << a.err;
+  const auto s = nlohmann::json::parse(a.out);
+  // A sheared sphere packing: a dense φ, and the isotropic equilibrium of α = 1 (S2eq = 0,
+  // hence Π undefined; before the fix the unused alpha default 3 of dem's /config was used).
+  EXPECT_GT(s["phi"].get<double>(), 0.5);
+  EXPECT_LT(s["phi"].get<double>(), 0.7);
+  EXPECT_NEAR(s["S2eq"].get<double>(), 0.0, 1e-6);
+  EXPECT_TRUE(s["Pi"].is_null()) << a.out;
+  EXPECT_TRUE(fs::exists(dir_ / "analyzed.h5"));
+  // The same run re-measured over the last 0.05 of strain: too few snapshots for D_r.
+  const CliRun shortWin = granlc("analyze runs/run_mu0.1.h5 --window-start 2.95 --out short.h5 --json");
+  ASSERT_EQ(shortWin.code, 0) << shortWin.err;
+  EXPECT_NE(shortWin.err.find("D_r not measured"), std::string::npos) << shortWin.err;
+  const CliRun cal = granlc("calibrate short.h5 --out cal.h5");
+  EXPECT_EQ(cal.code, 2) << cal.err;
+  EXPECT_NE(cal.err.find("short.h5: D_r not measured"), std::string::npos) << cal.err;
+  EXPECT_NE(cal.err.find("too short"), std::string::npos) << cal.err;
+  EXPECT_FALSE(fs::exists(dir_ / "cal.h5"));
+  // One good run: too few friction values for the two-state fit, named as such.
+  const CliRun one = granlc("calibrate runs/run_mu0.1.h5 --out cal.h5");
+  EXPECT_EQ(one.code, 2) << one.err;
+  EXPECT_NE(one.err.find("granlc calibrate: error:"), std::string::npos) << one.err;
+  EXPECT_FALSE(fs::exists(dir_ / "cal.h5"));
+}

@@ -16,25 +16,23 @@ namespace granlc::cli::plot {
 
 namespace {
 
-double attrNumber(const io::H5Input& in, const std::string& key) {
-  if (!in.hasAttribute("/config", key)) return std::nan("");
+double attrNumber(const io::H5Input& in, const std::string& key, const std::string& group = "/config") {
+  if (!in.hasAttribute(group, key)) return std::nan("");
   try {
-    return in.attributeDouble("/config", key);
+    return in.attributeDouble(group, key);
   } catch (const InputError&) {
     return std::nan("");
   }
 }
 
-std::string attrText(const io::H5Input& in, const std::string& key) {
-  if (!in.hasAttribute("/config", key)) return "";
+std::string attrText(const io::H5Input& in, const std::string& key, const std::string& group = "/config") {
+  if (!in.hasAttribute(group, key)) return "";
   try {
-    return in.attributeString("/config", key);
+    return in.attributeString(group, key);
   } catch (const InputError&) {
     return "";
   }
 }
-
-nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
 }  // namespace
 
@@ -70,19 +68,28 @@ nlohmann::json RunTheory::equilibrium(const std::string& shape, double alpha, do
 nlohmann::json RunTheory::describe(const std::string& path) {
   io::H5Input in(path);
   if (!in.isGroup("/config")) throw InputError(path + ": no /config group (not a granlc result file)");
-  nlohmann::json e = {{"path", path}, {"command", attrText(in, "command")}, {"shape", attrText(in, "shape")}};
-  const double alpha = attrNumber(in, "alpha");
-  const double mu = attrNumber(in, "mu");
+  // `granlc analyze` output: the run's shape, α and μp are the attributes of /source.
+  const std::string command = attrText(in, "command");
+  const std::string runGroup = command == "analyze" && in.isGroup("/source") ? "/source" : "/config";
+  nlohmann::json e = {{"path", path}, {"command", command}, {"shape", attrText(in, "shape", runGroup)}};
+  // A sphere run's /config still carries the (unused) alpha default of `granlc dem`: a
+  // sphere is α = 1, and its equilibrium theory is the spheroid's at α = 1 (isotropic).
+  const bool sphere = e["shape"] == "sphere";
+  const double alpha = sphere ? 1.0 : attrNumber(in, "alpha", runGroup);
+  const double mu = attrNumber(in, "mu", runGroup);
   double phi = attrNumber(in, "phi");
-  e["alpha"] = number(alpha);
-  e["mu"] = number(mu);
-  e["phi"] = number(phi);
+  // Unknown values are left out (the figure scripts default them to NaN; a JSON null
+  // would not convert).
+  if (std::isfinite(alpha)) e["alpha"] = alpha;
+  if (std::isfinite(mu)) e["mu"] = mu;
+  if (std::isfinite(phi)) e["phi"] = phi;
   if (in.isDataset("/observables/phi")) phi = in.readDouble("/observables/phi");
   nlohmann::json theory;
   try {
     if (!std::isfinite(alpha)) throw InputError("no alpha in /config");
     if (!std::isfinite(phi)) throw InputError("no phi in /config or /observables");
-    const std::string shape = e["shape"].get<std::string>().empty() ? "spheroid" : e["shape"].get<std::string>();
+    const std::string shape =
+        e["shape"].get<std::string>().empty() || sphere ? "spheroid" : e["shape"].get<std::string>();
     theory = equilibrium(shape, alpha, phi);
     if (in.isDataset("/distribution/theta_deg") && in.isDataset("/distribution/f_tilde")) {
       const auto run = solver::polarFromCentresDeg(in.readDoubles("/distribution/theta_deg"),
