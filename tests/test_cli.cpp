@@ -559,3 +559,30 @@ TEST(GranlcBinary, VersionAndUsage) {
   EXPECT_TRUE(WIFEXITED(noCommand));
   EXPECT_EQ(WEXITSTATUS(noCommand), 2);
 }
+
+// Progress of the real executable: `granlc solve` (automatic-L continuation) under a pseudo-
+// terminal (util-linux `script`) draws "\rsolve: L = ..." lines; with --quiet, or with
+// stderr redirected to a file, it draws none.
+TEST(GranlcBinary, SolveProgressOnlyOnATerminalAndNotQuiet) {
+  if (std::system("command -v script >/dev/null 2>&1") != 0) GTEST_SKIP() << "no `script` (util-linux)";
+  const fs::path dir = fs::temp_directory_path() / ("granlc-test-progress-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  auto run = [&](const std::string& cmd) {
+    std::string text;
+    FILE* p = ::popen(cmd.c_str(), "r");
+    if (p == nullptr) return text;
+    char buf[4096];
+    std::size_t n = 0;
+    while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) text.append(buf, n);
+    ::pclose(p);
+    return text;
+  };
+  const std::string solve = std::string(GRANLC_BINARY) + " solve --out " + (dir / "s.h5").string();
+  const std::string tty = run("script -qec '" + solve + "' /dev/null");
+  EXPECT_TRUE(contains(tty, "\rsolve: L = ")) << tty;
+  const std::string quiet = run("script -qec '" + solve + " --quiet' /dev/null");
+  EXPECT_FALSE(contains(quiet, "solve: L = ")) << quiet;
+  const std::string redirected = run(solve + " 2>&1 >/dev/null");
+  EXPECT_FALSE(contains(redirected, "\r")) << redirected;
+  fs::remove_all(dir);
+}
