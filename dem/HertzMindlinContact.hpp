@@ -92,7 +92,8 @@ class HertzMindlinContact {
   }
 
   // One contact in plain scalars: the whole law above, without data-dependent branches, so
-  // that a SIMD loop over many contacts (ContactForceLoop) can inline it.
+  // that a loop over many contacts (ContactForceLoop) can inline it (forced: GCC would not,
+  // and the call costs ~7 % of the DEM step).
   struct ContactLane {
     // in: geometry (ContactGeometry), centre relative velocity v_rel, ω_i, ω_j, pair constants
     double nx, ny, nz, overlap, aIx, aIy, aIz, aJx, aJy, aJz;
@@ -104,7 +105,7 @@ class HertzMindlinContact {
     double fx, fy, fz, tIx, tIy, tIz, tJx, tJy, tJz, fn, fel, ktOut;
     double sliding;  // 1 at the Coulomb limit, else 0 (a double: SIMD-friendly)
   };
-  void computeLane(ContactLane& c, double dt) const {
+  [[gnu::always_inline]] inline void computeLane(ContactLane& c, double dt) const {
     // v_c = v_rel + ω_j × armJ − ω_i × armI
     const double vcx = c.vx + (c.wJy * c.aJz - c.wJz * c.aJy) - (c.wIy * c.aIz - c.wIz * c.aIy);
     const double vcy = c.vy + (c.wJz * c.aJx - c.wJx * c.aJz) - (c.wIz * c.aIx - c.wIx * c.aIz);

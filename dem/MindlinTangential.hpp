@@ -53,7 +53,7 @@ class MindlinTangential {
 
   // The same step on plain scalars, without data-dependent branches (selects only), so a
   // SIMD loop over many contacts can inline it (ContactForceLoop). Returns "sliding".
-  bool updateLane(double& sx, double& sy, double& sz, double nx, double ny, double nz, double vtx, double vty,
+  [[gnu::always_inline]] inline bool updateLane(double& sx, double& sy, double& sz, double nx, double ny, double nz, double vtx, double vty,
                   double vtz, double kt, double etaN, double fnCoulomb, double dt, double& fx, double& fy,
                   double& fz) const {
     // 1. rotate into the tangent plane, keeping |ξ|.

@@ -56,7 +56,7 @@ class SphereContact {
   }
 
   // The same on plain scalars without branches (for SIMD loops): n, δ, armI, armJ.
-  static void touchingLane(double dx, double dy, double dz, double d2, double ri, double rj, double& nx, double& ny,
+  [[gnu::always_inline]] static inline void touchingLane(double dx, double dy, double dz, double d2, double ri, double rj, double& nx, double& ny,
                            double& nz, double& overlap, double& aIx, double& aIy, double& aIz, double& aJx,
                            double& aJy, double& aJz) {
     const double dist = std::sqrt(d2);
