@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "core/Error.hpp"
@@ -138,13 +139,14 @@ Observables computeObservables(SmoluchowskiProblem& problem, const std::vector<d
     if (acc) gsl_interp_accel_free(acc);
     throw NumericalError("Observables: spline of f_bar failed");
   }
-  {
+  for (int i = 0; i < 2 * bins; ++i) o.theta2d_deg.push_back((-90.0 + (i + 0.5) * 180.0 / (2 * bins)));
+  try {
     Projection2D proj([&](double th) { return gsl_spline_eval(spline, std::clamp(th, 0.0, 0.5 * kPi), acc); }, 1e-8);
-    for (int i = 0; i < 2 * bins; ++i) {
-      const double a = -0.5 * kPi + (i + 0.5) * kPi / (2 * bins);
-      o.theta2d_deg.push_back(a * 180.0 / kPi);
-      o.g2d.push_back(proj.density(a));
-    }
+    for (const double deg : o.theta2d_deg) o.g2d.push_back(proj.density(deg * kPi / 180.0));
+  } catch (const NumericalError& e) {
+    // An under-resolved (oscillating) f̄ can defeat the adaptive quadrature: report, do not fail.
+    o.g2d.assign(o.theta2d_deg.size(), std::numeric_limits<double>::quiet_NaN());
+    o.projection_warning = e.what();
   }
   gsl_spline_free(spline);
   gsl_interp_accel_free(acc);

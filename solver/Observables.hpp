@@ -21,6 +21,7 @@ struct Observables {
   double Pe = 0.0;               // |ω̃| / (2 D̃_r)
   std::vector<double> theta_deg, f_bar, f_tilde;   // polar distribution about n, bin centres
   std::vector<double> theta2d_deg, g2d;            // 2D projection on the plane containing n (per rad)
+  std::string projection_warning;                 // non-empty: g2d is NaN (quadrature failed)
   std::vector<double> profile_deg, profile_omega;  // ω̃(ϑ) from the total current
   std::vector<double> spectrum;  // max_m |f_lm| / f_00 per even l
   double tail = 0.0;             // spectrum at l = L

@@ -167,6 +167,7 @@ SolveResult SmoluchowskiSolver::solve() {
   if (o.tail > config_.tail_tol) {
     res.warnings.push_back(fmt::format("under-resolved: tail {:.2e} at L = {} exceeds tail-tol {:.1e}", o.tail, res.L, config_.tail_tol));
   }
+  if (!o.projection_warning.empty()) res.warnings.push_back("2D projection not computed (NaN): " + o.projection_warning);
   if (o.f_min < -config_.tail_tol * o.f_max) {  // below the truncation level: not meaningful
     res.warnings.push_back(fmt::format("negative f on the grid (min {:.3e}, max {:.3e}): the truncation is under-resolved", o.f_min, o.f_max));
   }

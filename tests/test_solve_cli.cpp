@@ -18,6 +18,8 @@
 #include <string>
 #include <vector>
 
+#include <cmath>
+
 #include <nlohmann/json.hpp>
 
 #include "io/H5Input.hpp"
@@ -138,6 +140,20 @@ TEST_F(SolveCliTest, UnderResolvedTruncationIsAWarning) {
   EXPECT_TRUE(contains(r.err, "under-resolved")) << r.err;
   EXPECT_TRUE(contains(r.err, "negative f")) << r.err;
   EXPECT_TRUE(fs::exists(dir_ / "U.h5"));
+}
+
+// A loose tail tolerance leaves an oscillating f̄ that the 2D-projection quadrature cannot
+// integrate: the solve must still succeed, with the projection reported as missing.
+TEST_F(SolveCliTest, LooseTailToleranceStillWritesTheSteadyState) {
+  const CliRun r = run("--tail-tol 1e-2 --out loose.h5");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(dir_ / "loose.h5"));
+  if (contains(r.err, "2D projection not computed")) {
+    granlc::io::H5Input in((dir_ / "loose.h5").string());
+    const auto g = in.readDoubles("/projection2d/g");
+    ASSERT_FALSE(g.empty());
+    EXPECT_TRUE(std::isnan(g[0]));
+  }
 }
 
 struct BadInput {
