@@ -16,16 +16,21 @@ import numpy as np
 from errors import InputError
 
 
+def _number(value):
+    """A JSON number, or NaN for a missing/null entry."""
+    return float("nan") if value is None else float(value)
+
+
 class Run:
     def __init__(self, entry, kind):
         self.entry = entry
         self.path = entry["path"]
         self.kind = kind
         self.command = entry.get("command", "")
-        self.alpha = float(entry.get("alpha", float("nan")))
-        self.mu = float(entry.get("mu", float("nan")))
+        self.alpha = _number(entry.get("alpha"))
+        self.mu = _number(entry.get("mu"))
         self.shape = entry.get("shape", "")
-        self.phi_config = float(entry.get("phi", float("nan")))
+        self.phi_config = _number(entry.get("phi"))
         self.theory = entry.get("theory") or {}
         self.name = os.path.basename(self.path)
         try:
