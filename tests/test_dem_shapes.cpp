@@ -219,11 +219,15 @@ EnergyRun runGas(const Particles& p0, const Vec3& L, EffectiveRadiusModel model,
 
 }  // namespace
 
-// DISABLED: FAILS as of this commit (see the report to the lead): with the volume-equivalent
-// R* the energy error is 8.3e-2 over 2·10^4 steps at the automatic dt = 7.2e-4 and 8.9e-2
-// at 2 dt (ratio 1.07): a dt-independent drift, i.e. the contact force of ShapeForceLoop is
-// not (yet) the exact gradient of the Hertz energy of the overlap δ it reports. Curvature R*:
-// linear-fit drift 8.4e-3. To be fixed before the energy claim of issue 4 can be made.
+// DISABLED: the issue's bound (1e-3 over 10^5 steps, shrinking with dt) is NOT met and
+// cannot be with the midway-point overlap: with the volume-equivalent R* the error is
+// 8.3e-2 over 2·10^4 steps at the automatic dt = 7.2e-4 and 8.9e-2 at 2 dt (ratio 1.07).
+// Diagnosis (ElasticTwoSpheroidCollisionEnergy, MidwayForceVersusEnergyGradient): the
+// applied force differs from the gradient of the Hertz energy of the reported δ by
+// ≈ 1.07 δ/d relative (translation), 0.64 δ/d (rotation), so each collision changes E by
+// ≈ +0.06 δ_max/d of its energy, dt-independent, of one sign; at T = 1 (δ_max ~ 1e-2) that
+// accumulates to the 8e-2. A conservative force needs the common-normal (support-point)
+// overlap or the exact gradient of this δ (docs/dem-shapes.md "Energy conservation").
 TEST(ShapeEngine, DISABLED_ElasticSpheroidGasConservesEnergy) {
   Vec3 L;
   double dt = 0.0;  // the protocol's automatic choice for these grains (0.12 Rayleigh time of a)
@@ -245,4 +249,129 @@ TEST(ShapeEngine, DISABLED_ElasticSpheroidGasConservesEnergy) {
               curv.maxRelError, curv.drift, curv.failures);
   EXPECT_LT(std::abs(curv.drift), 1e-2);
   EXPECT_EQ(curv.failures, 0u);
+}
+
+namespace {
+
+// Two spheroids (α = 3, e = 1, μp = 0) approaching each other, collision through
+// DemEngine::step; returns (E_after − E_before)/E_before once they have separated.
+double collisionEnergyError(double dt, bool oblique, EffectiveRadiusModel model, std::size_t& touching,
+                            double speed = 0.5, double* maxOverlap = nullptr) {
+  std::mt19937_64 rng(5);
+  Particles p = GrainGenerator(2, 0.0).withShape(3.0, 2.0, 2.0).generate(rng);
+  p.x[0] = Vec3(10.0, 10.0, 10.0);
+  p.x[1] = Vec3(10.0 + (oblique ? 0.4 : 0.0), 10.0 + p.radius[0] + p.radius[1] + 0.05, 10.0 + (oblique ? 0.3 : 0.0));
+  p.q[0] = Quat(Eigen::AngleAxisd(0.7, Vec3(1.0, 0.3, 0.2).normalized()));
+  p.q[1] = Quat(Eigen::AngleAxisd(1.9, Vec3(-0.2, 0.5, 1.0).normalized()));
+  p.v[0] = Vec3(0.0, speed, 0.0);
+  p.v[1] = Vec3(0.0, -speed, 0.0);
+  p.omega[0] = oblique ? Vec3(0.3, -0.2, 0.5) : Vec3::Zero();
+  p.omega[1] = oblique ? Vec3(-0.4, 0.1, 0.2) : Vec3::Zero();
+  DemEngine::Options opt;
+  opt.dt = dt;
+  opt.skin = 0.3;
+  opt.momentumRemoval = false;
+  opt.shapeContact.radius = model;
+  DemEngine e(std::move(p), LeesEdwardsBox(Vec3(20.0, 20.0, 20.0), 0.0), law(1.0, 0.0), opt);
+  e.initialize();
+  const double E0 = e.totalEnergy();
+  const long steps = std::lround(4.0 / (speed * dt));
+  touching = 0;
+  double dmax = 0.0;
+  for (long s = 0; s < steps; ++s) {
+    e.step();
+    touching += e.contactStatistics().contacts;
+    dmax = std::max(dmax, e.contactStatistics().maxOverlap);
+  }
+  if (maxOverlap) *maxOverlap = dmax;
+  EXPECT_EQ(e.contactStatistics().contacts, 0u);
+  return (e.totalEnergy() - E0) / E0;
+}
+
+}  // namespace
+
+// The energy error of one elastic frictionless collision (volume-equivalent R*) is the
+// midway-point construction's, not the integrator's: it does not shrink with dt (4e-4 →
+// 1e-4 changes it by < 20 %) and is proportional to the largest overlap,
+// |ΔE|/E ≈ 0.06 δ_max/d (bound 0.1), because the applied force is the gradient of the Hertz
+// energy of the reported δ only to O(δ/d) (MidwayForceVersusEnergyGradient). See
+// docs/dem-shapes.md "Energy conservation".
+TEST(ShapeEngine, ElasticTwoSpheroidCollisionEnergy) {
+  for (bool oblique : {false, true}) {
+    double e4 = 0.0, e1 = 0.0;
+    for (double dt : {4e-4, 2e-4, 1e-4}) {
+      std::size_t touching = 0;
+      double dmax = 0.0;
+      const double err =
+          collisionEnergyError(dt, oblique, EffectiveRadiusModel::VolumeEquivalent, touching, 0.5, &dmax);
+      std::printf("%s dt %.1e: %zu touching steps, max overlap %.3e, dE/E %.3e\n", oblique ? "oblique" : "head-on",
+                  dt, touching, dmax, err);
+      EXPECT_GT(touching, 50u);
+      EXPECT_LT(std::abs(err), 0.1 * dmax);
+      (dt == 4e-4 ? e4 : e1) = err;
+    }
+    EXPECT_LT(std::abs(e4 - e1), 0.2 * std::abs(e1)) << "dt-dependent part not sub-dominant";
+  }
+  double ratioFirst = 0.0, ratioLast = 0.0;
+  for (double speed : {2.0, 1.0, 0.5, 0.25, 0.125}) {
+    std::size_t touching = 0;
+    double dmax = 0.0;
+    const double err = collisionEnergyError(1e-4, false, EffectiveRadiusModel::VolumeEquivalent, touching, speed, &dmax);
+    std::printf("head-on speed %.3f: max overlap %.3e, dE/E %.3e, dE/E/overlap %.3e\n", speed, dmax, err, err / dmax);
+    (speed == 2.0 ? ratioFirst : ratioLast) = err / dmax;
+  }
+  // first order in δ: dE/E / δ_max the same within 30 % over a factor 9 in δ
+  EXPECT_NEAR(ratioLast / ratioFirst, 1.0, 0.3);
+}
+
+// The force of the midway-point construction against the finite-difference gradient of the
+// Hertz energy of the reported δ: translations and small rotations of grain j. The
+// construction's normal line is the common normal only to O(δ/R) (the surface normals at
+// the two surface points deviate from n by O(δ/R)), so the non-gradient part of the force
+// must be first order in δ: measured at δ/d ≈ 1e-2 and 1e-3, the ratio must be ≈ 10.
+TEST(ShapeEngine, MidwayForceVersusEnergyGradient) {
+  const Superellipsoid A = Superellipsoid::spheroid(0.35, 3.0), B = Superellipsoid::spheroid(0.35, 3.0);
+  const Quat qI(Eigen::AngleAxisd(0.7, Vec3(1.0, 0.3, 0.2).normalized()));
+  const Quat qJ(Eigen::AngleAxisd(1.9, Vec3(-0.2, 0.5, 1.0).normalized()));
+  ShapeContactOptions o;
+  o.radius = EffectiveRadiusModel::VolumeEquivalent;
+  const ShapeContact sc(o);
+  const Vec3 dir = Vec3(0.3, 1.0, 0.2).normalized();
+  // place j along dir at the given overlap (bisection on the separation)
+  auto place = [&](double target) {
+    double lo = 0.0, hi = 3.0;
+    for (int it = 0; it < 100; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      const ShapeContactResult r = sc.detect(A, qI, B, qJ, mid * dir);
+      ((r.status == ShapeContactStatus::Touching ? r.separation : -1.0) > target ? lo : hi) = mid;
+    }
+    return 0.5 * (lo + hi) * dir;
+  };
+  double rel[2];
+  int k = 0;
+  for (double target : {1e-2, 1e-3}) {
+    const Vec3 d = place(target);
+    const ShapeContactResult r0 = sc.detect(A, qI, B, qJ, d);
+    ASSERT_EQ(r0.status, ShapeContactStatus::Touching);
+    const double delta = r0.separation;
+    const Vec3 n = r0.geometry.normal;
+    const Vec3 armJ = 0.5 * (r0.surfacePointI + r0.surfacePointJ) - d;
+    auto deltaAt = [&](const Vec3& dd, const Quat& qq) { return sc.detect(A, qI, B, qq, dd).separation; };
+    const double h = 1e-6 * delta;
+    Vec3 gT, gR;  // ∂δ/∂x_j and ∂δ/∂θ_j
+    for (int c = 0; c < 3; ++c) {
+      const Vec3 e = Vec3::Unit(c);
+      gT[c] = (deltaAt(d + h * e, qJ) - deltaAt(d - h * e, qJ)) / (2.0 * h);
+      const Quat qp = Quat(Eigen::AngleAxisd(h, e)) * qJ, qm = Quat(Eigen::AngleAxisd(-h, e)) * qJ;
+      gR[c] = (deltaAt(d, qp) - deltaAt(d, qm)) / (2.0 * h);
+    }
+    // applied (per unit k δ^{3/2}): force on j = n, torque on j = armJ × n; the gradient
+    // force is −∂δ/∂x_j, −∂δ/∂θ_j
+    const double eT = (-gT - n).norm(), eR = (-gR - armJ.cross(n)).norm() / armJ.norm();
+    rel[k++] = std::max(eT, eR);
+    std::printf("delta %.3e: |F - grad| / |F| translation %.3e, rotation %.3e (per lever arm)\n", delta, eT, eR);
+  }
+  EXPECT_GT(rel[0] / rel[1], 5.0);
+  EXPECT_LT(rel[0] / rel[1], 20.0);
+  EXPECT_LT(rel[1], 1e-2);
 }
