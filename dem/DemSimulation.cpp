@@ -68,6 +68,25 @@ std::map<std::string, std::string> DemSimulation::configMap(const DemConfig& con
 
 DemSimulation::~DemSimulation() = default;
 
+// The neighbour list needs every box length >= 2 (2 r_max + skin). The box shrinks during the
+// compression, so check the compressed box (at phi in mode volume; at an estimated dense
+// packing fraction of 0.65 in mode stress) before any time is spent, and name the number
+// of grains that would do.
+void DemSimulation::requireRoomForNeighbourCutoff(const Particles& p) const {
+  constexpr double kDensePhi = 0.65;
+  const double phiEnd = config_.mode == "volume" ? config_.phi : kDensePhi;
+  const double lx = std::cbrt(solidVolume_ / phiEnd / (2.0 * std::sqrt(2.0)));  // L = (1, 2√2, 1) L_x
+  const double rmax = *std::max_element(p.radius.begin(), p.radius.end());
+  const double need = 2.0 * (2.0 * rmax + config_.skin);
+  if (lx >= need) return;
+  const auto nMin = static_cast<long>(std::ceil(static_cast<double>(p.size()) * std::pow(need / lx, 3.0)));
+  throw ParameterError("grains",
+                       fmt::format(">= {} for this shape and skin (the compressed box, L_x ≈ {:.3g} at phi {:.2f}, "
+                                   "must be at least twice the neighbour cutoff 2 r_max + skin = {:.3g})",
+                                   nMin, lx, phiEnd, 0.5 * need),
+                       std::to_string(config_.grains));
+}
+
 DemSimulation::DemSimulation(const DemConfig& config) : config_(config), rng_(static_cast<std::uint64_t>(config.seed)) {
   config_.validate();
   Particles p;
@@ -103,6 +122,7 @@ DemSimulation::DemSimulation(const DemConfig& config) : config_(config), rng_(st
     }
   }
   solidVolume_ = GrainGenerator::solidVolume(p);
+  if (config_.read_data.empty()) requireRoomForNeighbourCutoff(p);
   const LeesEdwardsBox box(L, 0.0, offset);
 
   if (config_.diameter_convention == "authors") {

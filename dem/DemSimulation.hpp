@@ -97,6 +97,7 @@ class DemSimulation {
 
  private:
   void setupCommon();
+  void requireRoomForNeighbourCutoff(const Particles& p) const;
   void beginShear();
   void sample();
   void snapshot();

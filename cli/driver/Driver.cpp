@@ -8,6 +8,7 @@
 #include <ostream>
 #include <set>
 #include <stdexcept>
+#include <sstream>
 #include <string>
 
 #include <unistd.h>
@@ -215,9 +216,17 @@ std::string usageError(const CLI::ParseError& pe, int argc, char** argv,
   std::string message = oneLine(pe.what());
   if (dynamic_cast<const CLI::ExtrasError*>(&pe) != nullptr) {
     // "The following argument(s) was/were not expected: --foo 1"
+    // (CLI11 may list them in any order): name the first option among them, else the first.
     const auto colon = message.find(": ");
-    std::string first = colon == std::string::npos ? message : message.substr(colon + 2);
-    first = first.substr(0, first.find(' '));
+    std::istringstream rest(colon == std::string::npos ? message : message.substr(colon + 2));
+    std::string first, token;
+    while (rest >> token) {
+      if (first.empty()) first = token;
+      if (token.size() > 1 && token[0] == '-') {
+        first = token;
+        break;
+      }
+    }
     message = (!first.empty() && first[0] == '-' ? "unknown option " : "unexpected argument ") + first;
   }
   return prog + ": error: " + message + " (see " + prog + " --help)";
