@@ -26,9 +26,7 @@ void ContactForceLoop::refreshPairData(const Particles& p, const PairListView& l
       p.size() == pairsGrains_)
     return;
   pairs_.resize(list.pairs);
-  maxRow_ = 0;
   for (std::size_t i = 0; i < list.rows; ++i) {
-    maxRow_ = std::max<std::size_t>(maxRow_, list.offsets[i + 1] - list.offsets[i]);
     for (std::uint32_t k = list.offsets[i]; k < list.offsets[i + 1]; ++k) {
       const std::size_t j = list.neighbors[k];
       PairData& d = pairs_[k];
@@ -44,6 +42,58 @@ void ContactForceLoop::refreshPairData(const Particles& p, const PairListView& l
   pairsGrains_ = p.size();
 }
 
+namespace {
+
+// Touching contacts of a thread, packed for the SIMD kernel (structure of arrays).
+struct Batch {
+  static constexpr std::size_t kCapacity = 64;
+  // gathered (fill): separation, radii, centre relative velocity, ω_i, ω_j, pair constants, spring
+  alignas(64) double dx[kCapacity], dy[kCapacity], dz[kCapacity], d2[kCapacity];
+  alignas(64) double ri[kCapacity], rj[kCapacity];
+  alignas(64) double vx[kCapacity], vy[kCapacity], vz[kCapacity];
+  alignas(64) double wIx[kCapacity], wIy[kCapacity], wIz[kCapacity], wJx[kCapacity], wJy[kCapacity], wJz[kCapacity];
+  alignas(64) double kn[kCapacity], kt[kCapacity], eta[kCapacity];
+  alignas(64) double sx[kCapacity], sy[kCapacity], sz[kCapacity];
+  // results: force on j, torques
+  alignas(64) double fx[kCapacity], fy[kCapacity], fz[kCapacity];
+  alignas(64) double tIx[kCapacity], tIy[kCapacity], tIz[kCapacity], tJx[kCapacity], tJy[kCapacity], tJz[kCapacity];
+  alignas(64) double overlap[kCapacity], sliding[kCapacity], normalEnergy[kCapacity], springEnergy[kCapacity];
+  std::uint32_t i[kCapacity], j[kCapacity], slot[kCapacity];
+  int images[kCapacity];
+};
+
+// SphereContact geometry + HertzMindlinContact law for every lane (per-lane results only,
+// no reductions, so GCC vectorizes it). Cloned for AVX-512 and AVX2 next to baseline x86-64,
+// chosen at load time for the CPU, so no -march flag is needed.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#endif
+void contactKernel(Batch& b, std::size_t count, const HertzMindlinContact::LaneParams lp, double dt) {
+  const int m = static_cast<int>(count);
+#pragma GCC ivdep
+  for (int l = 0; l < m; ++l) {
+    HertzMindlinContact::ContactLane c;
+    SphereContact::touchingLane(b.dx[l], b.dy[l], b.dz[l], b.d2[l], b.ri[l], b.rj[l], c.nx, c.ny, c.nz, c.overlap,
+                                c.aIx, c.aIy, c.aIz, c.aJx, c.aJy, c.aJz);
+    c.vx = b.vx[l], c.vy = b.vy[l], c.vz = b.vz[l];
+    c.wIx = b.wIx[l], c.wIy = b.wIy[l], c.wIz = b.wIz[l];
+    c.wJx = b.wJx[l], c.wJy = b.wJy[l], c.wJz = b.wJz[l];
+    c.kn = b.kn[l], c.kt = b.kt[l], c.eta = b.eta[l];
+    c.sx = b.sx[l], c.sy = b.sy[l], c.sz = b.sz[l];
+    HertzMindlinContact::computeLane(lp, c, dt);
+    b.sx[l] = c.sx, b.sy[l] = c.sy, b.sz[l] = c.sz;
+    b.fx[l] = c.fx, b.fy[l] = c.fy, b.fz[l] = c.fz;
+    b.tIx[l] = c.tIx, b.tIy[l] = c.tIy, b.tIz[l] = c.tIz;
+    b.tJx[l] = c.tJx, b.tJy[l] = c.tJy, b.tJz[l] = c.tJz;
+    b.overlap[l] = c.overlap;
+    b.sliding[l] = c.sliding;
+    b.normalEnergy[l] = 0.4 * c.fel * c.overlap;  // (2/5)·(4/3)E*√R* δ^{5/2}
+    b.springEnergy[l] = 0.5 * c.ktOut * (c.sx * c.sx + c.sy * c.sy + c.sz * c.sz);  // ½ k_t |ξ|²
+  }
+}
+
+}  // namespace
+
 void ContactForceLoop::compute(Particles& p, const LeesEdwardsBox& box, const PairListView& list, double dt) {
   const std::size_t n = p.size();
   if (list.rows > n) throw InputError("force loop: neighbour list has more rows than grains");
@@ -54,24 +104,15 @@ void ContactForceLoop::compute(Particles& p, const LeesEdwardsBox& box, const Pa
   refreshPairData(p, list);
   const int nThreads = std::max(1, omp_get_max_threads());
   if (buffers_.size() != static_cast<std::size_t>(nThreads)) buffers_.resize(static_cast<std::size_t>(nThreads));
-  for (std::size_t t = 0; t < buffers_.size(); ++t) {
-    ThreadBuffer& b = buffers_[t];
-    if (t > 0) {
-      b.force.resize(n);
-      b.torque.resize(n);
-    }
-    if (b.hitSlot.size() < maxRow_) {
-      b.hitSlot.resize(maxRow_);
-      b.hitSeparation.resize(maxRow_);
-      b.hitDistance2.resize(maxRow_);
-      b.hitImages.resize(maxRow_);
-    }
+  for (std::size_t t = 1; t < buffers_.size(); ++t) {
+    buffers_[t].force.resize(n);
+    buffers_[t].torque.resize(n);
   }
   const std::uint32_t* offsets = list.offsets;
   const std::uint32_t* nbr = list.neighbors;
   const PairData* pd = pairs_.data();
   const long rows = static_cast<long>(list.rows);
-  const HertzMindlinContact& law = law_;
+  const HertzMindlinContact::LaneParams lp = law_.laneParams();
   ContactHistory& hist = history_;
 
 #pragma omp parallel num_threads(nThreads)
@@ -83,67 +124,75 @@ void ContactForceLoop::compute(Particles& p, const LeesEdwardsBox& box, const Pa
     std::fill(F, F + n, Vec3::Zero());
     std::fill(T, T + n, Vec3::Zero());
     ContactStatistics s;
+    double sliding = 0.0;
     const Vec3* x = p.x.data();
     const Vec3* v = p.v.data();
     const Vec3* w = p.omega.data();
     const double* r = p.radius.data();
     const std::uint64_t* id = p.id.data();
-    std::uint32_t* hitSlot = buf.hitSlot.data();
-    Vec3* hitD = buf.hitSeparation.data();
-    double* hitD2 = buf.hitDistance2.data();
-    int* hitImg = buf.hitImages.data();
     const Vec3 L = box.lengths();
-    ContactGeometry g;
+    Batch b;
+    std::size_t count = 0;
 
-#pragma omp for schedule(static)
+    // Gather the packed contacts, run the kernel, scatter forces, torques and springs.
+    auto flush = [&]() {
+      for (std::size_t l = 0; l < count; ++l) {
+        const std::uint32_t i = b.i[l], j = b.j[l], k = b.slot[l];
+        if (!hist.active(k)) hist.touch(k, id[i], id[j]);
+        const Vec3& spring = hist.state(k).spring;
+        b.sx[l] = spring.x(), b.sy[l] = spring.y(), b.sz[l] = spring.z();
+        double vx = v[j].x() - v[i].x();
+        if (b.images[l] != 0) vx += box.velocityCorrection(b.images[l]);
+        b.vx[l] = vx, b.vy[l] = v[j].y() - v[i].y(), b.vz[l] = v[j].z() - v[i].z();
+        b.wIx[l] = w[i].x(), b.wIy[l] = w[i].y(), b.wIz[l] = w[i].z();
+        b.wJx[l] = w[j].x(), b.wJy[l] = w[j].y(), b.wJz[l] = w[j].z();
+        b.ri[l] = r[i], b.rj[l] = r[j];
+        b.kn[l] = pd[k].c.kn, b.kt[l] = pd[k].c.kt, b.eta[l] = pd[k].c.eta;
+      }
+      contactKernel(b, count, lp, dt);
+      for (std::size_t l = 0; l < count; ++l) {
+        const std::uint32_t i = b.i[l], j = b.j[l];
+        const Vec3 f(b.fx[l], b.fy[l], b.fz[l]);
+        F[j] += f;
+        F[i] -= f;
+        T[i] += Vec3(b.tIx[l], b.tIy[l], b.tIz[l]);
+        T[j] += Vec3(b.tJx[l], b.tJy[l], b.tJz[l]);
+        hist.state(b.slot[l]).spring = Vec3(b.sx[l], b.sy[l], b.sz[l]);
+        // statistics: virial d ⊗ F_j, energies, Coulomb-limited contacts, max δ
+        s.virial.noalias() += Vec3(b.dx[l], b.dy[l], b.dz[l]) * f.transpose();
+        sliding += b.sliding[l];
+        s.maxOverlap = std::max(s.maxOverlap, b.overlap[l]);
+        s.normalEnergy += b.normalEnergy[l];
+        s.tangentialEnergy += b.springEnergy[l];
+      }
+      s.contacts += count;
+      count = 0;
+    };
+
+#pragma omp for schedule(static) nowait
     for (long ii = 0; ii < rows; ++ii) {
-      const auto i = static_cast<std::size_t>(ii);
+      const auto i = static_cast<std::uint32_t>(ii);
       const Vec3 xi = x[i];
-      const double ri = r[i];
-      // Pass 1: screen the row, pack the touching partners (no branch on "touching").
-      std::size_t hits = 0;
+      // Screen the row and pack the touching partners (no branch on "touching").
       for (std::uint32_t k = offsets[i]; k < offsets[i + 1]; ++k) {
-        Vec3 d = x[nbr[k]] - xi;
+        const std::uint32_t j = nbr[k];
+        Vec3 d = x[j] - xi;
         int images = 0;
         if (!SphereContact::inPrimaryImage(d, L)) images = box.minimumImage(d);
         const double d2 = d.squaredNorm();
         const double rs = pd[k].radiusSum;
         const bool touching = d2 < rs * rs;
-        hitSlot[hits] = k;
-        hitD[hits] = d;
-        hitD2[hits] = d2;
-        hitImg[hits] = images;
-        hits += touching ? 1u : 0u;
+        b.dx[count] = d.x(), b.dy[count] = d.y(), b.dz[count] = d.z(), b.d2[count] = d2;
+        b.i[count] = i, b.j[count] = j, b.slot[count] = k, b.images[count] = images;
+        count += touching ? 1u : 0u;
         if (!touching & hist.active(k)) hist.erase(k);  // separated
+        if (count == Batch::kCapacity) flush();
       }
-      // Pass 2: forces of the touching pairs.
-      Vec3 fi = Vec3::Zero(), ti = Vec3::Zero();
-      for (std::size_t h = 0; h < hits; ++h) {
-        const std::uint32_t k = hitSlot[h];
-        const std::size_t j = nbr[k];
-        const Vec3& d = hitD[h];
-        SphereContact::fromTouchingSeparation(d, hitD2[h], ri, r[j], pd[k].Rstar, g);
-        if (!hist.active(k)) hist.touch(k, id[i], id[j]);
-        Vec3 vRel = v[j] - v[i];
-        if (hitImg[h] != 0) vRel.x() += box.velocityCorrection(hitImg[h]);
-        Vec3& spring = hist.state(k).spring;
-        const ContactForce c = law.compute(g, pd[k].c, vRel, w[i], w[j], spring, dt);
-        F[j] += c.forceJ;
-        T[j] += c.torqueJ;
-        fi -= c.forceJ;
-        ti += c.torqueI;
-        // statistics
-        s.virial.noalias() += d * c.forceJ.transpose();
-        ++s.contacts;
-        s.sliding += c.sliding ? 1u : 0u;
-        s.maxOverlap = std::max(s.maxOverlap, g.overlap);
-        s.normalEnergy += 0.4 * c.elasticForce * g.overlap;  // (2/5)·(4/3)E*√R* δ^{5/2}
-        s.tangentialEnergy += 0.5 * c.tangentialStiffness * spring.squaredNorm();
-      }
-      F[i] += fi;
-      T[i] += ti;
-    }  // implicit barrier: every thread's buffer is complete
+    }
+    if (count > 0) flush();
+    s.sliding = static_cast<std::size_t>(sliding);
     buf.stats = s;
+#pragma omp barrier  // every thread's buffer is complete
     if (nThreads > 1) {
 #pragma omp for schedule(static)
       for (long ii = 0; ii < static_cast<long>(n); ++ii) {

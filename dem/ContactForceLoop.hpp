@@ -13,11 +13,12 @@
 //
 // Spheres only (part 1): grains are spheres of Particles::radius.
 //
-// Speed (docs/lammps.md, "Performance"): each row is done in two passes. The first screens
-// every listed partner without a data-dependent branch (squared distance against
-// (r_i + r_j)², the minimum image only for pairs not inside the primary image) and packs the
-// touching ones; the second computes their forces, so the CPU can overlap the square roots
-// and divisions of successive contacts instead of mispredicting "touching?" on every pair.
+// Speed (docs/lammps.md, "Performance"): each row's partners are screened without a
+// data-dependent branch (squared distance against (r_i + r_j)², the minimum image only for
+// pairs not inside the primary image) and the touching ones packed into a batch (structure
+// of arrays, 64 contacts); a SIMD kernel (SphereContact::touchingLane +
+// HertzMindlinContact::computeLane, AVX-512/AVX2 clones chosen at load time) computes their
+// forces, then they are added to the grains in batch order (deterministic).
 // The pair factors that do not change while a pair touches (r_i + r_j, R*,
 // HertzMindlinContact::PairConstants from R* and m*) are computed once per list version
 // (NeighborList::version; also when the pair or grain count changes): radii and masses

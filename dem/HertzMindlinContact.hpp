@@ -78,7 +78,7 @@ class HertzMindlinContact {
     c.wJx = omegaJ.x(), c.wJy = omegaJ.y(), c.wJz = omegaJ.z();
     c.kn = pc.kn, c.kt = pc.kt, c.eta = pc.eta;
     c.sx = spring.x(), c.sy = spring.y(), c.sz = spring.z();
-    computeLane(c, dt);
+    computeLane(laneParams(), c, dt);
     spring = Vec3(c.sx, c.sy, c.sz);
     ContactForce out;
     out.forceJ = Vec3(c.fx, c.fy, c.fz);
@@ -105,7 +105,14 @@ class HertzMindlinContact {
     double fx, fy, fz, tIx, tIy, tIz, tJx, tJy, tJz, fn, fel, ktOut;
     double sliding;  // 1 at the Coulomb limit, else 0 (a double: SIMD-friendly)
   };
-  [[gnu::always_inline]] inline void computeLane(ContactLane& c, double dt) const {
+  // The law's constants as plain values (hoisted out of SIMD loops).
+  struct LaneParams {
+    double friction, dampingRatio, clamp;  // μp, η_t/η_n, 1 for TensileMode::Clamp else 0
+  };
+  LaneParams laneParams() const {
+    return {tangential_.params().friction, tangential_.params().dampingRatio, clamp_ ? 1.0 : 0.0};
+  }
+  [[gnu::always_inline]] static inline void computeLane(const LaneParams lp, ContactLane& c, double dt) {
     // v_c = v_rel + ω_j × armJ − ω_i × armI
     const double vcx = c.vx + (c.wJy * c.aJz - c.wJz * c.aJy) - (c.wIy * c.aIz - c.wIz * c.aIy);
     const double vcy = c.vy + (c.wJz * c.aJx - c.wJx * c.aJz) - (c.wIz * c.aIx - c.wIx * c.aIz);
@@ -118,10 +125,10 @@ class HertzMindlinContact {
     const double etaN = c.eta * std::sqrt(sqrtD);  // C √(m* S_n), S_n = 2 E* √(R* δ)
     double fn = c.fel - etaN * vn;
     const double fcoul = fn > 0.0 ? fn : 0.0;
-    fn = clamp_ ? fcoul : fn;
+    fn = lp.clamp != 0.0 ? fcoul : fn;
     c.ktOut = c.kt * sqrtD;                        // 8 G* √(R* δ)
     double ftx, fty, ftz;
-    const bool sliding = tangential_.updateLane(c.sx, c.sy, c.sz, c.nx, c.ny, c.nz, vtx, vty, vtz, c.ktOut, etaN, fcoul, dt,
+    const bool sliding = MindlinTangential::updateLane(lp.friction, lp.dampingRatio, c.sx, c.sy, c.sz, c.nx, c.ny, c.nz, vtx, vty, vtz, c.ktOut, etaN, fcoul, dt,
                                        ftx, fty, ftz);
     c.sliding = sliding ? 1.0 : 0.0;
     c.fn = fn;

@@ -46,16 +46,17 @@ class MindlinTangential {
   Result update(Vec3& spring, const Vec3& n, const Vec3& vt, double kt, double etaN, double fnCoulomb,
                 double dt) const {
     Result r;
-    r.sliding = updateLane(spring.x(), spring.y(), spring.z(), n.x(), n.y(), n.z(), vt.x(), vt.y(), vt.z(), kt, etaN,
+    r.sliding = updateLane(p_.friction, p_.dampingRatio, spring.x(), spring.y(), spring.z(), n.x(), n.y(), n.z(), vt.x(), vt.y(), vt.z(), kt, etaN,
                            fnCoulomb, dt, r.force.x(), r.force.y(), r.force.z());
     return r;
   }
 
   // The same step on plain scalars, without data-dependent branches (selects only), so a
   // SIMD loop over many contacts can inline it (ContactForceLoop). Returns "sliding".
-  [[gnu::always_inline]] inline bool updateLane(double& sx, double& sy, double& sz, double nx, double ny, double nz, double vtx, double vty,
+  // (Static, with μp and the damping ratio as values: no member load inside a SIMD loop.)
+  [[gnu::always_inline]] static inline bool updateLane(double friction, double dampingRatio, double& sx, double& sy, double& sz, double nx, double ny, double nz, double vtx, double vty,
                   double vtz, double kt, double etaN, double fnCoulomb, double dt, double& fx, double& fy,
-                  double& fz) const {
+                  double& fz) {
     // 1. rotate into the tangent plane, keeping |ξ|.
     const double s2 = sx * sx + sy * sy + sz * sz;
     const double sn = sx * nx + sy * ny + sz * nz;
@@ -75,12 +76,12 @@ class MindlinTangential {
     sy += vty * dt;
     sz += vtz * dt;
     // 3. force.
-    const double etaT = p_.dampingRatio * etaN;
+    const double etaT = dampingRatio * etaN;
     fx = -kt * sx - etaT * vtx;
     fy = -kt * sy - etaT * vty;
     fz = -kt * sz - etaT * vtz;
     // 4. Coulomb (f2 > fmax² ≥ 0 implies f2 > 0).
-    const double fmax = p_.friction * fnCoulomb;
+    const double fmax = friction * fnCoulomb;
     const double f2 = fx * fx + fy * fy + fz * fz;
     const bool sliding = f2 > fmax * fmax;
     const double limited = (sliding ? fmax : 1.0) / std::sqrt(sliding ? f2 : 1.0);
