@@ -1,9 +1,9 @@
 // The `granlc dem` protocol with non-spherical grains (docs/dem-shapes.md):
 //   * a short sheared run of spheroids (α = 3, constant normal stress): S2 and φ within
 //     stated bounds, no Newton failures, bitwise deterministic for a seed and thread count
-//     (two 1-thread runs equal, two 2-thread runs equal);
-//   * checkpoint/resume of a spheroid run (with the warm starts saved) is bitwise equal to
-//     the uninterrupted run;
+//     (two 1-thread runs equal, two 2-thread runs equal, compared 300 steps into the shear);
+//   * checkpoint/resume of that run in the shear stage (with the warm starts saved) is
+//     bitwise equal to the uninterrupted run;
 //   * the OVITO dump carries the shape (diameters 2a, 2a, 2c) and the quaternion.
 #include <gtest/gtest.h>
 #include <omp.h>
@@ -67,12 +67,24 @@ double lastColumn(const DemSimulation& s, const char* name) {
 
 }  // namespace
 
-TEST(ShapeProtocol, ShearedSpheroidsRegressionAndDeterminism) {
+// One test for the regression, the determinism and the resume (test time: the compression
+// dominates, so it is run as few times as possible): run A to 300 steps into the shear
+// stage (state P1), then to the end (the regression); run B to the same step must equal P1
+// bitwise, B's checkpoint there resumed to the end must equal A bitwise (warm starts saved);
+// two 2-thread runs to the same step must equal each other bitwise.
+TEST(ShapeProtocol, ShearedSpheroidsRegressionDeterminismResume) {
   omp_set_num_threads(1);
-  DemSimulation a(shearConfig());
+  const DemConfig cfg = shearConfig();
+  auto toShear = [](DemSimulation& s) {
+    while (s.stage() != DemStage::Shear) s.advance();
+    for (int k = 0; k < 300; ++k) s.advance();
+  };
+  DemSimulation a(cfg);
+  toShear(a);
+  const Particles p1 = a.engine().particles();
+  const std::int64_t step1 = a.steps();
+  const double phi1 = a.packingFraction();
   a.run({});
-  DemSimulation b(shearConfig());
-  b.run({});
   const double S2 = lastColumn(a, "S2"), phi = a.packingFraction(), pyy = lastColumn(a, "Pyy");
   const double failures = lastColumn(a, "newton_failures");
   std::printf("alpha 3, N 350, I 0.1, mu 0.5, strain 0.4: %ld steps, phi %.4f, S2 %.4f, eta %.2f deg, Pyy %.3f, "
@@ -88,35 +100,13 @@ TEST(ShapeProtocol, ShearedSpheroidsRegressionAndDeterminism) {
   EXPECT_NEAR(pyy, 1.0, 0.5);
   EXPECT_LT(lastColumn(a, "max_overlap"), 0.02);  // κ = 2150: δ/d ~ 1e-3
   EXPECT_EQ(failures, 0.0);
-  EXPECT_TRUE(bitwiseEqual(a.engine().particles(), b.engine().particles())) << "1-thread runs differ";
 
-  omp_set_num_threads(2);
-  DemSimulation c(shearConfig());
-  c.run({});
-  DemSimulation d(shearConfig());
-  d.run({});
-  omp_set_num_threads(1);
-  EXPECT_TRUE(bitwiseEqual(c.engine().particles(), d.engine().particles())) << "2-thread runs differ";
-  std::printf("2 threads: phi %.4f, S2 %.4f (1 thread: %.4f, %.4f)\n", c.packingFraction(), lastColumn(c, "S2"), phi,
-              S2);
-  EXPECT_NEAR(c.packingFraction(), phi, 0.02);
-}
-
-TEST(ShapeProtocol, SpheroidCheckpointResumeIsBitwise) {
-  omp_set_num_threads(1);
-  DemConfig cfg = shearConfig();
-  cfg.grains = 350;
-  cfg.strain_end = 0.15;
-  cfg.strain_stats = 0.05;
-  DemSimulation full(cfg);
-  full.run({});
-
-  DemSimulation first(cfg);
-  // stop in the shear stage
-  while (first.stage() != DemStage::Shear) first.advance();
-  for (int s = 0; s < 300; ++s) first.advance();
+  DemSimulation b(cfg);
+  toShear(b);
+  EXPECT_EQ(b.steps(), step1);
+  EXPECT_TRUE(bitwiseEqual(b.engine().particles(), p1)) << "1-thread runs differ";
   const std::string path = tempPath("resume.h5");
-  first.writeCheckpoint(path);
+  b.writeCheckpoint(path);
   const CheckpointData ck = Checkpoint::read(path);
   std::size_t warm = 0, inactive = 0;
   for (const auto& e : ck.contacts) {
@@ -126,12 +116,23 @@ TEST(ShapeProtocol, SpheroidCheckpointResumeIsBitwise) {
   DemSimulation resumed(cfg, ck);
   resumed.run({});
   std::printf("checkpoint at step %ld: %zu entries, %zu warm starts (%zu without contact); resumed to step %ld\n",
-              static_cast<long>(first.steps()), ck.contacts.size(), warm, inactive, static_cast<long>(resumed.steps()));
+              static_cast<long>(step1), ck.contacts.size(), warm, inactive, static_cast<long>(resumed.steps()));
   EXPECT_GT(warm, 100u);
-  EXPECT_EQ(resumed.steps(), full.steps());
-  EXPECT_TRUE(bitwiseEqual(resumed.engine().particles(), full.engine().particles()));
-  EXPECT_EQ(resumed.timeSeries().columns().at("S2"), full.timeSeries().columns().at("S2"));
+  EXPECT_EQ(resumed.steps(), a.steps());
+  EXPECT_TRUE(bitwiseEqual(resumed.engine().particles(), a.engine().particles()));
+  EXPECT_EQ(resumed.timeSeries().columns().at("S2"), a.timeSeries().columns().at("S2"));
   fs::remove(path);
+
+  omp_set_num_threads(2);
+  DemSimulation c(cfg);
+  toShear(c);
+  DemSimulation d(cfg);
+  toShear(d);
+  omp_set_num_threads(1);
+  EXPECT_TRUE(bitwiseEqual(c.engine().particles(), d.engine().particles())) << "2-thread runs differ";
+  std::printf("2 threads at step %ld: phi %.4f (1 thread: %.4f)\n", static_cast<long>(c.steps()), c.packingFraction(),
+              phi1);
+  EXPECT_NEAR(c.packingFraction(), phi1, 0.02);
 }
 
 TEST(ShapeProtocol, DumpHasShapeAndOrientation) {
