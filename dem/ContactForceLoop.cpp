@@ -112,6 +112,8 @@ void ContactForceLoop::compute(Particles& p, const LeesEdwardsBox& box, const Pa
   const std::uint32_t* nbr = list.neighbors;
   const PairData* pd = pairs_.data();
   const long rows = static_cast<long>(list.rows);
+  const std::size_t pairCount = list.pairs;
+  constexpr std::size_t kPrefetch = 16;
   const HertzMindlinContact::LaneParams lp = law_.laneParams();
   ContactHistory& hist = history_;
 
@@ -176,6 +178,12 @@ void ContactForceLoop::compute(Particles& p, const LeesEdwardsBox& box, const Pa
       // Screen the row and pack the touching partners (no branch on "touching").
       for (std::uint32_t k = offsets[i]; k < offsets[i + 1]; ++k) {
         const std::uint32_t j = nbr[k];
+        // The partners a few rows ahead: their positions and velocities are random accesses.
+        if (k + kPrefetch < pairCount) {
+          __builtin_prefetch(&x[nbr[k + kPrefetch]]);
+          __builtin_prefetch(&v[nbr[k + kPrefetch]]);
+          __builtin_prefetch(&w[nbr[k + kPrefetch]]);
+        }
         Vec3 d = x[j] - xi;
         int images = 0;
         if (!SphereContact::inPrimaryImage(d, L)) images = box.minimumImage(d);

@@ -13,6 +13,8 @@
 #   GRANLC   granlc executable (default build/granlc, else build-*/granlc, newest first)
 #   STEPS    number of steps (default 20000)
 #   KEEP=1   keep the temporary directory (its path is printed)
+#   SKIN     granlc's neighbour skin (default 0.2, as LAMMPS's `neighbor 0.2`)
+#   OMP_WAIT_POLICY  for the granlc runs (default passive: no collapse on a shared machine)
 set -euo pipefail
 
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
@@ -107,14 +109,20 @@ echo "${e_nominal} ${e_lammps} ${e_granlc}" > restitution.txt
 # Adapt here to `granlc dem --help` (engineer B's DemConfig): constant volume, the data
 # file's box, shear rate 0.1, dt 5e-4, E from κ = 2000 (E = κ^{3/2} P = 89443), ν = 0.3,
 # e as LAMMPS really applies it (above) with tensile forces kept (as LAMMPS), μp = 0.5, no
-# tangential damping. The skin is granlc's own default (LAMMPS: 0.2), an algorithmic choice.
+# tangential damping. Neighbour skin 0.2 as LAMMPS's `neighbor 0.2 bin` (granlc's default is
+# 0.3; 0.2 is ~5 % faster on this dense packing, docs/lammps.md). SKIN=... overrides it.
 granlc_run() {  # $1 threads, $2 output file; writes granlc_$1.json and granlc_$1.err
   local threads="$1" out="$2"
   "${GRANLC}" dem --read-data initial.data --mode volume --shear-rate 0.1 --dt 5e-4 \
     --shear-steps "${steps}" --kappa 2000 --poisson 0.3 --restitution "${e_granlc}" --tensile keep --mu 0.5 \
-    --threads "${threads}" --checkpoint-interval 0 --out "${out}" --json \
+    --skin "${SKIN:-0.2}" --threads "${threads}" --checkpoint-interval 0 --out "${out}" --json \
     > "granlc_${threads}.json" 2> "granlc_${threads}.err"
 }
+# libgomp's default spin-waiting at barriers makes a 2-thread run collapse (measured: 0.08x of
+# one thread, or no progress for minutes) when other processes share the 2 cores; passive
+# waiting keeps it at ~0.9-1.5x (docs/lammps.md). Read by libgomp at program load, so it is
+# set here, for the granlc runs only (LAMMPS runs without OpenMP threads).
+export OMP_WAIT_POLICY="${OMP_WAIT_POLICY:-passive}"
 have_granlc=0
 if [[ -n "${GRANLC}" ]] && "${GRANLC}" --help 2> /dev/null | grep -qE '^ +dem( |$)'; then
   have_granlc=1
