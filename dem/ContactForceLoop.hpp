@@ -67,11 +67,6 @@ class ContactForceLoop {
   struct ThreadBuffer {
     std::vector<Vec3> force, torque;
     ContactStatistics stats;
-    // touching partners of the current row (first pass → second pass)
-    std::vector<std::uint32_t> hitSlot;
-    std::vector<Vec3> hitSeparation;
-    std::vector<double> hitDistance2;
-    std::vector<int> hitImages;
   };
   // Per listed pair, fixed while the list is.
   struct PairData {
@@ -82,7 +77,6 @@ class ContactForceLoop {
   void refreshPairData(const Particles& p, const PairListView& list);
 
   std::vector<PairData> pairs_;
-  std::size_t maxRow_ = 0;
   bool pairsValid_ = false;
   std::uint64_t pairsVersion_ = 0;
   std::size_t pairsRows_ = 0, pairsCount_ = 0, pairsGrains_ = 0;
