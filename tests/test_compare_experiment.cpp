@@ -26,45 +26,17 @@
 #include <nlohmann/json.hpp>
 
 #include "io/H5Input.hpp"
+#include "tests/support/CliHarness.hpp"
+
+using granlc::testsupport::CliRun;
+using granlc::testsupport::slurp;
+using granlc::testsupport::makeTempDir;
+using granlc::testsupport::quoted;
+using granlc::testsupport::shell;
 
 namespace fs = std::filesystem;
 
 namespace {
-
-struct CliRun {
-  int code = -1;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-fs::path makeTempDir(const std::string& stem) {
-  std::string tmpl = (fs::temp_directory_path() / (stem + "-XXXXXX")).string();
-  if (::mkdtemp(tmpl.data()) == nullptr) throw std::runtime_error("mkdtemp");
-  return tmpl;
-}
-
-std::string quoted(const fs::path& p) {
-  std::string s(1, '\'');
-  s += p.string();
-  s += '\'';
-  return s;
-}
-
-CliRun shell(const std::string& cmd, const fs::path& cap) {
-  const std::string full = cmd + " >" + quoted(cap / "stdout") + " 2>" + quoted(cap / "stderr");
-  const int status = std::system(full.c_str());
-  CliRun r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = slurp(cap / "stdout");
-  r.err = slurp(cap / "stderr");
-  return r;
-}
 
 class CompareExperimentTest : public ::testing::Test {
  protected:

@@ -29,31 +29,16 @@
 
 #include "io/H5Input.hpp"
 #include "io/H5Output.hpp"
+#include "tests/support/CliHarness.hpp"
+
+using granlc::testsupport::CliRun;
+using granlc::testsupport::slurp;
+using granlc::testsupport::lines;
+using granlc::testsupport::contains;
 
 namespace fs = std::filesystem;
 
 namespace {
-
-struct CliRun {
-  int code = -1;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-std::vector<std::string> lines(const std::string& s) {
-  std::vector<std::string> v;
-  std::stringstream ss(s);
-  for (std::string l; std::getline(ss, l);) v.push_back(l);
-  return v;
-}
-
-bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
 
 const char* kSmall =
     "--grains 200 --strain-end 0.6 --strain-stats 0.3 --snapshots 30 --compress-tol 0.05 --sample-strain 0.01 ";

@@ -20,38 +20,16 @@
 #include <vector>
 
 #include <nlohmann/json.hpp>
+#include "tests/support/CliHarness.hpp"
+
+using granlc::testsupport::CliRun;
+using granlc::testsupport::slurp;
+using granlc::testsupport::makeTempDir;
+using granlc::testsupport::shell;
 
 namespace fs = std::filesystem;
 
 namespace {
-
-struct CliRun {
-  int code = -1;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-fs::path makeTempDir(const std::string& stem) {
-  std::string tmpl = (fs::temp_directory_path() / (stem + "-XXXXXX")).string();
-  if (::mkdtemp(tmpl.data()) == nullptr) throw std::runtime_error("mkdtemp");
-  return tmpl;
-}
-
-CliRun shell(const std::string& cmd, const fs::path& cap) {
-  const std::string full = cmd + " >'" + (cap / "stdout").string() + "' 2>'" + (cap / "stderr").string() + "'";
-  const int status = std::system(full.c_str());
-  CliRun r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = slurp(cap / "stdout");
-  r.err = slurp(cap / "stderr");
-  return r;
-}
 
 class PlotTest : public ::testing::Test {
  protected:

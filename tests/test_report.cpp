@@ -22,49 +22,17 @@
 #include <vector>
 
 #include <nlohmann/json.hpp>
+#include "tests/support/CliHarness.hpp"
+
+using granlc::testsupport::CliRun;
+using granlc::testsupport::slurp;
+using granlc::testsupport::makeTempDir;
+using granlc::testsupport::quoted;
+using granlc::testsupport::shell;
 
 namespace fs = std::filesystem;
 
 namespace {
-
-struct CliRun {
-  int code = -1;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-fs::path makeTempDir(const std::string& stem) {
-  std::string tmpl = (fs::temp_directory_path() / (stem + "-XXXXXX")).string();
-  if (::mkdtemp(tmpl.data()) == nullptr) throw std::runtime_error("mkdtemp");
-  return tmpl;
-}
-
-std::string quoted(const fs::path& p) {
-  std::string s(1, '\'');
-  s += p.string();
-  s += '\'';
-  return s;
-}
-
-CliRun shell(const std::string& cmd, const fs::path& cap) {
-  std::string full = cmd;
-  full += " >";
-  full += quoted(cap / "stdout");
-  full += " 2>";
-  full += quoted(cap / "stderr");
-  const int status = std::system(full.c_str());
-  CliRun r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = slurp(cap / "stdout");
-  r.err = slurp(cap / "stderr");
-  return r;
-}
 
 struct BrowserView {
   int loaded = -1, total = -1, listed = -1;

@@ -29,6 +29,10 @@
 #include <nlohmann/json.hpp>
 
 #include "io/H5Input.hpp"
+#include "tests/support/CliHarness.hpp"
+
+using granlc::testsupport::slurp;
+using granlc::testsupport::contains;
 
 namespace fs = std::filesystem;
 
@@ -39,15 +43,6 @@ struct CliRun {
   std::string out, err;
   nlohmann::json json;  // the one-line summary (when --json was given and it parsed)
 };
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
 
 double maxAbsDiff(const std::vector<double>& a, const std::vector<double>& b) {
   double d = 0.0;

@@ -20,17 +20,14 @@
 
 #include "calibration/SweepPlan.hpp"
 #include "core/Error.hpp"
+#include "tests/support/CliHarness.hpp"
+
+using granlc::testsupport::slurp;
 
 namespace fs = std::filesystem;
 using granlc::calibration::SweepPlan;
 
 namespace {
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 // The JSON summary: the last non-empty line of stdout.
 nlohmann::json lastJson(std::string s) {
