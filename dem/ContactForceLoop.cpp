@@ -26,11 +26,15 @@ void ContactForceLoop::refreshPairData(const Particles& p, const PairListView& l
       p.size() == pairsGrains_)
     return;
   pairs_.resize(list.pairs);
+  pairRow_.resize(list.pairs);
+  pairRadiusSum2_.resize(list.pairs);
   for (std::size_t i = 0; i < list.rows; ++i) {
     for (std::uint32_t k = list.offsets[i]; k < list.offsets[i + 1]; ++k) {
       const std::size_t j = list.neighbors[k];
       PairData& d = pairs_[k];
       d.radiusSum = p.radius[i] + p.radius[j];
+      pairRow_[k] = static_cast<std::uint32_t>(i);
+      pairRadiusSum2_[k] = d.radiusSum * d.radiusSum;
       d.Rstar = p.radius[i] * p.radius[j] / d.radiusSum;
       d.c = law_.pairConstants(d.Rstar, p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]));
     }
@@ -92,6 +96,40 @@ void contactKernel(Batch& b, std::size_t count, const HertzMindlinContact::LaneP
   }
 }
 
+// Separations of a run of listed pairs (the same minimum image as LeesEdwardsBox, applied
+// unconditionally: for a pair inside the primary image nearbyint gives 0 and d is unchanged,
+// bitwise) and whether they touch. Vectorised (gathers), cloned as contactKernel.
+struct Screen {
+  static constexpr std::size_t kLength = 64;
+  alignas(64) double dx[kLength], dy[kLength], dz[kLength], d2[kLength], images[kLength], touching[kLength];
+};
+struct ScreenBox {
+  double Lx, Ly, Lz, offset;
+};
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#endif
+void screenKernel(std::size_t k0, std::size_t count, const std::uint32_t* __restrict row,
+                  const std::uint32_t* __restrict nbr, const double* __restrict rs2, const double* __restrict x,
+                  const ScreenBox bx, Screen& out) {
+  const int m = static_cast<int>(count);
+#pragma GCC ivdep
+  for (int l = 0; l < m; ++l) {
+    const std::size_t k = k0 + static_cast<std::size_t>(l);
+    const std::size_t i = 3 * static_cast<std::size_t>(row[k]), j = 3 * static_cast<std::size_t>(nbr[k]);
+    double dx = x[j] - x[i], dy = x[j + 1] - x[i + 1], dz = x[j + 2] - x[i + 2];
+    const double ny = std::nearbyint(dy / bx.Ly);
+    dx -= ny * bx.offset;
+    dy -= ny * bx.Ly;
+    dx -= bx.Lx * std::nearbyint(dx / bx.Lx);
+    dz -= bx.Lz * std::nearbyint(dz / bx.Lz);
+    const double d2 = dx * dx + dy * dy + dz * dz;
+    out.dx[l] = dx, out.dy[l] = dy, out.dz[l] = dz, out.d2[l] = d2;
+    out.images[l] = ny;
+    out.touching[l] = d2 < rs2[k] ? 1.0 : 0.0;
+  }
+}
+
 }  // namespace
 
 void ContactForceLoop::compute(Particles& p, const LeesEdwardsBox& box, const PairListView& list, double dt) {
@@ -112,8 +150,6 @@ void ContactForceLoop::compute(Particles& p, const LeesEdwardsBox& box, const Pa
   const std::uint32_t* nbr = list.neighbors;
   const PairData* pd = pairs_.data();
   const long rows = static_cast<long>(list.rows);
-  const std::size_t pairCount = list.pairs;
-  constexpr std::size_t kPrefetch = 16;
   const HertzMindlinContact::LaneParams lp = law_.laneParams();
   ContactHistory& hist = history_;
 
@@ -127,7 +163,6 @@ void ContactForceLoop::compute(Particles& p, const LeesEdwardsBox& box, const Pa
     std::fill(T, T + n, Vec3::Zero());
     ContactStatistics s;
     double sliding = 0.0;
-    const Vec3* x = p.x.data();
     const Vec3* v = p.v.data();
     const Vec3* w = p.omega.data();
     const double* r = p.radius.data();
@@ -171,27 +206,23 @@ void ContactForceLoop::compute(Particles& p, const LeesEdwardsBox& box, const Pa
       count = 0;
     };
 
-#pragma omp for schedule(static) nowait
-    for (long ii = 0; ii < rows; ++ii) {
-      const auto i = static_cast<std::uint32_t>(ii);
-      const Vec3 xi = x[i];
-      // Screen the row and pack the touching partners (no branch on "touching").
-      for (std::uint32_t k = offsets[i]; k < offsets[i + 1]; ++k) {
-        const std::uint32_t j = nbr[k];
-        // The partners a few rows ahead: their positions and velocities are random accesses.
-        if (k + kPrefetch < pairCount) {
-          __builtin_prefetch(&x[nbr[k + kPrefetch]]);
-          __builtin_prefetch(&v[nbr[k + kPrefetch]]);
-          __builtin_prefetch(&w[nbr[k + kPrefetch]]);
-        }
-        Vec3 d = x[j] - xi;
-        int images = 0;
-        if (!SphereContact::inPrimaryImage(d, L)) images = box.minimumImage(d);
-        const double d2 = d.squaredNorm();
-        const double rs = pd[k].radiusSum;
-        const bool touching = d2 < rs * rs;
-        b.dx[count] = d.x(), b.dy[count] = d.y(), b.dz[count] = d.z(), b.d2[count] = d2;
-        b.i[count] = i, b.j[count] = j, b.slot[count] = k, b.images[count] = images;
+    // This thread's rows (a static split: deterministic for a thread count) and their pairs.
+    const std::size_t nth = static_cast<std::size_t>(nThreads), urows = static_cast<std::size_t>(rows);
+    const std::size_t kBegin = urows > 0 ? offsets[urows * t / nth] : 0;
+    const std::size_t kEnd = urows > 0 ? offsets[urows * (t + 1) / nth] : 0;
+    const ScreenBox sbox{L.x(), L.y(), L.z(), box.offset()};
+    const double* xs = p.x.data()->data();
+    Screen scr;
+    for (std::size_t k0 = kBegin; k0 < kEnd; k0 += Screen::kLength) {
+      const std::size_t m = std::min(Screen::kLength, kEnd - k0);
+      screenKernel(k0, m, pairRow_.data(), nbr, pairRadiusSum2_.data(), xs, sbox, scr);
+      // Pack the touching pairs (no branch on "touching").
+      for (std::size_t l = 0; l < m; ++l) {
+        const auto k = static_cast<std::uint32_t>(k0 + l);
+        const bool touching = scr.touching[l] != 0.0;
+        b.dx[count] = scr.dx[l], b.dy[count] = scr.dy[l], b.dz[count] = scr.dz[l], b.d2[count] = scr.d2[l];
+        b.i[count] = pairRow_[k], b.j[count] = nbr[k], b.slot[count] = k;
+        b.images[count] = static_cast<int>(scr.images[l]);
         count += touching ? 1u : 0u;
         if (!touching & hist.active(k)) hist.erase(k);  // separated
         if (count == Batch::kCapacity) flush();

@@ -13,10 +13,10 @@
 //
 // Spheres only (part 1): grains are spheres of Particles::radius.
 //
-// Speed (docs/lammps.md, "Performance"): each row's partners are screened without a
-// data-dependent branch (squared distance against (r_i + r_j)², the minimum image only for
-// pairs not inside the primary image) and the touching ones packed into a batch (structure
-// of arrays, 64 contacts); a SIMD kernel (SphereContact::touchingLane +
+// Speed (docs/lammps.md, "Performance"): each thread takes a contiguous block of rows (a
+// static split); its listed pairs are screened 64 at a time by a SIMD kernel (minimum image,
+// squared distance against (r_i + r_j)²), the touching ones packed without a branch into a
+// batch (structure of arrays, 64 contacts); a second SIMD kernel (SphereContact::touchingLane +
 // HertzMindlinContact::computeLane, AVX-512/AVX2 clones chosen at load time) computes their
 // forces, then they are added to the grains in batch order (deterministic).
 // The pair factors that do not change while a pair touches (r_i + r_j, R*,
@@ -77,6 +77,8 @@ class ContactForceLoop {
   void refreshPairData(const Particles& p, const PairListView& list);
 
   std::vector<PairData> pairs_;
+  std::vector<std::uint32_t> pairRow_;   // i of slot k
+  std::vector<double> pairRadiusSum2_;   // (r_i + r_j)² of slot k
   bool pairsValid_ = false;
   std::uint64_t pairsVersion_ = 0;
   std::size_t pairsRows_ = 0, pairsCount_ = 0, pairsGrains_ = 0;
