@@ -14,7 +14,7 @@
 #   STEPS    number of steps (default 20000)
 #   KEEP=1   keep the temporary directory (its path is printed)
 #   SKIN     granlc's neighbour skin (default 0.2, as LAMMPS's `neighbor 0.2`)
-#   OMP_WAIT_POLICY  for the granlc runs (default passive: no collapse on a shared machine)
+#   OMP_WAIT_POLICY, GOMP_SPINCOUNT  for the granlc runs (default GOMP_SPINCOUNT=2000)
 set -euo pipefail
 
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
@@ -118,11 +118,14 @@ granlc_run() {  # $1 threads, $2 output file; writes granlc_$1.json and granlc_$
     --skin "${SKIN:-0.2}" --threads "${threads}" --checkpoint-interval 0 --out "${out}" --json \
     > "granlc_${threads}.json" 2> "granlc_${threads}.err"
 }
-# libgomp's default spin-waiting at barriers makes a 2-thread run collapse (measured: 0.08x of
-# one thread, or no progress for minutes) when other processes share the 2 cores; passive
-# waiting keeps it at ~0.9-1.5x (docs/lammps.md). Read by libgomp at program load, so it is
-# set here, for the granlc runs only (LAMMPS runs without OpenMP threads).
-export OMP_WAIT_POLICY="${OMP_WAIT_POLICY:-passive}"
+# libgomp's default spin-waiting at barriers makes a 2-thread run collapse when other
+# processes share the 2 cores (measured: 0.08x of one thread, or no progress for minutes);
+# passive waiting avoids that but costs ~60 µs per parallel region on this VM (0.47x on a
+# quiet machine). A short spin, GOMP_SPINCOUNT=2000, keeps 1.54x quiet and ~0.5x under load
+# (docs/lammps.md, "Performance"). Read by libgomp at program load, so it is set here, for
+# the granlc runs only (LAMMPS runs without OpenMP threads); an OMP_WAIT_POLICY or
+# GOMP_SPINCOUNT given by the caller is kept.
+if [[ -z "${OMP_WAIT_POLICY:-}" && -z "${GOMP_SPINCOUNT:-}" ]]; then export GOMP_SPINCOUNT=2000; fi
 have_granlc=0
 if [[ -n "${GRANLC}" ]] && "${GRANLC}" --help 2> /dev/null | grep -qE '^ +dem( |$)'; then
   have_granlc=1
