@@ -390,7 +390,7 @@ TEST(DemContact, HistoryCreatedErasedAndCarriedOverByKey) {
   EXPECT_TRUE(loop.history().entries().empty());
   // Import (checkpoint): the entry reappears on the pair's slot at the next bind.
   ContactHistory h;
-  h.insert({11, 10, ContactState{Vec3(0, -1, 0)}});
+  h.insert({11, 10, ContactState{Vec3(0, -1, 0)}, true, ContactWarmStart{}, 0});
   h.bind(p, PairListView::of(off, nb, 5));
   ASSERT_TRUE(h.active(0));  // list (0,1) = ids (11, 10): spring of id 10 relative to 11
   EXPECT_EQ(h.state(0).spring, Vec3(0, -1, 0));

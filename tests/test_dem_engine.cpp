@@ -160,7 +160,7 @@ GasRun runGas(double dtFraction, long steps, std::uint64_t seed) {
   MomentumControl::removeDrift(p, box);
   const double rmin = *std::min_element(p.radius.begin(), p.radius.end());
   const double dt = dtFraction * TimeStep::rayleighTime(rmin, 1.0, std::pow(2150.0, 1.5), 0.3);
-  DemEngine engine(p, box, contact(1.0, 0.0), DemEngine::Options{dt, 0.3, false});
+  DemEngine engine(p, box, contact(1.0, 0.0), DemEngine::Options{dt, 0.3, false, ShapeContactOptions{}});
   engine.initialize();
   const double e0 = engine.totalEnergy();
   GasRun r;
@@ -228,7 +228,7 @@ TEST(DemEngine, GrainCrossingTheBoundaryKeepsItsPeculiarVelocity) {
     p.v[i] = peculiar;
     p.v[i].x() += box.streamingVelocity(p.x[i].y());
   }
-  DemEngine engine(p, box, contact(0.5, 0.5), DemEngine::Options{1e-3, 0.3, false});
+  DemEngine engine(p, box, contact(0.5, 0.5), DemEngine::Options{1e-3, 0.3, false, ShapeContactOptions{}});
   engine.initialize();
   const double dt = engine.dt();
   const double gammaDot = engine.box().shearRate(), jump = engine.box().velocityJump();
