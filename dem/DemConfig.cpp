@@ -20,7 +20,7 @@ void DemConfig::describe(ParameterSet& ps) {
   ps.add("n2", n2, "1", "superellipsoid exponent of the cross-section (2: circular)", Range::closed(2.0, 100.0));
   ps.add("radius-model", radius_model,
          "R* of non-spherical contacts: curvature (Gaussian curvature, capped; the authors' choice), "
-         "mean-curvature, or volume-equivalent (constant per pair, energy-conserving)",
+         "mean-curvature, or volume-equivalent (constant per pair; the force is still a gradient only to first order in the overlap, docs/dem-shapes.md)",
          {"curvature", "mean-curvature", "volume-equivalent"});
   ps.add("radius-cap", radius_cap, "1", "local contact radius <= radius-cap x the long semi-axis", Range::positive());
   ps.add("newton-tolerance", newton_tolerance, "1", "midway-point Newton tolerance (scaled residual)",
