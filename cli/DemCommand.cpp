@@ -12,7 +12,6 @@
 // status 130 without an output file; periodic checkpoints every checkpoint-interval wall
 // seconds; --resume FILE continues bit for bit (same build and thread count). The
 // checkpoint written by a run is removed when that run finishes.
-#include <unistd.h>
 
 #include <csignal>
 #include <chrono>
@@ -27,19 +26,30 @@
 #include <omp.h>
 
 #include "cli/Command.hpp"
+#include "cli/driver/ProgressLine.hpp"
 #include "core/Error.hpp"
 #include "core/ParameterSet.hpp"
 #include "dem/Checkpoint.hpp"
 #include "dem/DemConfig.hpp"
 #include "dem/DemMeasurement.hpp"
 #include "dem/DemSimulation.hpp"
-#include "dem/ProgressLine.hpp"
 #include "io/H5Output.hpp"
 #include "io/JsonSummary.hpp"
 
 namespace {
 
 volatile std::sig_atomic_t gStopSignal = 0;
+
+const char* stageName(granlc::dem::DemStage s) {
+  using granlc::dem::DemStage;
+  switch (s) {
+    case DemStage::Relax: return "relax";
+    case DemStage::Compress: return "compress";
+    case DemStage::Shear: return "shear";
+    case DemStage::Done: return "done";
+  }
+  return "?";
+}
 
 extern "C" void granlcDemStop(int sig) { gStopSignal = sig; }
 
@@ -114,11 +124,16 @@ void DemCommand::run(granlc::cli::RunContext& ctx) {
                   sim->engine().particles().size(), L.x(), L.y(), L.z(), sim->packingFraction(), sim->dt(),
                   sim->shearRate(), sim->diameter(), config_.diameter_convention, config_.mode, config_.threads));
 
-  ProgressLine progress(std::cerr);
-  const bool showProgress = !ctx.quiet && ::isatty(STDERR_FILENO) != 0;
+  // Progress on a terminal only (ctx.progress: stderr is a terminal and not --quiet).
+  granlc::cli::ProgressLine progress(ctx);
   DemRunControl control;
   control.stopRequested = [] { return gStopSignal != 0; };
-  if (showProgress) control.progress = [&](const DemProgress& p) { progress.update(p); };
+  if (progress.enabled())
+    control.progress = [&](const DemProgress& p) {
+      progress.update(fmt::format("{:<8} strain {:7.3f}/{:<6.3g} phi {:.4f} Pyy {:8.4g} {:7.0f} steps/s  left {:<8}",
+                                  stageName(p.stage), p.strain, p.strainEnd, p.phi, p.pyy, p.stepsPerSecond,
+                                  granlc::cli::ProgressLine::duration(p.secondsLeft)));
+    };
   control.checkpointPath = ckPath;
   control.checkpointInterval = config_.checkpoint_interval;
   control.stopAfterSteps = config_.stop_after_steps;

@@ -1,8 +1,7 @@
 #pragma once
-// A one-line live progress display for long commands (sweep, calibrate, solve), rewritten
-// in place with '\r' on the front end's error stream. The generic counterpart of
-// dem/ProgressLine (which formats a DemProgress): the caller gives the text, this class adds
-// the elapsed time and, given done/total, the estimated time left.
+// A one-line live progress display for long commands (dem, sweep, calibrate, solve),
+// rewritten in place with '\r' on the front end's error stream: the caller gives the text,
+// this class adds the elapsed time and, given done/total, the estimated time left.
 //
 // Shown only when CommandContext::progress is set (stderr is a terminal and not --quiet,
 // cli/driver/Driver.hpp); otherwise every call is a no-op, so a redirected stderr or a log
