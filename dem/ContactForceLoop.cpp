@@ -246,12 +246,7 @@ void ContactForceLoop::compute(Particles& p, const LeesEdwardsBox& box, const Pa
 
   stats_ = ContactStatistics{};
   for (const ThreadBuffer& b : buffers_) {
-    stats_.virial += b.stats.virial;
-    stats_.contacts += b.stats.contacts;
-    stats_.sliding += b.stats.sliding;
-    stats_.maxOverlap = std::max(stats_.maxOverlap, b.stats.maxOverlap);
-    stats_.normalEnergy += b.stats.normalEnergy;
-    stats_.tangentialEnergy += b.stats.tangentialEnergy;
+    stats_ += b.stats;
   }
 }
 

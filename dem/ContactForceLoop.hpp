@@ -23,6 +23,7 @@
 // HertzMindlinContact::PairConstants from R* and m*) are computed once per list version
 // (NeighborList::version; also when the pair or grain count changes): radii and masses
 // must not change under one list version (the engine never changes them).
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -44,6 +45,17 @@ struct ContactStatistics {
   double maxOverlap = 0.0;       // max δ
   double normalEnergy = 0.0;     // Σ (2/5)(4/3)E*√R* δ^{5/2}
   double tangentialEnergy = 0.0; // Σ ½ k_t |ξ|² (not an exact potential for Mindlin)
+
+  // Merge another part (e.g. one thread's): sums, and the larger maximum overlap.
+  ContactStatistics& operator+=(const ContactStatistics& o) {
+    virial += o.virial;
+    contacts += o.contacts;
+    sliding += o.sliding;
+    maxOverlap = std::max(maxOverlap, o.maxOverlap);
+    normalEnergy += o.normalEnergy;
+    tangentialEnergy += o.tangentialEnergy;
+    return *this;
+  }
 };
 
 class ContactForceLoop {

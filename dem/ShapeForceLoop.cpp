@@ -141,12 +141,7 @@ void ShapeForceLoop::compute(Particles& p, const LeesEdwardsBox& box, const Pair
   stats_ = ContactStatistics{};
   shapeStats_ = ShapeLoopStatistics{};
   for (const ThreadBuffer& b : buffers_) {
-    stats_.virial += b.stats.virial;
-    stats_.contacts += b.stats.contacts;
-    stats_.sliding += b.stats.sliding;
-    stats_.maxOverlap = std::max(stats_.maxOverlap, b.stats.maxOverlap);
-    stats_.normalEnergy += b.stats.normalEnergy;
-    stats_.tangentialEnergy += b.stats.tangentialEnergy;
+    stats_ += b.stats;
     shapeStats_.newtonFailures += b.shape.newtonFailures;
     shapeStats_.detections += b.shape.detections;
     shapeStats_.newtonIterations += b.shape.newtonIterations;
