@@ -73,9 +73,8 @@ void Checkpoint::write(const std::string& path, const CheckpointData& d) {
   out.write("neighbor/version", static_cast<std::int64_t>(d.neighbor.version));
 
   std::vector<std::int64_t> idI, idJ;
-  std::vector<Vec3> spring, warmPoint;
+  std::vector<Vec3> spring, warmNormal;
   std::vector<std::int64_t> active, warmOwner;
-  std::vector<double> warmMu;
   bool anyWarm = false;
   for (const auto& e : d.contacts) {
     idI.push_back(static_cast<std::int64_t>(e.idI));
@@ -83,8 +82,7 @@ void Checkpoint::write(const std::string& path, const CheckpointData& d) {
     spring.push_back(e.state.spring);
     active.push_back(e.active ? 1 : 0);
     warmOwner.push_back(e.warm.valid ? static_cast<std::int64_t>(e.warmOwner) : 0);
-    warmPoint.push_back(e.warm.pointInBodyI);
-    warmMu.push_back(e.warm.mu);
+    warmNormal.push_back(e.warm.normalInBodyI);
     anyWarm = anyWarm || e.warm.valid || !e.active;
   }
   out.write("contacts/id_i", idI);
@@ -93,8 +91,7 @@ void Checkpoint::write(const std::string& path, const CheckpointData& d) {
   if (anyWarm) {  // non-spherical grains: the warm starts (docs/dem-shapes.md)
     out.write("contacts/active", active);
     out.write("contacts/warm_owner", warmOwner);  // 0: no warm start
-    writeVec3(out, "contacts/warm_point", warmPoint);
-    out.write("contacts/warm_mu", warmMu);
+    writeVec3(out, "contacts/warm_normal", warmNormal);
   }
 
   for (const auto& [k, v] : d.scalars) out.write("state/" + k, v);
@@ -164,14 +161,15 @@ CheckpointData Checkpoint::read(const std::string& path) {
   const std::vector<Vec3> spring = unflatten(in.readDoubles("contacts/spring"), idI.size(), "contacts/spring", path);
   const bool warm = in.exists("contacts/warm_owner");
   std::vector<std::int64_t> active, owner;
-  std::vector<Vec3> warmPoint;
-  std::vector<double> warmMu;
+  std::vector<Vec3> warmNormal;
   if (warm) {
+    if (!in.exists("contacts/warm_normal"))
+      throw InputError(path + ": checkpoint written by an older granlc (midway-point warm starts, "
+                              "no contacts/warm_normal); start the run again");
     active = in.readInts("contacts/active");
     owner = in.readInts("contacts/warm_owner");
-    warmPoint = unflatten(in.readDoubles("contacts/warm_point"), idI.size(), "contacts/warm_point", path);
-    warmMu = in.readDoubles("contacts/warm_mu");
-    if (active.size() != idI.size() || owner.size() != idI.size() || warmMu.size() != idI.size())
+    warmNormal = unflatten(in.readDoubles("contacts/warm_normal"), idI.size(), "contacts/warm_normal", path);
+    if (active.size() != idI.size() || owner.size() != idI.size())
       throw InputError(path + ": checkpoint warm-start arrays differ in size");
   }
   for (std::size_t k = 0; k < idI.size(); ++k) {
@@ -183,8 +181,7 @@ CheckpointData Checkpoint::read(const std::string& path) {
       e.active = active[k] != 0;
       if (owner[k] != 0) {
         e.warm.valid = true;
-        e.warm.pointInBodyI = warmPoint[k];
-        e.warm.mu = warmMu[k];
+        e.warm.normalInBodyI = warmNormal[k];
         e.warmOwner = static_cast<std::uint64_t>(owner[k]);
       }
     }

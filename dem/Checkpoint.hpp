@@ -15,7 +15,7 @@
 //   /neighbor/*            the last build: x, lengths, offset, shift, shear_rate, version
 //   /contacts/*            id_i, id_j, spring (the contact history, canonical id_i < id_j);
 //                          non-spherical grains add active (0: only a warm start),
-//                          warm_owner (grain id of the body frame, 0: none), warm_point, warm_mu
+//                          warm_owner (grain id of the body frame, 0: none), warm_normal
 //   /state/*               protocol scalars (DemSimulation), the RNG state (text)
 //   /timeseries/*, /snapshots/*   what has been accumulated so far
 #include <cstdint>

@@ -16,7 +16,7 @@
 //
 // Warm starts (non-spherical grains, docs/dem-shapes.md): enableWarmStarts() allocates a
 // separate array of ContactWarmStart, one per slot, independent of `active` (a pair that
-// passed the prefilter but does not touch keeps its midway point too). The point is in the
+// passed the prefilter but does not touch keeps its normal too). The normal is in the
 // body frame of the list's i (ShapeContact); Entry::warmOwner records that grain's id.
 // bind() carries valid warm starts over by key; when the new list has the pair the other
 // way round the warm start is dropped (a cold start is always correct). entries() exports
@@ -55,7 +55,7 @@ struct PairListView {
   }
 };
 
-// The state of one contact. Part 2 (non-spheres) adds its warm-start contact point here.
+// The state of one contact. Non-spheres add the warm start of the common normal (ContactWarmStart).
 struct ContactState {
   Vec3 spring = Vec3::Zero();  // Mindlin tangential spring ξ (j relative to i)
 };
@@ -67,7 +67,7 @@ class ContactHistory {
     ContactState state;
     bool active = true;            // false: only a warm start is carried (no spring)
     ContactWarmStart warm;         // valid only with warm starts enabled
-    std::uint64_t warmOwner = 0;   // id of the grain whose body frame holds warm.pointInBodyI
+    std::uint64_t warmOwner = 0;   // id of the grain whose body frame holds warm.normalInBodyI
   };
 
   // Make the slots match the list (remap by key when list.version/size changed or imports

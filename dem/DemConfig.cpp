@@ -23,9 +23,9 @@ void DemConfig::describe(ParameterSet& ps) {
          "mean-curvature, or volume-equivalent (constant per pair; the force is still a gradient only to first order in the overlap, docs/dem-shapes.md)",
          {"curvature", "mean-curvature", "volume-equivalent"});
   ps.add("radius-cap", radius_cap, "1", "local contact radius <= radius-cap x the long semi-axis", Range::positive());
-  ps.add("newton-tolerance", newton_tolerance, "1", "midway-point Newton tolerance (scaled residual)",
+  ps.add("newton-tolerance", newton_tolerance, "1", "contact-detection Newton tolerance (lateral offset of the support points / min semi-axis; midway start: scaled residual)",
          Range::open(0.0, 1e-3));
-  ps.add("newton-max-iterations", newton_max_iterations, "1", "midway-point Newton iterations before a failure",
+  ps.add("newton-max-iterations", newton_max_iterations, "1", "contact-detection Newton iterations per stage (midway start, common normal) before a failure",
          Range::closed(5, 1000));
   ps.add("grains", grains, "1", "number of grains N", Range::atLeast(2));
   ps.add("polydispersity", polydispersity, "1",

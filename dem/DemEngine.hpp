@@ -10,7 +10,7 @@
 // No allocation happens per step (the list and the force loop keep their buffers).
 //
 // Shapes (docs/dem-shapes.md): when the grains carry shapes (Particles::shaped()), the
-// forces come from ShapeForceLoop (prefilter → midway-point Newton → the same contact law)
+// forces come from ShapeForceLoop (prefilter → common-normal Newton → the same contact law)
 // and the rotation from NoSquishRotation; spheres keep ContactForceLoop and SphereRotation.
 // contactStatistics() and history() give the active loop's.
 #include <cstdint>

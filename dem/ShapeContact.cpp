@@ -179,25 +179,77 @@ bool dualBracket(const PairFrame& P, State& s, double L, int& iterations) {
   return true;
 }
 
-// Largest root of F_A(X + s n) (grain i's exit), Newton from s = 0: monotone after the
-// first step because F is convex along the line and dF/ds > 0 at s = 0.
-template <class Eval>
-bool lineRoot(Eval eval, const Vec3& X, const Vec3& n, double L, double& s) {
-  s = 0.0;
-  Vec3 g;
-  double prev = 1e300;
-  for (int it = 0; it < 60; ++it) {
-    const double f = eval(X + s * n, g);
-    const double fp = g.dot(n);
-    if (!(std::abs(fp) > 0.0) || !std::isfinite(f)) return false;
-    const double ds = f / fp;
-    s -= ds;
-    const double ads = std::abs(ds);
-    if (ads <= 1e-14 * L) return true;
-    if (ads >= prev && ads <= 1e-11 * L) return true;  // round-off floor reached
-    prev = ads;
+// The common normal (DESIGN.md §4, docs/shapes.md "Overlap"): in grain i's body frame,
+// minimise over unit n the support-function gap
+//     φ(n) = h_A(n) + h_B(−n) − n·d_J = n·G(n),   G(n) = p_A(n) − p_B(n),
+// p_A the support point of A in direction n, p_B that of B in direction −n (absolute, in
+// i's frame). ∇φ = G (envelope theorem); the Hessian on the sphere is W_A + W_B − φ 1 in
+// the tangent plane (W the radius-of-curvature tensors, Superellipsoid::supportHessian).
+// At the minimum G ∥ n: δ = φ is the penetration depth (the Minkowski distance, negative:
+// the gap), the two support points lie on one line along n, and δ is a function of the
+// poses whose gradient is exactly the force along n with arms at the support points.
+struct CommonNormal {
+  Vec3 n, pA, pB;
+  double phi = 0.0;
+  Vec3 gradT = Vec3::Zero();  // tangential part of G
+};
+
+void evaluateCommon(const PairFrame& P, CommonNormal& c) {
+  c.pA = P.A.supportPoint(c.n);
+  c.pB = P.dJ + P.R * P.B.supportPoint(P.R.transpose() * (-c.n));
+  const Vec3 G = c.pA - c.pB;
+  c.phi = c.n.dot(G);
+  c.gradT = G - c.phi * c.n;
+}
+
+Outcome solveCommonNormal(const PairFrame& P, CommonNormal& c, int maxIt, double tolLength,
+                          int& iterations) {
+  c.n.normalize();
+  evaluateCommon(P, c);
+  for (int it = 0;; ++it) {
+    const double g = c.gradT.norm();
+    if (!std::isfinite(g) || !std::isfinite(c.phi)) return Outcome::NonFinite;
+    if (g <= tolLength) return Outcome::Converged;
+    if (it == maxIt) return Outcome::NoConvergence;
+    // tangent basis and the 2×2 Newton system (W_A + W_B − φ) Δ = −G_t
+    const Vec3 e1 = c.gradT / g;
+    const Vec3 e2 = c.n.cross(e1);
+    const Mat3 W = P.A.supportHessian(c.n) +
+                   P.R * P.B.supportHessian(P.R.transpose() * (-c.n)) * P.R.transpose();
+    double m11 = e1.dot(W * e1) - c.phi, m22 = e2.dot(W * e2) - c.phi;
+    const double m12 = e1.dot(W * e2);
+    // keep the system positive definite (deep overlaps, where φ exceeds a radius of
+    // curvature): where it is not, a Levenberg shift to 5 % of the scale
+    const double scale = std::abs(m11) + std::abs(m22) + 1e-300;
+    const double tr = 0.5 * (m11 + m22), det = m11 * m22 - m12 * m12;
+    const double lmin = tr - std::sqrt(std::max(tr * tr - det, 0.0));
+    if (lmin <= 1e-12 * scale) {
+      m11 += 0.05 * scale - lmin;
+      m22 += 0.05 * scale - lmin;
+    }
+    const double dd = m11 * m22 - m12 * m12;
+    double s1 = -(m22 * g) / dd, s2 = (m12 * g) / dd;
+    const double len = std::hypot(s1, s2);  // trust region: at most 0.5 rad per step
+    if (len > 0.5) s1 *= 0.5 / len, s2 *= 0.5 / len;
+    ++iterations;
+    if (!std::isfinite(s1) || !std::isfinite(s2)) return Outcome::NonFinite;
+    // backtracking: accept a decrease of φ or of the residual |G_t|
+    CommonNormal trial = c;
+    double t = 1.0;
+    bool accepted = false;
+    for (int ls = 0; ls < 40; ++ls) {
+      trial.n = (c.n + t * (s1 * e1 + s2 * e2)).normalized();
+      evaluateCommon(P, trial);
+      if (std::isfinite(trial.phi) &&
+          (trial.phi < c.phi || trial.gradT.norm() < (1.0 - 1e-4 * t) * g)) {
+        accepted = true;
+        c = trial;
+        break;
+      }
+      t *= 0.5;
+    }
+    if (!accepted) return g <= 100.0 * tolLength ? Outcome::Converged : Outcome::NoConvergence;
   }
-  return false;
 }
 
 double localRadius(const Superellipsoid& shape, const Vec3& Xbody, EffectiveRadiusModel model,
@@ -227,6 +279,119 @@ double localRadius(const Superellipsoid& shape, const Vec3& Xbody, EffectiveRadi
 }
 
 }  // namespace
+
+// The same common normal from the surface points, for shapes whose support function is
+// not smooth enough for Newton in n (superellipsoids: h has |n_z|^{n1/(n1−1)} terms, so
+// its Hessian is unbounded where a principal curvature vanishes — a rod's flank and flat
+// end — and Newton in n oscillates there). Unknowns X_A, X_B (i's body frame), λ, s:
+//     F_A(X_A) = 0,  F_B(X_B) = 0,  ∇F_A + λ∇F_B = 0,  X_A − X_B − s∇F_A = 0
+// (opposite outward normals, the segment X_A − X_B along them), whose Jacobian involves
+// only the bounded Hessians of F. Started from the support points of a normal (all but the
+// last equation hold there); backtracking on the residual. δ = n·(X_A − X_B).
+Outcome solveCommonNormalPoints(const PairFrame& P, CommonNormal& c, int maxIt, double tol,
+                                double L, int& iterations) {
+  using Vec8 = Eigen::Matrix<double, 8, 1>;
+  using Mat8 = Eigen::Matrix<double, 8, 8>;
+  struct Pts {
+    Vec3 XA, XB;
+    double lam, s;
+    double fA, fB;
+    Vec3 gA, gB;
+    Mat3 HA, HB;
+  };
+  auto eval = [&](Pts& q) {
+    q.fA = P.A.valueGradientHessian(q.XA, q.gA, q.HA);
+    q.fB = P.valueGradientHessianB(q.XB, q.gB, q.HB);
+  };
+  // scaled residual: F_A, F_B; L(∇F_A + λ∇F_B); (X_A − X_B − s∇F_A)/L
+  auto residual = [&](const Pts& q) {
+    Vec8 r;
+    r[0] = q.fA;
+    r[1] = q.fB;
+    r.segment<3>(2) = L * (q.gA + q.lam * q.gB);
+    r.segment<3>(5) = (q.XA - q.XB - q.s * q.gA) / L;
+    return r;
+  };
+  Pts q;
+  q.XA = c.pA;
+  q.XB = c.pB;
+  eval(q);
+  q.lam = q.gA.norm() / std::max(q.gB.norm(), 1e-300);
+  q.s = c.n.dot(q.XA - q.XB) / std::max(q.gA.norm(), 1e-300);
+  Vec8 r = residual(q);
+  double merit = r.squaredNorm();
+  for (int it = 0;; ++it) {
+    if (!std::isfinite(merit)) return Outcome::NonFinite;
+    if (r.lpNorm<Eigen::Infinity>() <= tol) break;
+    if (it == maxIt) return Outcome::NoConvergence;
+    Mat8 J = Mat8::Zero();
+    J.block<1, 3>(0, 0) = q.gA.transpose();
+    J.block<1, 3>(1, 3) = q.gB.transpose();
+    J.block<3, 3>(2, 0) = L * q.HA;
+    J.block<3, 3>(2, 3) = (L * q.lam) * q.HB;
+    J.block<3, 1>(2, 6) = L * q.gB;
+    J.block<3, 3>(5, 0) = (Mat3::Identity() - q.s * q.HA) / L;
+    J.block<3, 3>(5, 3) = -Mat3::Identity() / L;
+    J.block<3, 1>(5, 7) = -q.gA / L;
+    const Vec8 step = -J.partialPivLu().solve(r);
+    ++iterations;
+    if (!step.allFinite()) return Outcome::NonFinite;
+    Pts trial = q;
+    double t = 1.0;
+    bool accepted = false;
+    for (int ls = 0; ls < 30; ++ls) {
+      trial.XA = q.XA + t * step.segment<3>(0);
+      trial.XB = q.XB + t * step.segment<3>(3);
+      trial.lam = q.lam + t * step[6];
+      trial.s = q.s + t * step[7];
+      eval(trial);
+      const Vec8 rt = residual(trial);
+      const double mt = rt.squaredNorm();
+      if (std::isfinite(mt) && mt <= (1.0 - 1e-4 * t) * merit) {
+        accepted = true;
+        q = trial;
+        r = rt;
+        merit = mt;
+        break;
+      }
+      t *= 0.5;
+    }
+    if (!accepted) {
+      if (r.lpNorm<Eigen::Infinity>() <= 100.0 * tol) break;
+      return Outcome::NoConvergence;
+    }
+  }
+  if (!(q.lam > 0.0)) return Outcome::NoConvergence;  // same-side normals: not a contact
+  c.n = q.gA.normalized();
+  c.pA = q.XA;
+  c.pB = q.XB;
+  c.phi = c.n.dot(q.XA - q.XB);
+  c.gradT = (q.XA - q.XB) - c.phi * c.n;
+  return Outcome::Converged;
+}
+
+// Either solver, by shape. Two spheroids: Newton in n (smooth h, closed forms). Otherwise
+// the surface-point Newton from the support points of the start normal (quadratic, from a
+// warm start 2–3 steps); if it fails — its residual has local minima away from the root,
+// seen for deep overlaps of rods — the descent in n (monotone in φ, slow near flat faces)
+// and the surface-point Newton again from there, accepted only if it does not raise φ.
+Outcome solveCommon(const PairFrame& P, CommonNormal& c, int maxIt, double tol, double L,
+                    int& iterations) {
+  if (P.A.isSpheroid() && P.B.isSpheroid())
+    return solveCommonNormal(P, c, maxIt, tol * L, iterations);
+  c.n.normalize();
+  evaluateCommon(P, c);
+  const CommonNormal start = c;
+  if (solveCommonNormalPoints(P, c, maxIt, tol, L, iterations) == Outcome::Converged)
+    return Outcome::Converged;
+  c = start;
+  const Outcome descent = solveCommonNormal(P, c, 3 * maxIt, tol * L, iterations);
+  if (descent != Outcome::NoConvergence) return descent;
+  const CommonNormal before = c;
+  const Outcome polish = solveCommonNormalPoints(P, c, maxIt, tol, L, iterations);
+  if (polish != Outcome::Converged) return polish;
+  return c.phi > before.phi + 1e-9 * L ? Outcome::NoConvergence : Outcome::Converged;
+}
 
 ShapeContact::ShapeContact(const ShapeContactOptions& options) : opt_(options) {
   if (opt_.maxIterations < 1 || opt_.maxIterations > 1000)
@@ -259,28 +424,49 @@ ShapeContactResult ShapeContact::detect(const Superellipsoid& shapeI, const Quat
   }
   const double L = std::min(shapeI.a(), shapeJ.a());
 
-  State s;
+  CommonNormal c;
   Outcome outcome = Outcome::NoConvergence;
-  if (warm.valid) {
-    s.X = warm.pointInBodyI;
-    s.mu = warm.mu;
-    outcome = solveMidway(P, s, opt_.maxIterations, opt_.tolerance, L, out.iterations);
+  if (warm.valid) {  // the previous step's common normal
+    c.n = warm.normalInBodyI;
+    outcome = solveCommon(P, c, opt_.maxIterations, opt_.tolerance, L, out.iterations);
     if (outcome != Outcome::Converged) out.coldRestart = true;
   }
   if (outcome != Outcome::Converged) {
-    // sphere limit: divide the centre line in the ratio of the radial extents along it
+    // cold start: the midway point's normal, within O(δ/R) of the common normal
+    State s;
     const double dn = P.dJ.norm();
     const Vec3 e = dn > 0.0 ? Vec3(P.dJ / dn) : Vec3(Vec3::UnitX());
     const double rA = shapeI.radialExtent(e);
     const double rB = shapeJ.radialExtent(P.R.transpose() * (-e));
+    // sphere limit: divide the centre line in the ratio of the radial extents along it
     s.X = e * (dn * rA / (rA + rB));
     s.mu = 0.0;  // from the gradients
-    outcome = solveMidway(P, s, opt_.maxIterations, opt_.tolerance, L, out.iterations);
-  }
-  if (outcome != Outcome::Converged) {
-    out.usedFallback = true;
-    if (dualBracket(P, s, L, out.iterations)) {
-      outcome = solveMidway(P, s, opt_.maxIterations, opt_.tolerance, L, out.iterations);
+    Outcome midway = solveMidway(P, s, opt_.maxIterations, opt_.tolerance, L, out.iterations);
+    if (midway != Outcome::Converged) {
+      out.usedFallback = true;
+      if (dualBracket(P, s, L, out.iterations)) {
+        midway = solveMidway(P, s, opt_.maxIterations, opt_.tolerance, L, out.iterations);
+      }
+    }
+    if (midway == Outcome::Converged && s.fA > 0.0) {
+      // X minimises max(F_I, F_J) and F > 0 there: the grains have no common point. Apart,
+      // proven without the common normal; the gap is the first-order estimate from F, the
+      // warm start the midway normal.
+      out.status = ShapeContactStatus::Separated;
+      out.separation = -s.fA / s.gA.norm();
+      out.geometry.touching = false;
+      out.warm.normalInBodyI = s.gA.normalized();
+      out.warm.valid = true;
+      return out;
+    }
+    // overlapping: the common normal from the midway normal, else from the centre line
+    if (midway == Outcome::Converged) {
+      c.n = s.gA;
+      outcome = solveCommon(P, c, opt_.maxIterations, opt_.tolerance, L, out.iterations);
+    }
+    if (outcome != Outcome::Converged && midway != Outcome::NonFinite) {
+      c.n = e;
+      outcome = solveCommon(P, c, opt_.maxIterations, opt_.tolerance, L, out.iterations);
     }
   }
   if (outcome != Outcome::Converged) {
@@ -289,41 +475,25 @@ ShapeContactResult ShapeContact::detect(const Superellipsoid& shapeI, const Quat
     return out;
   }
 
-  const Vec3 n = s.gA.normalized();
-  out.warm.pointInBodyI = s.X;
-  out.warm.mu = s.mu;
+  out.warm.normalInBodyI = c.n;
   out.warm.valid = true;
-  // X minimises max(F_I, F_J): the grains overlap iff F(X) < 0 there
-  const bool inside = s.fA < 0.0;
-  double sA = 0.0, sB = 0.0;
-  const bool okA = lineRoot(
-      [&](const Vec3& Y, Vec3& g) { return shapeI.valueGradient(Y, g); }, s.X, n, L, sA);
-  const bool okB = lineRoot([&](const Vec3& Y, Vec3& g) { return P.valueGradientB(Y, g); }, s.X,
-                            n, L, sB);
-  if (!okA || !okB || !std::isfinite(sA - sB)) {
-    if (inside) {  // from inside both grains the line must cross both surfaces
-      out.status = ShapeContactStatus::NonFinite;
-      return out;
-    }
-    // apart, and the normal line misses a grain: first-order estimate of the gap
-    sA = -s.fA / s.gA.norm();
-    sB = s.fB / s.gB.norm();
-  }
-  const Vec3 PA = s.X + sA * n, PB = s.X + sB * n;
-  out.separation = sA - sB;
-  out.surfacePointI = RI * PA;
-  out.surfacePointJ = RI * PB;
+  out.separation = c.phi;
+  out.surfacePointI = RI * c.pA;
+  out.surfacePointJ = RI * c.pB;
 
   ContactGeometry& g = out.geometry;
-  g.normal = RI * n;
-  g.armI = RI * s.X;
+  g.normal = RI * c.n;
+  // contact point: the middle of the overlap segment between the two support points (on
+  // the normal line through both, so the normal force has the same torque as at either)
+  g.armI = RI * (0.5 * (c.pA + c.pB));
   g.armJ = g.armI - d;
   g.overlap = out.separation;
-  if (inside && out.separation > 0.0) {
+  if (out.separation > 0.0) {
     out.status = ShapeContactStatus::Touching;
     g.touching = true;
-    out.radiusI = localRadius(shapeI, PA, opt_.radius, opt_.radiusCap);
-    out.radiusJ = localRadius(shapeJ, P.R.transpose() * (PB - P.dJ), opt_.radius, opt_.radiusCap);
+    out.radiusI = localRadius(shapeI, c.pA, opt_.radius, opt_.radiusCap);
+    out.radiusJ =
+        localRadius(shapeJ, P.R.transpose() * (c.pB - P.dJ), opt_.radius, opt_.radiusCap);
     g.effectiveRadius = out.radiusI * out.radiusJ / (out.radiusI + out.radiusJ);
   } else {
     out.status = ShapeContactStatus::Separated;

@@ -1,29 +1,33 @@
 #pragma once
-// Contact detection between two superellipsoid grains by the "midway point" method
-// (DESIGN.md §4; docs/shapes.md gives the definitions, the failure handling and the
-// measured accuracy and cost).
+// Contact detection between two superellipsoid grains (DESIGN.md §4; docs/shapes.md gives
+// the definitions, the failure handling and the measured accuracy and cost).
 //
-// With F_I, F_J the inside–outside functions of Superellipsoid (in the lab frame through
-// the poses), the midway point X and the multiplier μ solve
-//     ∇F_I(X) + μ² ∇F_J(X) = 0,   F_I(X) = F_J(X)
-// (X is the minimiser of max(F_I, F_J), unique because both are convex). Newton on these
-// four equations in grain i's body frame, with a backtracking line search on the residual,
-// warm-started from the previous step's midway point (ContactWarmStart, stored in grain i's
-// body frame relative to x_i, so it survives periodic wraps and Lees–Edwards shifts), or,
-// for a new pair, from the sphere limit (the point dividing the centre line in the ratio of
-// the two radial extents along it, exact for spheres).
+// Overlap: the penetration depth along the common normal,
+//     δ = min over unit n of  h_I(n) + h_J(−n) − n·d,
+// h the support functions (Superellipsoid::supportPoint/supportValue), d = x_j − x_i. At the
+// minimum the support points X_I (of i along n) and X_J (of j along −n) lie on one line
+// along n, with outward surface normals n and −n: the line along the contact normal meets
+// the two surfaces at X_I and X_J and δ = n·(X_I − X_J) (negative: the gap between
+// separated grains, the same minimisation). δ is a function of the poses whose gradient is
+// the normal n with lever arms at the support points (envelope theorem), so a Hertz force
+// with a constant R* is exactly conservative (docs/dem-shapes.md "Energy conservation").
 //
-// Geometry: normal n = ∇F_I(X)/|∇F_I(X)| (from i to j). The line X + s n leaves grain i at
-// s_I (largest root of F_I) and grain j at s_J (smallest root of F_J); overlap
-// δ = s_I − s_J (negative: the gap along that line). The contact point of
-// ContactGeometry is the midway point X itself. R* from the Gaussian curvature at the two
-// surface points (R = 1/√K, capped, see ShapeContactOptions), the mean curvature, or the
-// volume-equivalent radii (constant per pair).
+// Solver: Newton on the unit sphere (2×2 system with the two radius-of-curvature tensors,
+// backtracking), warm-started from the previous step's normal (ContactWarmStart, stored in
+// grain i's body frame, so it survives periodic wraps and Lees–Edwards shifts). A new pair
+// starts from the "midway point" X and multiplier μ solving
+//     ∇F_I(X) + μ²∇F_J(X) = 0,   F_I(X) = F_J(X)
+// (X minimises max(F_I, F_J), unique because both are convex; Newton from the sphere limit,
+// the point dividing the centre line in the ratio of the two radial extents along it; a
+// globally convergent dual bisection if that stalls), whose normal ∇F_I(X)/|∇F_I(X)| is
+// within O(δ/R) of the common normal. If Newton from the warm start fails the pair restarts
+// cold. Failures that remain (no convergence within maxIterations, non-finite numbers) are
+// returned as a status; the caller counts them (the time series' newton_failures), never
+// drops them.
 //
-// If Newton from the warm start fails it restarts cold; if that fails too, a slower but
-// globally convergent dual bisection (λ in λF_I + (1 − λ)F_J) brackets X and Newton polishes.
-// Failures that remain (no convergence within maxIterations, non-finite numbers) are
-// returned as a status; the caller counts them (the time series' newton_failures), never drops them.
+// Geometry: normal n (from i to j); contact point the middle of X_I and X_J; R* from the
+// Gaussian curvature at X_I and X_J (R = 1/√K, capped, see ShapeContactOptions), the mean
+// curvature, or the volume-equivalent radii (constant per pair).
 // No allocation; safe to call concurrently.
 #include "dem/ContactGeometry.hpp"
 #include "dem/Superellipsoid.hpp"
@@ -34,8 +38,7 @@ namespace granlc::dem {
 // What the contact history keeps per pair between steps. The pair order (i, j) must be
 // the same at every call (docs/dem.md: id_i < id_j).
 struct ContactWarmStart {
-  Vec3 pointInBodyI = Vec3::Zero();  // midway point X − x_i in grain i's body frame
-  double mu = 0.0;                   // the multiplier μ (> 0)
+  Vec3 normalInBodyI = Vec3::UnitX();  // the common normal n (from i to j) in i's body frame
   bool valid = false;
 };
 
@@ -59,8 +62,9 @@ enum class EffectiveRadiusModel {
 
 struct ShapeContactOptions {
   int maxIterations = 40;          // Newton steps before NoConvergence
-  // converged when every scaled residual, L·|∇F_I + μ²∇F_J| (L = min(a_i, a_j)) and
-  // |F_I − F_J|, is ≤ tolerance (dimensionless; the normal's error is ≈ tolerance/2)
+  // converged when the lateral offset of the two support points, |G − (n·G) n|, is
+  // ≤ tolerance × L (L = min(a_i, a_j); the normal's error is then ≲ tolerance, δ's error
+  // second order); the midway-point start uses the same tolerance on its scaled residuals
   double tolerance = 1e-11;
   bool usePrefilter = true;        // bounding spheres + capsules before Newton
   EffectiveRadiusModel radius = EffectiveRadiusModel::GaussianCurvature;
@@ -73,12 +77,12 @@ struct ShapeContactResult {
   ShapeContactStatus status = ShapeContactStatus::Prefiltered;
   ContactGeometry geometry;     // touching, normal, overlap, arms, R* (when Touching)
   double separation = 0.0;      // δ when converged (negative when apart)
-  Vec3 surfacePointI = Vec3::Zero();  // lab frame, relative to x_i (when converged)
-  Vec3 surfacePointJ = Vec3::Zero();  // lab frame, relative to x_i (when converged)
+  Vec3 surfacePointI = Vec3::Zero();  // support point X_I, lab frame, relative to x_i
+  Vec3 surfacePointJ = Vec3::Zero();  // support point X_J, lab frame, relative to x_i
   double radiusI = 0.0, radiusJ = 0.0;  // local radii (when Touching)
-  int iterations = 0;           // Newton steps taken (all attempts)
+  int iterations = 0;           // Newton steps taken (all attempts, midway and common normal)
   bool coldRestart = false;     // a warm start failed and the cold start was used
-  bool usedFallback = false;    // the cold start failed too: dual bisection, then Newton
+  bool usedFallback = false;    // the midway start stalled: dual bisection, then Newton
   ContactWarmStart warm;        // to store for the next step (valid when converged)
 };
 

@@ -2,7 +2,7 @@
 // The contact force loop for non-spherical grains (spheroids, superellipsoid rods;
 // docs/dem-shapes.md): zero forces and torques, then for every pair of the neighbour half
 // list (bounding spheres + skin): ShapeContact::detect (ShapePrefilter bounding spheres and
-// capsules, then the midway-point Newton, warm-started from the contact history) →
+// capsules, then the common-normal Newton, warm-started from the contact history) →
 // HertzMindlinContact (the same law as the sphere loop) → force on j and −force on i,
 // torques with the lever arms; per-step statistics including the Newton failures.
 //

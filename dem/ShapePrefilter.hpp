@@ -1,5 +1,5 @@
 #pragma once
-// Cheap rejection of non-touching pairs of superellipsoid grains before the midway-point
+// Cheap rejection of non-touching pairs of superellipsoid grains before the contact-detection
 // Newton of ShapeContact (docs/shapes.md): first the bounding spheres, then the bounding
 // capsules (segment of half-length Superellipsoid::capsuleHalfLength() along the
 // symmetry axis, radius maxRadialExtent()), which for α = 7 removes most of the pairs the

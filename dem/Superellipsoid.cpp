@@ -296,6 +296,47 @@ Vec3 Superellipsoid::supportPoint(const Vec3& n) const {
   return X;
 }
 
+Mat3 Superellipsoid::supportHessian(const Vec3& n) const {
+  if (quadratic_) {  // h = √(nᵀMn), M = diag(a², a², c²): ∇²h = (M − p pᵀ)/h
+    const Vec3 m(a_ * a_ * n.x(), a_ * a_ * n.y(), c_ * c_ * n.z());
+    const double h = std::sqrt(n.dot(m));
+    Mat3 W = -(m * m.transpose()) / (h * h * h);
+    W.diagonal() += Vec3(a_ * a_, a_ * a_, c_ * c_) / h;
+    return W;
+  }
+  if (!n2Two_) {  // central differences of the support point (0-homogeneous in n)
+    const double step = 1e-6;
+    Mat3 W;
+    for (int j = 0; j < 3; ++j) {
+      Vec3 e = Vec3::Zero();
+      e[j] = step;
+      W.col(j) = (supportPoint(n + e) - supportPoint(n - e)) / (2.0 * step);
+    }
+    return 0.5 * (W + W.transpose());
+  }
+  // n2 = 2: h(n) = N(U, V) = (U^q + V^q)^{1/q} with U = a ρ, V = c|n_z|, ρ = |(n_x, n_y)|,
+  // q = n1/(n1 − 1); U and V floored at 1e-9 N where the radius of curvature is infinite.
+  const double q = n1_ / (n1_ - 1.0);
+  const double rho = std::hypot(n.x(), n.y());
+  const double U0 = a_ * rho, V0 = c_ * std::abs(n.z());
+  const double N = std::pow(std::pow(U0, q) + std::pow(V0, q), 1.0 / q);
+  const double U = std::max(U0, 1e-9 * N), V = std::max(V0, 1e-9 * N);
+  const double k = (q - 1.0) * std::pow(N, 1.0 - 2.0 * q);
+  const double NUU = k * std::pow(U, q - 2.0) * std::pow(V, q);
+  const double NVV = k * std::pow(V, q - 2.0) * std::pow(U, q);
+  const double NUV = -k * std::pow(U, q - 1.0) * std::pow(V, q - 1.0);
+  const double gRhoOverRho = a_ * a_ * std::pow(U, q - 2.0) * std::pow(N, 1.0 - q);
+  const double sz = n.z() < 0.0 ? -1.0 : 1.0;
+  const Vec3 e = rho > 0.0 ? Vec3(n.x() / rho, n.y() / rho, 0.0) : Vec3(Vec3::UnitX());
+  const Vec3 z = Vec3::UnitZ();
+  Mat3 W = (a_ * a_ * NUU - gRhoOverRho) * (e * e.transpose()) +
+           (a_ * c_ * NUV * sz) * (e * z.transpose() + z * e.transpose()) +
+           (c_ * c_ * NVV) * (z * z.transpose());
+  W(0, 0) += gRhoOverRho;
+  W(1, 1) += gRhoOverRho;
+  return W;
+}
+
 Superellipsoid::Curvatures Superellipsoid::curvatures(const Vec3& X) const {
   Vec3 g;
   Mat3 H;

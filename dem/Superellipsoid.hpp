@@ -60,6 +60,14 @@ class Superellipsoid {
   // Surface point with outward normal n (unit, body frame): the support point, maximising
   // n·X over the shape (closed form for spheroids, Newton on the normal map otherwise).
   Vec3 supportPoint(const Vec3& n) const;
+  // Support function h(n) = max n·X over the shape (= n·supportPoint(n)) for unit n.
+  double supportValue(const Vec3& n) const { return n.dot(supportPoint(n)); }
+  // Hessian of the support function at unit n: the tensor of principal radii of curvature
+  // at supportPoint(n) (null vector n; d supportPoint = W dn). Closed form for n2 = 2; by
+  // central differences of supportPoint otherwise. Where a principal curvature vanishes
+  // (a rod's flank along its axis, its flat end) the radius is infinite; it is then
+  // returned large but finite (the floor of docs/shapes.md).
+  Mat3 supportHessian(const Vec3& n) const;
 
   // Curvatures at a body-frame surface point (from ∇F and the Hessian, Goldman 2005).
   Curvatures curvatures(const Vec3& X) const;

@@ -219,35 +219,37 @@ EnergyRun runGas(const Particles& p0, const Vec3& L, EffectiveRadiusModel model,
 
 }  // namespace
 
-// DISABLED: the bound (1e-3 over 10^5 steps, shrinking with dt) is NOT met and
-// cannot be with the midway-point overlap: with the volume-equivalent R* the error is
-// 8.3e-2 over 2·10^4 steps at the automatic dt = 7.2e-4 and 8.9e-2 at 2 dt (ratio 1.07).
-// Diagnosis (ElasticTwoSpheroidCollisionEnergy, MidwayForceVersusEnergyGradient): the
-// applied force differs from the gradient of the Hertz energy of the reported δ by
-// ≈ 1.07 δ/d relative (translation), 0.64 δ/d (rotation), so each collision changes E by
-// ≈ +0.06 δ_max/d of its energy, dt-independent, of one sign; at T = 1 (δ_max ~ 1e-2) that
-// accumulates to the 8e-2. A conservative force needs the common-normal (support-point)
-// overlap or the exact gradient of this δ (docs/dem-shapes.md "Energy conservation").
-TEST(ShapeEngine, DISABLED_ElasticSpheroidGasConservesEnergy) {
+// The gas: e = 1, μp = 0, volume-equivalent R* (a constant per pair: with the
+// common-normal overlap the force is the exact gradient of the Hertz energy, see
+// CommonNormalForceIsEnergyGradient), no momentum removal, no Lees–Edwards; 200 α = 3
+// spheroids at φ = 0.3, T = 1. 10^5 steps at half the protocol's dt must keep the energy
+// error below 1e-3, and the same time at twice that dt (5·10^4 steps) must be worse by
+// more than 2.5 (second order: 4). With the curvature R* the force is not a potential
+// force (DESIGN.md §4): 5·10^4 steps at the protocol's dt, bound on the secular drift
+// (linear fit over the run) 5e-2 — a property of the model, not of the integrator (the
+// constant-R* run at the same dt drifts ≈ 100× less).
+TEST(ShapeEngine, ElasticSpheroidGasConservesEnergy) {
   Vec3 L;
   double dt = 0.0;  // the protocol's automatic choice for these grains (0.12 Rayleigh time of a)
   const Particles p = spheroidGas(3.0, 0.3, 200, L, dt);
-  const long steps = 20000;  // (10^5 asked for; 2·10^4 to keep the test time, see the report)
-  const EnergyRun fine = runGas(p, L, EffectiveRadiusModel::VolumeEquivalent, dt, steps);
-  const EnergyRun coarse = runGas(p, L, EffectiveRadiusModel::VolumeEquivalent, 2.0 * dt, steps / 2);
-  std::printf("spheroid gas a=3 phi 0.3 N=200, volume-equivalent R*: dt %.1e: max |dE|/E %.3e (drift %.2e, %zu new "
-              "contacts, %zu failures); 2dt: %.3e (drift %.2e); ratio %.2f (4 for second order)\n",
-              dt, fine.maxRelError, fine.drift, fine.collisions, fine.failures, coarse.maxRelError, coarse.drift,
-              coarse.maxRelError / fine.maxRelError);
-  EXPECT_GT(fine.collisions, 100u);
+  const long steps = 100000;
+  const EnergyRun fine = runGas(p, L, EffectiveRadiusModel::VolumeEquivalent, 0.5 * dt, steps);
+  const EnergyRun coarse = runGas(p, L, EffectiveRadiusModel::VolumeEquivalent, dt, steps / 2);
+  std::printf("spheroid gas a=3 phi 0.3 N=200, volume-equivalent R*: %ld steps at dt %.2e: max |dE|/E %.3e (drift "
+              "%.2e, %zu new contacts, %zu failures); %ld steps at 2dt: %.3e (drift %.2e); ratio %.2f (4 for "
+              "second order)\n",
+              steps, 0.5 * dt, fine.maxRelError, fine.drift, fine.collisions, fine.failures, steps / 2,
+              coarse.maxRelError, coarse.drift, coarse.maxRelError / fine.maxRelError);
+  EXPECT_GT(fine.collisions, 1000u);
   EXPECT_LT(fine.maxRelError, 1e-3);
-  EXPECT_GT(coarse.maxRelError / fine.maxRelError, 2.0);
+  EXPECT_GT(coarse.maxRelError / fine.maxRelError, 2.5);
   EXPECT_EQ(fine.failures + coarse.failures, 0u);
 
-  const EnergyRun curv = runGas(p, L, EffectiveRadiusModel::GaussianCurvature, dt, steps);
-  std::printf("curvature R*: max |dE|/E %.3e, linear-fit drift over the run %.3e (bound 1e-2), %zu failures\n",
-              curv.maxRelError, curv.drift, curv.failures);
-  EXPECT_LT(std::abs(curv.drift), 1e-2);
+  const EnergyRun curv = runGas(p, L, EffectiveRadiusModel::GaussianCurvature, dt, steps / 2);
+  std::printf("curvature R*: %ld steps at dt %.2e: max |dE|/E %.3e, linear-fit drift over the run %.3e (bound "
+              "5e-2; constant R* %.2e), %zu failures\n",
+              steps / 2, dt, curv.maxRelError, curv.drift, coarse.drift, curv.failures);
+  EXPECT_LT(std::abs(curv.drift), 5e-2);
   EXPECT_EQ(curv.failures, 0u);
 }
 
@@ -290,15 +292,15 @@ double collisionEnergyError(double dt, bool oblique, EffectiveRadiusModel model,
 
 }  // namespace
 
-// The energy error of one elastic frictionless collision (volume-equivalent R*) is the
-// midway-point construction's, not the integrator's: it does not shrink with dt (4e-4 →
-// 1e-4 changes it by < 20 %) and is proportional to the largest overlap,
-// |ΔE|/E ≈ 0.06 δ_max/d (bound 0.1), because the applied force is the gradient of the Hertz
-// energy of the reported δ only to O(δ/d) (MidwayForceVersusEnergyGradient). See
-// docs/dem-shapes.md "Energy conservation".
+// One elastic frictionless collision (volume-equivalent R*) through DemEngine::step: the
+// energy error is the integrator's only (Verlet + NO_SQUISH, second order). Measured
+// |ΔE|/E: head-on 1.3e-4, 6.7e-6, 1.1e-6 and oblique 1.4e-5, 4.8e-6, 1.4e-6 at dt = 4e-4,
+// 2e-4, 1e-4 (≈ 90…440 steps in contact; the old midway-point overlap gave a
+// dt-independent 6e-4). Bounds: below 2e-4 at every dt, and quartering dt shrinks it by
+// more than 6 (16 nominal; the single-collision error oscillates in sign).
 TEST(ShapeEngine, ElasticTwoSpheroidCollisionEnergy) {
   for (bool oblique : {false, true}) {
-    double e4 = 0.0, e1 = 0.0;
+    double first = 0.0, last = 0.0;
     for (double dt : {4e-4, 2e-4, 1e-4}) {
       std::size_t touching = 0;
       double dmax = 0.0;
@@ -307,71 +309,63 @@ TEST(ShapeEngine, ElasticTwoSpheroidCollisionEnergy) {
       std::printf("%s dt %.1e: %zu touching steps, max overlap %.3e, dE/E %.3e\n", oblique ? "oblique" : "head-on",
                   dt, touching, dmax, err);
       EXPECT_GT(touching, 50u);
-      EXPECT_LT(std::abs(err), 0.1 * dmax);
-      (dt == 4e-4 ? e4 : e1) = err;
+      EXPECT_LT(std::abs(err), 2e-4);
+      (dt == 4e-4 ? first : last) = err;
     }
-    EXPECT_LT(std::abs(e4 - e1), 0.2 * std::abs(e1)) << "dt-dependent part not sub-dominant";
+    EXPECT_GT(std::abs(first / last), 6.0) << "does not shrink with dt";
   }
-  double ratioFirst = 0.0, ratioLast = 0.0;
-  for (double speed : {2.0, 1.0, 0.5, 0.25, 0.125}) {
-    std::size_t touching = 0;
-    double dmax = 0.0;
-    const double err = collisionEnergyError(1e-4, false, EffectiveRadiusModel::VolumeEquivalent, touching, speed, &dmax);
-    std::printf("head-on speed %.3f: max overlap %.3e, dE/E %.3e, dE/E/overlap %.3e\n", speed, dmax, err, err / dmax);
-    (speed == 2.0 ? ratioFirst : ratioLast) = err / dmax;
-  }
-  // first order in δ: dE/E / δ_max the same within 30 % over a factor 9 in δ
-  EXPECT_NEAR(ratioLast / ratioFirst, 1.0, 0.3);
 }
 
-// The force of the midway-point construction against the finite-difference gradient of the
-// Hertz energy of the reported δ: translations and small rotations of grain j. The
-// construction's normal line is the common normal only to O(δ/R) (the surface normals at
-// the two surface points deviate from n by O(δ/R)), so the non-gradient part of the force
-// must be first order in δ: measured at δ/d ≈ 1e-2 and 1e-3, the ratio must be ≈ 10.
-TEST(ShapeEngine, MidwayForceVersusEnergyGradient) {
-  const Superellipsoid A = Superellipsoid::spheroid(0.35, 3.0), B = Superellipsoid::spheroid(0.35, 3.0);
-  const Quat qI(Eigen::AngleAxisd(0.7, Vec3(1.0, 0.3, 0.2).normalized()));
-  const Quat qJ(Eigen::AngleAxisd(1.9, Vec3(-0.2, 0.5, 1.0).normalized()));
-  ShapeContactOptions o;
-  o.radius = EffectiveRadiusModel::VolumeEquivalent;
-  const ShapeContact sc(o);
-  const Vec3 dir = Vec3(0.3, 1.0, 0.2).normalized();
-  // place j along dir at the given overlap (bisection on the separation)
-  auto place = [&](double target) {
-    double lo = 0.0, hi = 3.0;
-    for (int it = 0; it < 100; ++it) {
-      const double mid = 0.5 * (lo + hi);
-      const ShapeContactResult r = sc.detect(A, qI, B, qJ, mid * dir);
-      ((r.status == ShapeContactStatus::Touching ? r.separation : -1.0) > target ? lo : hi) = mid;
+// The force of the common-normal overlap against the finite-difference gradient of the
+// reported δ, for translations and small rotations of grain j (spheroids and rods): the
+// applied normal force (along n, lever arm at the contact point) must be −∇δ to the
+// accuracy of the differences (envelope theorem), at δ/d ≈ 1e-2 and 1e-3.
+TEST(ShapeEngine, CommonNormalForceIsEnergyGradient) {
+  for (double n1 : {2.0, 5.0}) {
+    const Superellipsoid A(0.35, 1.05, n1, 2.0), B(0.35, 1.05, n1, 2.0);
+    const Quat qI(Eigen::AngleAxisd(0.7, Vec3(1.0, 0.3, 0.2).normalized()));
+    const Quat qJ(Eigen::AngleAxisd(1.9, Vec3(-0.2, 0.5, 1.0).normalized()));
+    ShapeContactOptions o;
+    o.radius = EffectiveRadiusModel::VolumeEquivalent;
+    const ShapeContact sc(o);
+    const Vec3 dir = Vec3(0.3, 1.0, 0.2).normalized();
+    // place j along dir at the given overlap (bisection on the separation)
+    auto place = [&](double target) {
+      double lo = 0.0, hi = 3.0;
+      for (int it = 0; it < 100; ++it) {
+        const double mid = 0.5 * (lo + hi);
+        const ShapeContactResult r = sc.detect(A, qI, B, qJ, mid * dir);
+        ((r.status == ShapeContactStatus::Touching ? r.separation : -1.0) > target ? lo : hi) = mid;
+      }
+      return 0.5 * (lo + hi) * dir;
+    };
+    for (double target : {1e-2, 1e-3}) {
+      const Vec3 d = place(target);
+      const ShapeContactResult r0 = sc.detect(A, qI, B, qJ, d);
+      ASSERT_EQ(r0.status, ShapeContactStatus::Touching);
+      const double delta = r0.separation;
+      const Vec3 n = r0.geometry.normal;
+      const Vec3 armJ = r0.geometry.armJ;
+      auto deltaAt = [&](const Vec3& dd, const Quat& qq) {
+        const ShapeContactResult r = sc.detect(A, qI, B, qq, dd, r0.warm);
+        EXPECT_FALSE(isFailure(r.status));
+        return r.separation;
+      };
+      const double h = 1e-3 * delta;
+      Vec3 gT, gR;  // ∂δ/∂x_j and ∂δ/∂θ_j
+      for (int c = 0; c < 3; ++c) {
+        const Vec3 e = Vec3::Unit(c);
+        gT[c] = (deltaAt(d + h * e, qJ) - deltaAt(d - h * e, qJ)) / (2.0 * h);
+        const Quat qp = Quat(Eigen::AngleAxisd(h, e)) * qJ, qm = Quat(Eigen::AngleAxisd(-h, e)) * qJ;
+        gR[c] = (deltaAt(d, qp) - deltaAt(d, qm)) / (2.0 * h);
+      }
+      // applied (per unit k δ^{3/2}): force on j = n, torque on j = armJ × n; the gradient
+      // force is −∂δ/∂x_j, −∂δ/∂θ_j
+      const double eT = (-gT - n).norm(), eR = (-gR - armJ.cross(n)).norm() / armJ.norm();
+      std::printf("n1 %g delta %.3e: |F - grad| / |F| translation %.3e, rotation %.3e (per lever arm)\n", n1,
+                  delta, eT, eR);
+      EXPECT_LT(eT, 1e-6);
+      EXPECT_LT(eR, 1e-6);
     }
-    return 0.5 * (lo + hi) * dir;
-  };
-  double rel[2];
-  int k = 0;
-  for (double target : {1e-2, 1e-3}) {
-    const Vec3 d = place(target);
-    const ShapeContactResult r0 = sc.detect(A, qI, B, qJ, d);
-    ASSERT_EQ(r0.status, ShapeContactStatus::Touching);
-    const double delta = r0.separation;
-    const Vec3 n = r0.geometry.normal;
-    const Vec3 armJ = 0.5 * (r0.surfacePointI + r0.surfacePointJ) - d;
-    auto deltaAt = [&](const Vec3& dd, const Quat& qq) { return sc.detect(A, qI, B, qq, dd).separation; };
-    const double h = 1e-6 * delta;
-    Vec3 gT, gR;  // ∂δ/∂x_j and ∂δ/∂θ_j
-    for (int c = 0; c < 3; ++c) {
-      const Vec3 e = Vec3::Unit(c);
-      gT[c] = (deltaAt(d + h * e, qJ) - deltaAt(d - h * e, qJ)) / (2.0 * h);
-      const Quat qp = Quat(Eigen::AngleAxisd(h, e)) * qJ, qm = Quat(Eigen::AngleAxisd(-h, e)) * qJ;
-      gR[c] = (deltaAt(d, qp) - deltaAt(d, qm)) / (2.0 * h);
-    }
-    // applied (per unit k δ^{3/2}): force on j = n, torque on j = armJ × n; the gradient
-    // force is −∂δ/∂x_j, −∂δ/∂θ_j
-    const double eT = (-gT - n).norm(), eR = (-gR - armJ.cross(n)).norm() / armJ.norm();
-    rel[k++] = std::max(eT, eR);
-    std::printf("delta %.3e: |F - grad| / |F| translation %.3e, rotation %.3e (per lever arm)\n", delta, eT, eR);
   }
-  EXPECT_GT(rel[0] / rel[1], 5.0);
-  EXPECT_LT(rel[0] / rel[1], 20.0);
-  EXPECT_LT(rel[1], 1e-2);
 }

@@ -1,8 +1,11 @@
-// ShapeContact (midway-point Newton) and ShapePrefilter against independent computations:
-//  * a brute-force midway point: the dual of min_X max(F_I, F_J) — bisection on λ of
-//    F_I − F_J at X(λ) = argmin λF_I + (1 − λ)F_J, each inner minimisation by GSL BFGS with
-//    finite-difference gradients of the test's own shape function — and the overlap by
-//    bisection along the resulting normal line (the same quantity the code defines);
+// ShapeContact (common-normal penetration depth, midway-point start) and ShapePrefilter
+// against independent computations:
+//  * a brute-force common normal: δ = min_n h_A(n) + h_B(−n) − n·d with each support
+//    function h(n) = max over the surface of n·X found by a GSL Nelder–Mead search over the
+//    surface (points X(e) = e (F(e) + 1)^{−1/n1} of the test's own shape function), and the
+//    outer minimum over n by Nelder–Mead, started from a brute-force midway point (the dual
+//    of min_X max(F_I, F_J): bisection on λ of F_I − F_J at X(λ) = argmin λF_I + (1 − λ)F_J,
+//    each by GSL BFGS with finite-difference gradients) — no code of dem/ is used;
 //  * the sphere formulas; exchange symmetry; warm-start iteration counts; prefilter safety.
 #include <gtest/gtest.h>
 #include <gsl/gsl_multimin.h>
@@ -10,6 +13,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <random>
 #include <vector>
 
@@ -34,6 +38,14 @@ struct RefShape {
                     n1 / n2) +
            std::pow(std::abs(X.z() / c), n1) - 1.0;
   }
+  // surface point (body frame) in the direction of the unit vector e (F + 1 is homogeneous
+  // of degree n1)
+  Vec3 surfaceBody(const Vec3& e) const {
+    const double f = std::pow((std::pow(std::abs(e.x()), n2) + std::pow(std::abs(e.y()), n2)) / std::pow(a, n2),
+                              n1 / n2) +
+                     std::pow(std::abs(e.z() / c), n1);
+    return e * std::pow(f, -1.0 / n1);
+  }
   Vec3 grad(const Vec3& X) const {  // central differences
     const double h = 1e-7 * a;
     Vec3 g;
@@ -48,6 +60,72 @@ struct RefShape {
 
 RefShape refOf(const Superellipsoid& s, const Quat& q, const Vec3& x) {
   return {s.a(), s.c(), s.n1(), s.n2(), q.toRotationMatrix(), x};
+}
+
+// Nelder–Mead (GSL nmsimplex2) on a 2D tangent-plane parametrisation around the unit
+// vector e0: u ↦ f(normalize(e0 + u1 t1 + u2 t2)); returns the best unit vector.
+template <class Fn>
+Vec3 simplexOnSphere(Fn f, const Vec3& e0, double initialStep, double sizeTol, double* best) {
+  const Vec3 t1 = e0.unitOrthogonal(), t2 = e0.cross(t1);
+  struct Ctx {
+    Fn* f;
+    Vec3 e0, t1, t2;
+  } ctx{&f, e0, t1, t2};
+  gsl_multimin_function fn;
+  fn.n = 2;
+  fn.params = &ctx;
+  fn.f = [](const gsl_vector* v, void* p) {
+    const auto* c = static_cast<const Ctx*>(p);
+    const Vec3 e = (c->e0 + gsl_vector_get(v, 0) * c->t1 + gsl_vector_get(v, 1) * c->t2).normalized();
+    return (*c->f)(e);
+  };
+  gsl_vector* x = gsl_vector_calloc(2);
+  gsl_vector* st = gsl_vector_alloc(2);
+  gsl_vector_set_all(st, initialStep);
+  gsl_multimin_fminimizer* m = gsl_multimin_fminimizer_alloc(gsl_multimin_fminimizer_nmsimplex2, 2);
+  gsl_multimin_fminimizer_set(m, &fn, x, st);
+  for (int it = 0; it < 2000; ++it) {
+    if (gsl_multimin_fminimizer_iterate(m)) break;
+    if (gsl_multimin_test_size(gsl_multimin_fminimizer_size(m), sizeTol) == GSL_SUCCESS) break;
+  }
+  const Vec3 e = (e0 + gsl_vector_get(m->x, 0) * t1 + gsl_vector_get(m->x, 1) * t2).normalized();
+  if (best) *best = m->fval;
+  gsl_multimin_fminimizer_free(m);
+  gsl_vector_free(x);
+  gsl_vector_free(st);
+  return e;
+}
+
+// h(n) = max over the surface of n·(X − x) (lab frame n), by Nelder–Mead over the surface
+// directions, started from *start (updated to the maximiser); from a coarse scan of
+// directions when *start is zero
+double refSupport(const RefShape& S, const Vec3& nLab, Vec3* start) {
+  const Vec3 n = S.R.transpose() * nLab;
+  if (start->squaredNorm() == 0.0) {
+    double best = -1e300;
+    for (int i = 0; i < 12; ++i) {  // coarse scan on a latitude–longitude grid
+      const double th = M_PI * (i + 0.5) / 12;
+      for (int j = 0; j < 24; ++j) {
+        const double ph = 2 * M_PI * j / 24;
+        const Vec3 e(std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph), std::cos(th));
+        const double v = n.dot(S.surfaceBody(e));
+        if (v > best) best = v, *start = e;
+      }
+    }
+  }
+  // Nelder–Mead can stagnate on the nearly flat faces of rods: restarted from its result
+  // with a fresh simplex until a restart no longer improves
+  double fmin = 0;
+  const auto f = [&](const Vec3& e) { return -n.dot(S.surfaceBody(e)); };
+  *start = simplexOnSphere(f, *start, 0.02, 1e-9, &fmin);
+  for (int restart = 0; restart < 10; ++restart) {
+    double again = 0;
+    const Vec3 e = simplexOnSphere(f, *start, 0.01, 1e-9, &again);
+    if (!(again < fmin - 1e-15)) break;
+    fmin = again;
+    *start = e;
+  }
+  return -fmin;
 }
 
 struct DualParams {
@@ -109,19 +187,17 @@ RefContact bruteForce(const RefShape& A, const RefShape& B, double boundSum) {
     X = innerMin(A, B, lam, X);
     (A.F(X) - B.F(X) > 0 ? lo : hi) = lam;  // F_A − F_B decreases with λ
   }
+  (void)boundSum;
   RefContact r;
   r.X = X;
-  r.n = A.grad(X).normalized();
-  // bisection along the line for the crossing of A (s > 0) and of B (s < 0)
-  auto cross = [&](const RefShape& S, double sgn) {
-    double in = 0, out = sgn * boundSum;
-    for (int it = 0; it < 200; ++it) {
-      const double mid = 0.5 * (in + out);
-      (S.F(X + mid * r.n) <= 0 ? in : out) = mid;
-    }
-    return 0.5 * (in + out);
-  };
-  r.overlap = cross(A, +1) - cross(B, -1);
+  const Vec3 n0 = A.grad(X).normalized();  // the midway normal: the start of the outer search
+  const Vec3 d = B.x - A.x;
+  double phi = 0;
+  Vec3 startA = Vec3::Zero(), startB = Vec3::Zero();
+  r.n = simplexOnSphere(
+      [&](const Vec3& n) { return refSupport(A, n, &startA) + refSupport(B, -n, &startB) - n.dot(d); },
+      n0, 0.01, 1e-8, &phi);
+  r.overlap = phi;
   return r;
 }
 
@@ -201,10 +277,11 @@ TEST(ShapeContact, SphereLimitReproducesSphereFormula) {
     maxDelta = std::max(maxDelta, std::abs(res.geometry.overlap - (r1 + r2 - dist)));
     maxN = std::max(maxN, (res.geometry.normal - e).norm());
     maxR = std::max(maxR, std::abs(res.geometry.effectiveRadius - r1 * r2 / (r1 + r2)));
-    maxArm = std::max(maxArm, (res.geometry.armI - e * dist * r1 / (r1 + r2)).norm());
+    // contact point: the middle of the overlap segment, SphereContact's (r_i − δ/2) n
+    maxArm = std::max(maxArm, (res.geometry.armI - e * (r1 - 0.5 * (r1 + r2 - dist))).norm());
   }
   std::printf("sphere limit, 10^4 pairs: max |delta - (r1+r2-|d|)| = %.2e, max |n - d/|d|| = %.2e, "
-              "max |R* - r1r2/(r1+r2)| = %.2e, max |arm - midway| = %.2e\n",
+              "max |R* - r1r2/(r1+r2)| = %.2e, max |arm - (r1 - delta/2) n| = %.2e\n",
               maxDelta, maxN, maxR, maxArm);
   EXPECT_LT(maxDelta, 1e-12);
   EXPECT_LT(maxN, 1e-12);
@@ -213,15 +290,19 @@ TEST(ShapeContact, SphereLimitReproducesSphereFormula) {
 }
 
 // 10^4 random overlapping pairs (all classes): symmetry under exchange and no failures;
-// every pair also against the brute force.
+// a subset (all with GRANLC_FULL_BRUTE_FORCE=1) against the brute force.
 TEST(ShapeContact, RandomPairsAgainstBruteForceAndSymmetric) {
   std::mt19937_64 rng(2024);
   const ShapeContact sc;
   const int perClass = 1430;  // 7 classes → 10010 pairs
+  // the brute force costs ≈ 0.15 s per pair: 30 per class in CI, all 10^4 with
+  // GRANLC_FULL_BRUTE_FORCE=1 (docs/shapes.md gives that run's figures)
+  const bool full = std::getenv("GRANLC_FULL_BRUTE_FORCE") != nullptr;
+  const int bfPerClass = full ? perClass : 30;
   long failures = 0, detections = 0, bfCount = 0;
   double worstSymN = 0, worstSymD = 0;
   for (const auto& k : kClasses) {
-    double worstRel = 0, worstAng = 0, worstX = 0, sumRel = 0;
+    double worstRel = 0, worstAng = 0, sumRel = 0;
     int nbf = 0;
     for (int m = 0; m < perClass; ++m) {
       const double target = 1e-3 * std::exp(std::uniform_real_distribution<double>(-0.7, 0.7)(rng));
@@ -237,22 +318,21 @@ TEST(ShapeContact, RandomPairsAgainstBruteForceAndSymmetric) {
                                           ab.geometry.overlap);
       // same contact point (midway) from both sides
       EXPECT_LT((ab.geometry.armI - (ba.geometry.armJ)).norm(), 1e-8);
-      {  // every pair against the brute force
+      if (m < bfPerClass) {  // against the brute force
         const RefShape A = refOf(p.A, p.qA, Vec3::Zero()), B = refOf(p.B, p.qB, p.d);
         const RefContact ref = bruteForce(A, B, p.A.boundingRadius() + p.B.boundingRadius());
         const double rel = std::abs(ab.geometry.overlap - ref.overlap) / ref.overlap;
         const double ang = std::acos(std::min(1.0, ab.geometry.normal.dot(ref.n)));
         worstRel = std::max(worstRel, rel);
         worstAng = std::max(worstAng, ang);
-        worstX = std::max(worstX, (ab.geometry.armI - ref.X).norm());
         sumRel += rel;
         ++nbf;
       }
     }
     bfCount += nbf;
     std::printf("%-8s alpha=%-4g: %d pairs, %d vs brute force: overlap rel. error max %.2e "
-                "(mean %.2e), normal angle max %.2e rad, midway point max %.2e\n",
-                k.name, k.alpha, perClass, nbf, worstRel, sumRel / nbf, worstAng, worstX);
+                "(mean %.2e), normal angle max %.2e rad\n",
+                k.name, k.alpha, perClass, nbf, worstRel, sumRel / nbf, worstAng);
     EXPECT_LT(worstRel, 0.01);
     EXPECT_LT(worstAng, 1e-3);
   }
@@ -263,7 +343,7 @@ TEST(ShapeContact, RandomPairsAgainstBruteForceAndSymmetric) {
   EXPECT_LT(worstSymN, 1e-9);
   EXPECT_LT(worstSymD, 1e-6);
   EXPECT_EQ(failures, 0);
-  EXPECT_GE(bfCount, 10000);
+  EXPECT_GE(bfCount, full ? 10000 : 210);
 }
 
 // From the previous step's point, small relative motion: ≤ 3 Newton steps, same answer as
@@ -277,7 +357,8 @@ TEST(ShapeContact, WarmStartConvergesInAtMostThreeIterations) {
   double worstDiff = 0;
   for (const auto& k : kClasses) {
     int maxIt = 0;
-    long over3 = 0, steps = 0;
+    long over3 = 0, steps = 0, differ = 0;
+    double classDiff = 0;
     for (int m = 0; m < 300; ++m) {
       const Pair p = makePair(k, rng, sc, 1e-3, failures, detections);
       auto res = sc.detect(p.A, p.qA, p.B, p.qB, p.d);
@@ -299,30 +380,37 @@ TEST(ShapeContact, WarmStartConvergesInAtMostThreeIterations) {
         ++steps;
         over3 += warm.iterations > 3;
         ++hist[static_cast<size_t>(std::min(warm.iterations, 7))];
-        if (warm.status != ShapeContactStatus::Prefiltered) {
-          worstDiff = std::max(worstDiff, std::abs(warm.separation - cold.separation));
+        if (cold.status == ShapeContactStatus::Touching) {  // apart: a cold start only bounds the gap
+          const double diff = std::abs(warm.separation - cold.separation);
+          classDiff = std::max(classDiff, diff);
+          differ += diff > 1e-9;
+          worstDiff = std::max(worstDiff, diff);
         }
         res = warm;
       }
     }
-    std::printf("%-8s alpha=%-4g: max warm-start iterations %d, %ld of %ld steps need > 3\n",
-                k.name, k.alpha, maxIt, over3, steps);
+    EXPECT_EQ(differ, 0);
+    std::printf("%-8s alpha=%-4g: max warm-start iterations %d, %ld of %ld steps need > 3; warm and cold "
+                "start differ (> 1e-9) in %ld steps, by up to %.2e\n",
+                k.name, k.alpha, maxIt, over3, steps, differ, classDiff);
     if (k.n1 == 2.0) {
       EXPECT_LE(maxIt, 3);
     } else {
-      // near-parallel rod flanks: the surface is flat along the axis (K → 0), the midway
-      // point's axial position is weakly determined and Newton converges linearly there
-      EXPECT_LE(over3, steps / 100);
+      // rods: the surface-point Newton from the previous normal; near-parallel flanks are
+      // flat along the axis (K → 0) and the support points move far for a small change of
+      // n, so more steps are needed there (measured: 395, 531, 1163 of 6000 steps need
+      // > 3 iterations, at most 10; bounds 25 % and 15)
+      EXPECT_LE(over3, steps / 4);
       EXPECT_LE(maxIt, 15);
     }
   }
   std::printf("warm-start iteration histogram (0..7+):");
   for (long h : hist) std::printf(" %ld", h);
-  std::printf("\nmean cold-start iterations %.2f; max |delta_warm - delta_cold| = %.2e; failures %ld "
+  std::printf("\nmean cold-start iterations %.2f; max |delta_warm - delta_cold| (touching) = %.2e; failures %ld "
               "of %ld\n",
               static_cast<double>(coldIt) / static_cast<double>(nCold), worstDiff, failures,
               detections);
-  EXPECT_LT(worstDiff, 1e-12);
+  EXPECT_LT(worstDiff, 1e-11);
   EXPECT_EQ(failures, 0);
 }
 

@@ -269,6 +269,41 @@ TEST(Superellipsoid, SupportPointMaximisesProjection) {
   }
 }
 
+// The support function's Hessian (radius-of-curvature tensor): finite differences of the
+// support point (itself checked above against the shape function), null vector n, and for
+// a spheroid the principal radii at the equator (c²/a along the axis, a around it).
+TEST(Superellipsoid, SupportHessianMatchesFiniteDifferencesOfSupportPoint) {
+  std::mt19937_64 rng(31);
+  double worst = 0;
+  for (auto [n1, n2] : {std::pair{2.0, 2.0}, std::pair{5.0, 2.0}, std::pair{3.0, 2.0}}) {
+    const double a = 0.4, c = 1.5;
+    const Superellipsoid s(a, c, n1, n2);
+    for (int k = 0; k < 300; ++k) {
+      Vec3 n = randomUnit(rng);
+      if (std::abs(n.z()) < 0.05 || std::hypot(n.x(), n.y()) < 0.05) continue;  // singular (flat) directions
+      const Mat3 W = s.supportHessian(n);
+      const double h = 1e-6;
+      Mat3 fd;
+      for (int j = 0; j < 3; ++j) {
+        Vec3 e = Vec3::Zero();
+        e[j] = h;
+        fd.col(j) = (s.supportPoint(n + e) - s.supportPoint(n - e)) / (2 * h);
+      }
+      const double rel = (W - fd).norm() / fd.norm();
+      worst = std::max(worst, rel);
+      EXPECT_LT(rel, 1e-6) << n1 << " " << n.transpose();
+      EXPECT_LT((W * n).norm(), 1e-10 * W.norm());
+      EXPECT_LT((W - W.transpose()).norm(), 1e-12 * W.norm());
+    }
+  }
+  std::printf("support Hessian vs finite differences of the support point: worst relative %.2e\n", worst);
+  const Superellipsoid sp = Superellipsoid::spheroid(0.3, 5.0);  // a = 0.3, c = 1.5
+  const Mat3 W = sp.supportHessian(Vec3::UnitX());
+  EXPECT_NEAR(W(2, 2), 1.5 * 1.5 / 0.3, 1e-12);
+  EXPECT_NEAR(W(1, 1), 0.3, 1e-12);
+  EXPECT_NEAR(W(0, 0), 0.0, 1e-12);
+}
+
 TEST(Superellipsoid, RayExitFromInsideAndMiss) {
   const Superellipsoid s(0.4, 1.5, 5.0, 2.0);
   double t = 0;

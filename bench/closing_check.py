@@ -1,0 +1,100 @@
+#!/usr/bin/python3
+"""Closing check of the DEM -> calibration -> continuum chain (issue 5).
+
+Usage: bench/closing_check.py [CALIBRATION.h5]   (default data/calibration-spheroids.h5)
+
+Reads a file written by `granlc calibrate` (with --compare-model true, the default): for
+every run it holds the DEM observables and the steady state of the calibrated continuum
+model at the run's (alpha, mu_p, phi) (calibration/Calibrator.cpp: model_S2,
+model_eta_deg, ...). Prints one row per calibration point:
+
+  alpha, mu_p, S2 (DEM +- err), S2 (model), dS2, eta (DEM), eta (model), d eta, r,
+  omega~ (DEM), omega~ (model), sqrt JSD (DEM vs model), verdict
+
+Screening regime (alpha >= 3 and mu_p <= 0.1): the model must match within |dS2| <= 0.03
+and |d eta| <= 3 deg (PASS / FAIL). Elsewhere the same figures are reported (INFO). Then
+the two-state sharpness k per alpha and the tube-model exponents with their 95 % intervals.
+Exit status 1 if a screening point fails or there is no screening point, 2 on bad input.
+"""
+import sys
+
+try:
+    import h5py
+    import numpy as np
+except ImportError as e:  # scripts/install-deps.sh installs python3-h5py and python3-numpy
+    sys.exit(f"closing_check: {e}; run scripts/install-deps.sh (Debian python3-h5py, python3-numpy)")
+
+DS2_MAX = 0.03
+DETA_MAX = 3.0
+
+
+def value(g, name):
+    return float(g[name][()]) if name in g else float("nan")
+
+
+def main():
+    path = sys.argv[1] if len(sys.argv) > 1 else "data/calibration-spheroids.h5"
+    try:
+        f = h5py.File(path, "r")
+    except OSError as e:
+        print(f"closing_check: cannot open {path}: {e}", file=sys.stderr)
+        return 2
+    if "calibration" not in f or "runs" not in f["calibration"]:
+        print(f"closing_check: {path} is not a granlc calibration file (no /calibration/runs)", file=sys.stderr)
+        return 2
+    cal = f["calibration"]
+    runs = [cal["runs"][k] for k in sorted(cal["runs"].keys())]
+    if not runs or "model_S2" not in runs[0]:
+        print(f"closing_check: {path} has no model comparison (calibrate with --compare-model true)", file=sys.stderr)
+        return 2
+    print(f"closing check of {path} (shape {cal.attrs.get('shape', '?')}), {len(runs)} runs")
+    hdr = (f"{'alpha':>5} {'mu_p':>7} {'S2 DEM':>14} {'S2 mod':>7} {'dS2':>7} {'eta DEM':>8} {'eta mod':>8} "
+           f"{'d eta':>7} {'r':>6} {'w~ DEM':>7} {'w~ mod':>7} {'sqrtJSD':>7}  verdict")
+    print(hdr)
+    print("-" * len(hdr))
+    failures, screening = [], 0
+    rows = sorted(runs, key=lambda g: (value(g, "alpha"), value(g, "mu")))
+    for g in rows:
+        a, mu = value(g, "alpha"), value(g, "mu")
+        s2, s2e, s2m = value(g, "S2"), value(g, "S2_err"), value(g, "model_S2")
+        eta, etam = value(g, "eta_deg"), value(g, "model_eta_deg")
+        ds2, deta = s2m - s2, etam - eta
+        scr = a >= 3.0 and mu <= 0.1
+        if scr:
+            screening += 1
+            ok = abs(ds2) <= DS2_MAX and abs(deta) <= DETA_MAX
+            verdict = "PASS" if ok else "FAIL"
+            if not ok:
+                failures.append(f"alpha {a:g} mu_p {mu:g}: dS2 {ds2:+.3f}, d eta {deta:+.2f} deg")
+        else:
+            verdict = "info"
+        print(f"{a:5.2f} {mu:7.3g} {s2:7.4f}+-{s2e:5.3f} {s2m:7.4f} {ds2:+7.3f} {eta:8.2f} {etam:8.2f} {deta:+7.2f} "
+              f"{value(g, 'r'):6.3f} {value(g, 'omega_tilde'):7.4f} {value(g, 'model_omega_tilde'):7.4f} "
+              f"{value(g, 'sqrt_jsd_model'):7.4f}  {verdict}")
+    print()
+    alphas = cal["alpha"][()]
+    k, klo, khi = cal["two_state/k"][()], cal["two_state/k_lo"][()], cal["two_state/k_hi"][()]
+    print("two-state sharpness k per alpha (95 % interval):")
+    for i, a in enumerate(alphas):
+        print(f"  alpha {a:g}: k = {k[i]:.3g} [{klo[i]:.3g}, {khi[i]:.3g}]   (paper: about 1.75, independent of alpha)")
+    print("tube model D_r = C_D alpha^nu (95 % interval):")
+    for side in ("low", "high"):
+        t = cal[f"tube/{side}"]
+        print(f"  {side:4} friction ({int(t['points'][()])} runs): nu = {t['nu'][0]:.3f} "
+              f"[{t['nu_lo'][0]:.3f}, {t['nu_hi'][0]:.3f}], C_D = {t['cd'][0]:.3g}   "
+              f"(paper: nu {'-2.2' if side == 'low' else '-1.41'})")
+    print()
+    if screening == 0:
+        print("no screening-regime point (alpha >= 3, mu_p <= 0.1) in this calibration: nothing to check")
+        return 1
+    if failures:
+        print(f"screening regime: {len(failures)} of {screening} points FAIL (|dS2| <= {DS2_MAX}, |d eta| <= {DETA_MAX} deg):")
+        for s in failures:
+            print("  " + s)
+        return 1
+    print(f"screening regime: all {screening} points pass (|dS2| <= {DS2_MAX}, |d eta| <= {DETA_MAX} deg)")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
