@@ -13,7 +13,7 @@ model_eta_deg, ...). Prints one row per calibration point:
 
 Screening regime (alpha >= 3 and mu_p <= 0.1): the model must match within |dS2| <= 0.03
 and |d eta| <= 3 deg (PASS / FAIL). Elsewhere the same figures are reported (INFO). Then
-the two-state sharpness k per alpha and the tube-model exponents with their 95 % intervals.
+the two-state sharpness k per alpha and the tube-model exponents -nu with their 95 % intervals.
 Exit status 1 if a screening point fails or there is no screening point, 2 on bad input.
 """
 import sys
@@ -77,12 +77,12 @@ def main():
     print("two-state sharpness k per alpha (95 % interval):")
     for i, a in enumerate(alphas):
         print(f"  alpha {a:g}: k = {k[i]:.3g} [{klo[i]:.3g}, {khi[i]:.3g}]   (paper: about 1.75, independent of alpha)")
-    print("tube model D_r = C_D alpha^nu (95 % interval):")
+    print("tube model D_r = C_D X^(-nu), X = (6 phi alpha^2/pi) g(alpha, S2) (95 % interval):")
     for side in ("low", "high"):
         t = cal[f"tube/{side}"]
-        print(f"  {side:4} friction ({int(t['points'][()])} runs): nu = {t['nu'][0]:.3f} "
-              f"[{t['nu_lo'][0]:.3f}, {t['nu_hi'][0]:.3f}], C_D = {t['cd'][0]:.3g}   "
-              f"(paper: nu {'-2.2' if side == 'low' else '-1.41'})")
+        print(f"  {side:4} friction ({int(t['points'][()])} runs): exponent -nu = {-t['nu'][0]:.3f} "
+              f"[{-t['nu_hi'][0]:.3f}, {-t['nu_lo'][0]:.3f}], C_D = {t['cd'][0]:.3g}   "
+              f"(paper: {'-2.2' if side == 'low' else '-1.41'})")
     print()
     if screening == 0:
         print("no screening-regime point (alpha >= 3, mu_p <= 0.1) in this calibration: nothing to check")

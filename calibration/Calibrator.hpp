@@ -34,6 +34,9 @@ struct CalibratorOptions {
   double tailTol = 1e-6;
   int lMax = 128;
   bool compareModel = true;      // √JSD against the calibrated continuum solution
+  // drive fits also match the run's S2 and director angle η (errors floored at 0.005 and
+  // 0.5°), not only ω̃(ϑ): at low friction the profile alone leaves η undetermined
+  bool fitDirector = true;
 };
 
 class Calibrator {

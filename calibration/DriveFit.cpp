@@ -85,7 +85,10 @@ std::vector<double> DriveFit::modelProfile(const solver::DriveCoefficients& c) {
   warmDegree_ = r.degree;
   warmOrder_ = r.order;
   warmValues_ = r.coeffs;
-  return r.observables.profile_omega;
+  std::vector<double> out = r.observables.profile_omega;
+  out.push_back(r.observables.order.S2);
+  out.push_back(r.observables.order.eta_deg);
+  return out;
 }
 
 solver::DriveCoefficients DriveFit::initialGuess(const Profile& p, const State& st) const {
@@ -131,31 +134,67 @@ FitResult DriveFit::fit(const Profile& p, const solver::DriveCoefficients& start
     sig.push_back(p.sigma[i]);
   }
   if (x.size() < 4) throw InputError(fmt::format("drive fit: only {} usable profile bins (need >= 4)", x.size()));
+  // director constraints: "bins" nb (S2) and nb + 1 (η) of the model vector
+  const std::size_t nb0 = p.theta_deg.size();
+  if (std::isfinite(p.S2) && std::isfinite(p.S2_err) && p.S2_err > 0.0) {
+    x.push_back(static_cast<double>(nb0));
+    y.push_back(p.S2);
+    sig.push_back(p.S2_err);
+  }
+  if (std::isfinite(p.eta_deg) && std::isfinite(p.eta_err) && p.eta_err > 0.0) {
+    x.push_back(static_cast<double>(nb0 + 1));
+    y.push_back(p.eta_deg);
+    sig.push_back(p.eta_err);
+  }
 
   auto toC = [](const Eigen::VectorXd& q) { return solver::DriveCoefficients{q(0), q(1), q(2)}; };
   // Caches: one steady solve per parameter vector, one Jacobian (6 solves) per vector.
   Eigen::VectorXd profileAt, jacobianAt;
   std::vector<double> profile;
   std::vector<Eigen::Vector3d> jac;
+  // A trial step of the fit may leave the region where the model has a steady state (it
+  // tumbles for a weak drive): that step gets a penalty profile (residuals ~1e6 σ), so the
+  // trust-region method rejects it and shrinks the step. The start itself must be steady.
+  const std::size_t nbins = p.theta_deg.size();
+  auto profileOrPenalty = [&](const solver::DriveCoefficients& c, bool& steady) {
+    try {
+      steady = true;
+      return modelProfile(c);
+    } catch (const NumericalError&) {
+      steady = false;
+      std::vector<double> pen(nbins + 2);
+      for (std::size_t i = 0; i < nbins; ++i) pen[i] = p.omega[i] + 1e6 * std::max(p.sigma[i], 1e-3);
+      pen[nbins] = 1e6;      // S2
+      pen[nbins + 1] = 1e6;  // η
+      return pen;
+    }
+  };
   auto model = [&](double xi, const Eigen::VectorXd& q) {
     if (profile.empty() || profileAt.size() != q.size() || profileAt != q) {
-      profile = modelProfile(toC(q));
+      bool steady = true;
+      profile = profileOrPenalty(toC(q), steady);
       profileAt = q;
     }
     return profile[static_cast<std::size_t>(xi)];
   };
   auto gradient = [&](double xi, const Eigen::VectorXd& q, Eigen::Ref<Eigen::VectorXd> g) {
     if (jac.empty() || jacobianAt.size() != q.size() || jacobianAt != q) {
-      const std::size_t nb = p.theta_deg.size();
+      const std::size_t nb = p.theta_deg.size() + 2;
       jac.assign(nb, Eigen::Vector3d::Zero());
       for (int j = 0; j < 3; ++j) {
         const double h = options_.fdStep * std::max(1.0, std::abs(q(j)));
         Eigen::VectorXd qp = q, qm = q;
         qp(j) += h;
         qm(j) -= h;
-        const auto fp = modelProfile(toC(qp));
-        const auto fm = modelProfile(toC(qm));
-        for (std::size_t i = 0; i < nb; ++i) jac[i](j) = (fp[i] - fm[i]) / (2.0 * h);
+        // one-sided where one side has no steady state
+        bool okp = true, okm = true;
+        const auto fp = profileOrPenalty(toC(qp), okp);
+        const auto fm = profileOrPenalty(toC(qm), okm);
+        if (!okp && !okm) modelProfile(toC(qp));  // throws: no steady state on either side
+        const std::vector<double> f0 = (okp && okm) ? std::vector<double>{} : modelProfile(toC(q));
+        for (std::size_t i = 0; i < nb; ++i) {
+          jac[i](j) = okp && okm ? (fp[i] - fm[i]) / (2.0 * h) : okp ? (fp[i] - f0[i]) / h : (f0[i] - fm[i]) / h;
+        }
       }
       jacobianAt = q;
     }
@@ -171,6 +210,7 @@ FitResult DriveFit::fit(const Profile& p, const solver::DriveCoefficients& start
   stats::NonlinearLeastSquares nlls({"c0", "c2", "s2"}, model, gradient, o);
   Eigen::VectorXd p0(3);
   p0 << start.c0, start.c2, start.s2;
+  modelProfile(start);  // throws NumericalError if the start has no steady state
   return nlls.fit(x, y, sig, p0);
 }
 

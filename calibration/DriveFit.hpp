@@ -1,4 +1,5 @@
 #pragma once
+#include <limits>
 // Fit of the drive coefficients (c0, c2, s2) of the empirical driving flux (DESIGN.md §3.3;
 // solver/DrivingFlux.hpp) to a measured in-plane rotation profile ω̃(ϑ) with standard
 // errors (DEM: /profile/omega_tilde, omega_tilde_err; docs/dem.md).
@@ -44,6 +45,12 @@ class DriveFit {
     std::vector<double> theta_deg;  // bin centres, uniform bins on [−90°, 90°)
     std::vector<double> omega;      // ω̃(ϑ)
     std::vector<double> sigma;      // standard errors (> 0)
+    // Optional director constraints (NaN: not used): the measured S2 and director angle η
+    // with their standard errors enter as two further residuals, (model − DEM)/σ. At low
+    // friction ω̃(ϑ) is nearly zero and does not fix the drive's anisotropic part, so the
+    // profile alone leaves η undetermined (docs/calibration.md "Drive fit").
+    double S2 = std::numeric_limits<double>::quiet_NaN(), S2_err = std::numeric_limits<double>::quiet_NaN();
+    double eta_deg = std::numeric_limits<double>::quiet_NaN(), eta_err = std::numeric_limits<double>::quiet_NaN();
   };
   // Measured state used only by the initial guess.
   struct State {
@@ -60,7 +67,8 @@ class DriveFit {
   DriveFit(solver::SolveConfig base, Options options);
   explicit DriveFit(solver::SolveConfig base) : DriveFit(std::move(base), Options{}) {}
 
-  // The model profile for coefficients c (bins of base.profile_bins), warm-started.
+  // The model profile for coefficients c (bins of base.profile_bins), warm-started, followed
+  // by the model's S2 and η (degrees).
   std::vector<double> modelProfile(const solver::DriveCoefficients& c);
   // The guess described above (U2 from the kernel at base.alpha, base.phi; D̃_r = base
   // constant value or the tube model at S2).

@@ -373,8 +373,8 @@ Outcome solveCommonNormalPoints(const PairFrame& P, CommonNormal& c, int maxIt, 
 // Either solver, by shape. Two spheroids: Newton in n (smooth h, closed forms). Otherwise
 // the surface-point Newton from the support points of the start normal (quadratic, from a
 // warm start 2–3 steps); if it fails — its residual has local minima away from the root,
-// seen for deep overlaps of rods — the descent in n (monotone in φ, slow near flat faces)
-// and the surface-point Newton again from there, accepted only if it does not raise φ.
+// seen for deep overlaps of rods — Newton in n (backtracking on φ or |G_t|, slow near flat
+// faces) and the surface-point Newton again from there, accepted only if it does not raise φ.
 Outcome solveCommon(const PairFrame& P, CommonNormal& c, int maxIt, double tol, double L,
                     int& iterations) {
   if (P.A.isSpheroid() && P.B.isSpheroid())

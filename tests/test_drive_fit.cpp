@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <random>
 #include <string>
 
@@ -82,6 +83,42 @@ TEST(DriveFit, RecoversKnownCoefficientsWithinThreeSigma) {
   EXPECT_TRUE(r.converged);
   EXPECT_FALSE(r.errorsScaled);
   EXPECT_EQ(r.dof, kBins - 3);
+}
+
+// With the director constraints (S2 and η of the noisy "measurement" as two further
+// residuals): the same recovery within 3 standard errors, two more degrees of freedom, and
+// the errors do not grow (more data, same parameters).
+TEST(DriveFit, DirectorConstraintsRecoverCoefficientsAndAddTwoResiduals) {
+  SolveConfig b = smoothBase("auto");
+  b.profile_bins = kBins;
+  DriveFit gen(b);
+  const auto full = gen.modelProfile(kTruth);  // profile, then S2 and η
+  ASSERT_EQ(full.size(), static_cast<std::size_t>(kBins + 2));
+  std::mt19937_64 rng(777);
+  auto p = noisy(full, rng);
+  std::normal_distribution<double> g(0.0, 1.0);
+  const double s2Err = 0.005, etaErr = 0.5;
+  p.S2 = full[kBins] + s2Err * g(rng);
+  p.S2_err = s2Err;
+  p.eta_deg = full[kBins + 1] + etaErr * g(rng);
+  p.eta_err = etaErr;
+  DriveFit fit(smoothBase("auto"));
+  const auto r = fit.fit(p, DriveCoefficients{-0.2, 0.3, 0.0});
+  DriveFit plain(smoothBase("auto"));
+  auto q = p;
+  q.S2 = q.eta_deg = std::numeric_limits<double>::quiet_NaN();
+  const auto r0 = plain.fit(q, DriveCoefficients{-0.2, 0.3, 0.0});
+  const double truth[3] = {kTruth.c0, kTruth.c2, kTruth.s2};
+  std::printf("model S2 %.4f, eta %.3f deg; with director: chi2/dof %.3f (dof %d)\n", full[kBins], full[kBins + 1],
+              r.reducedChi2(), r.dof);
+  for (Eigen::Index j = 0; j < 3; ++j) {
+    std::printf("%s: %.5f +- %.5f (profile only %.5f +- %.5f), truth %.5f\n", r.names[static_cast<std::size_t>(j)].c_str(),
+                r.values(j), r.errors(j), r0.values(j), r0.errors(j), truth[j]);
+    EXPECT_LT(std::abs(r.values(j) - truth[j]), 3.0 * r.errors(j));
+    EXPECT_LE(r.errors(j), r0.errors(j) * 1.0001);
+  }
+  EXPECT_TRUE(r.converged);
+  EXPECT_EQ(r.dof, kBins + 2 - 3);
 }
 
 TEST(DriveFit, NinetyFivePercentIntervalsCoverTheTruth) {
