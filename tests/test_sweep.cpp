@@ -94,10 +94,20 @@ TEST_F(SweepTest, MpirunWithTwoRanksFinishesFourPoints) {
   ASSERT_EQ(code, 0) << err;
   for (const char* m : {"0", "0.1", "0.5", "1"})
     EXPECT_TRUE(SweepPlan::finished((dir_ / "sweep" / (std::string("alpha1_mu") + m + ".h5")).string())) << m;
-  const nlohmann::json j = lastJson(out);
+  // every rank prints its own summary line, in either order: rank 0's has the totals
+  nlohmann::json j, j1;
+  std::istringstream lines(out);
+  for (std::string line; std::getline(lines, line);) {
+    if (line.empty() || line[0] != '{') continue;
+    const auto k = nlohmann::json::parse(line);
+    (k.contains("ranks") ? j : j1) = k;
+  }
+  ASSERT_TRUE(j.contains("ranks")) << out;
   EXPECT_EQ(j.at("ranks"), 2);
   EXPECT_EQ(j.at("ran"), 4);
   EXPECT_EQ(j.at("skipped"), 0);
+  ASSERT_TRUE(j1.contains("rank")) << out;
+  EXPECT_EQ(j1.at("rank"), 1);
   EXPECT_NE(err.find("[rank 1]"), std::string::npos);  // rank 1 ran its own points
   EXPECT_TRUE(fs::exists(dir_ / "sweep.h5"));
   for (const auto& e : fs::directory_iterator(dir_))
