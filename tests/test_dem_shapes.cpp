@@ -138,8 +138,8 @@ TEST(ShapeEngine, SphereLimitReproducesSpherePathForces) {
               shape.totalFailures());
   EXPECT_GT(sphere.statistics().contacts, 100u);
   EXPECT_EQ(sphere.statistics().contacts, shape.statistics().contacts);
-  // Error model: the shape path gets δ as s_I − s_J of two line roots (each exact to a few
-  // u·r), the sphere path as r_i + r_j − |d|: both cancel, so per contact |Δδ| ≈ few u d,
+  // Error model: the shape path gets δ as n·(X_I − X_J) of two support points (each exact
+  // to a few u·r), the sphere path as r_i + r_j − |d|: both cancel, so per contact |Δδ| ≈ few u d,
   // |ΔF| ≈ (3/2) F |Δδ|/δ. Random insertion gives overlaps up to δ ≈ d, so relative to the
   // largest force the difference is ≈ 10 u d/δ_typ ~ 1e-12…1e-11: bound 1e-11 (the ~1e-12
   // asked for is met per contact at δ/d ≈ 1e-3, as in the dense runs).

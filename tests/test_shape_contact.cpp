@@ -179,7 +179,7 @@ struct RefContact {
   double overlap;
 };
 
-RefContact bruteForce(const RefShape& A, const RefShape& B, double boundSum) {
+RefContact bruteForce(const RefShape& A, const RefShape& B) {
   double lo = 1e-9, hi = 1 - 1e-9;
   Vec3 X = 0.5 * (A.x + B.x);
   for (int it = 0; it < 48; ++it) {
@@ -187,7 +187,6 @@ RefContact bruteForce(const RefShape& A, const RefShape& B, double boundSum) {
     X = innerMin(A, B, lam, X);
     (A.F(X) - B.F(X) > 0 ? lo : hi) = lam;  // F_A − F_B decreases with λ
   }
-  (void)boundSum;
   RefContact r;
   r.X = X;
   const Vec3 n0 = A.grad(X).normalized();  // the midway normal: the start of the outer search
@@ -320,7 +319,7 @@ TEST(ShapeContact, RandomPairsAgainstBruteForceAndSymmetric) {
       EXPECT_LT((ab.geometry.armI - (ba.geometry.armJ)).norm(), 1e-8);
       if (m < bfPerClass) {  // against the brute force
         const RefShape A = refOf(p.A, p.qA, Vec3::Zero()), B = refOf(p.B, p.qB, p.d);
-        const RefContact ref = bruteForce(A, B, p.A.boundingRadius() + p.B.boundingRadius());
+        const RefContact ref = bruteForce(A, B);
         const double rel = std::abs(ab.geometry.overlap - ref.overlap) / ref.overlap;
         const double ang = std::acos(std::min(1.0, ab.geometry.normal.dot(ref.n)));
         worstRel = std::max(worstRel, rel);
