@@ -106,9 +106,9 @@ CalibrationTable Calibrator::calibrate(const std::vector<RunSummary>& runs) {
     DriveFit::Profile p{r.profile_theta_deg, r.profile_omega, r.profile_err};
     if (options_.fitDirector) {  // S2 and η as two further residuals (DriveFit::Profile)
       p.S2 = r.S2;
-      p.S2_err = std::max(r.S2_err, 0.005);  // floor: block errors of short runs are optimistic
+      p.S2_err = std::max(r.S2_err, options_.directorS2ErrorFloor);
       p.eta_deg = r.eta_deg;
-      p.eta_err = std::max(r.eta_err, 0.5);
+      p.eta_err = std::max(r.eta_err, options_.directorEtaErrorFloor);
     }
     const DriveFit::State st{r.S2, r.eta_deg};
     try {

@@ -34,11 +34,12 @@ struct CalibratorOptions {
   double tailTol = 1e-6;
   int lMax = 128;
   bool compareModel = true;      // √JSD against the calibrated continuum solution
-  // drive fits also match the run's S2 and director angle η (errors floored at 0.005 and
-  // 0.5°), not only ω̃(ϑ): at low friction the profile alone leaves η undetermined. Off by
-  // default: on this project's α = 3, μp = 0.001 run the fit did not finish in 15 min (its
+  // drive fits also match the run's S2 and director angle η (errors floored, see below),
+  // not only ω̃(ϑ): at low friction the profile alone leaves η undetermined. Off by default: on this project's α = 3, μp = 0.001 run the fit did not finish in 15 min (its
   // trial steps reach slow time-integration solves near the tumbling boundary).
   bool fitDirector = false;
+  double directorS2ErrorFloor = 0.005;  // floors of the S2 and η errors (block errors of
+  double directorEtaErrorFloor = 0.5;   // short runs are optimistic); η in degrees
 };
 
 class Calibrator {

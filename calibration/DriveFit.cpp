@@ -134,15 +134,15 @@ FitResult DriveFit::fit(const Profile& p, const solver::DriveCoefficients& start
     sig.push_back(p.sigma[i]);
   }
   if (x.size() < 4) throw InputError(fmt::format("drive fit: only {} usable profile bins (need >= 4)", x.size()));
-  // director constraints: "bins" nb (S2) and nb + 1 (η) of the model vector
-  const std::size_t nb0 = p.theta_deg.size();
+  // director constraints: "bins" nbins (S2) and nbins + 1 (η) of the model vector
+  const std::size_t nbins = p.theta_deg.size();
   if (std::isfinite(p.S2) && std::isfinite(p.S2_err) && p.S2_err > 0.0) {
-    x.push_back(static_cast<double>(nb0));
+    x.push_back(static_cast<double>(nbins));
     y.push_back(p.S2);
     sig.push_back(p.S2_err);
   }
   if (std::isfinite(p.eta_deg) && std::isfinite(p.eta_err) && p.eta_err > 0.0) {
-    x.push_back(static_cast<double>(nb0 + 1));
+    x.push_back(static_cast<double>(nbins + 1));
     y.push_back(p.eta_deg);
     sig.push_back(p.eta_err);
   }
@@ -155,7 +155,6 @@ FitResult DriveFit::fit(const Profile& p, const solver::DriveCoefficients& start
   // A trial step of the fit may leave the region where the model has a steady state (it
   // tumbles for a weak drive): that step gets a penalty profile (residuals ~1e6 σ), so the
   // trust-region method rejects it and shrinks the step. The start itself must be steady.
-  const std::size_t nbins = p.theta_deg.size();
   auto profileOrPenalty = [&](const solver::DriveCoefficients& c, bool& steady) {
     try {
       steady = true;
@@ -169,8 +168,9 @@ FitResult DriveFit::fit(const Profile& p, const solver::DriveCoefficients& start
       return pen;
     }
   };
+  auto cached = [&](const Eigen::VectorXd& q) { return !profile.empty() && profileAt.size() == q.size() && profileAt == q; };
   auto model = [&](double xi, const Eigen::VectorXd& q) {
-    if (profile.empty() || profileAt.size() != q.size() || profileAt != q) {
+    if (!cached(q)) {
       bool steady = true;
       profile = profileOrPenalty(toC(q), steady);
       profileAt = q;
@@ -179,7 +179,7 @@ FitResult DriveFit::fit(const Profile& p, const solver::DriveCoefficients& start
   };
   auto gradient = [&](double xi, const Eigen::VectorXd& q, Eigen::Ref<Eigen::VectorXd> g) {
     if (jac.empty() || jacobianAt.size() != q.size() || jacobianAt != q) {
-      const std::size_t nb = p.theta_deg.size() + 2;
+      const std::size_t nb = nbins + 2;
       jac.assign(nb, Eigen::Vector3d::Zero());
       for (int j = 0; j < 3; ++j) {
         const double h = options_.fdStep * std::max(1.0, std::abs(q(j)));
@@ -190,8 +190,15 @@ FitResult DriveFit::fit(const Profile& p, const solver::DriveCoefficients& start
         bool okp = true, okm = true;
         const auto fp = profileOrPenalty(toC(qp), okp);
         const auto fm = profileOrPenalty(toC(qm), okm);
-        if (!okp && !okm) modelProfile(toC(qp));  // throws: no steady state on either side
-        const std::vector<double> f0 = (okp && okm) ? std::vector<double>{} : modelProfile(toC(q));
+        if (!okp && !okm)
+          throw NumericalError(fmt::format("drive fit: no steady state on either side of {} for the Jacobian",
+                                           coeffText(toC(q))));
+        // the profile at q itself (usually cached by the model evaluation at q)
+        if (!(okp && okm) && !cached(q)) {
+          profile = modelProfile(toC(q));
+          profileAt = q;
+        }
+        const std::vector<double>& f0 = profile;
         for (std::size_t i = 0; i < nb; ++i) {
           jac[i](j) = okp && okm ? (fp[i] - fm[i]) / (2.0 * h) : okp ? (fp[i] - f0[i]) / h : (f0[i] - fm[i]) / h;
         }
@@ -210,7 +217,8 @@ FitResult DriveFit::fit(const Profile& p, const solver::DriveCoefficients& start
   stats::NonlinearLeastSquares nlls({"c0", "c2", "s2"}, model, gradient, o);
   Eigen::VectorXd p0(3);
   p0 << start.c0, start.c2, start.s2;
-  modelProfile(start);  // throws NumericalError if the start has no steady state
+  profile = modelProfile(start);  // throws NumericalError if the start has no steady state
+  profileAt = p0;                 // and seeds the cache of the first model evaluation
   return nlls.fit(x, y, sig, p0);
 }
 

@@ -416,12 +416,6 @@ ShapeContactResult ShapeContact::detect(const Superellipsoid& shapeI, const Quat
     return out;
   }
   PairFrame P{shapeI, shapeJ, RI.transpose() * RJ, RI.transpose() * d};
-  if (shapeJ.isSpheroid()) {
-    Vec3 g0;
-    Mat3 h0;
-    shapeJ.valueGradientHessian(Vec3::Zero(), g0, h0);
-    P.HBconst.noalias() = P.R * h0 * P.R.transpose();
-  }
   const double L = std::min(shapeI.a(), shapeJ.a());
 
   CommonNormal c;
@@ -433,6 +427,12 @@ ShapeContactResult ShapeContact::detect(const Superellipsoid& shapeI, const Quat
   }
   if (outcome != Outcome::Converged) {
     // cold start: the midway point's normal, within O(δ/R) of the common normal
+    if (shapeJ.isSpheroid()) {  // the midway Newton's constant Hessian of B (warm starts skip it)
+      Vec3 g0;
+      Mat3 h0;
+      shapeJ.valueGradientHessian(Vec3::Zero(), g0, h0);
+      P.HBconst.noalias() = P.R * h0 * P.R.transpose();
+    }
     State s;
     const double dn = P.dJ.norm();
     const Vec3 e = dn > 0.0 ? Vec3(P.dJ / dn) : Vec3(Vec3::UnitX());
