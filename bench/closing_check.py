@@ -11,8 +11,9 @@ model_eta_deg, ...). Prints one row per calibration point:
   alpha, mu_p, S2 (DEM +- err), S2 (model), dS2, eta (DEM), eta (model), d eta, r,
   omega~ (DEM), omega~ (model), sqrt JSD (DEM vs model), verdict
 
-Screening regime (alpha >= 3 and mu_p <= 0.1): the model must match within |dS2| <= 0.03
-and |d eta| <= 3 deg (PASS / FAIL). Elsewhere the same figures are reported (INFO). Then
+Screening regime (alpha >= 3 and mu_p <= 0.1): the model must be steady (model_status) and
+match within |dS2| <= 0.03 and |d eta| <= 3 deg (PASS / FAIL); a tumbling or wagging model's
+S2 and eta are a snapshot, shown with its status. Elsewhere the same figures are reported (INFO). Then
 the two-state sharpness k per alpha and the tube-model exponents -nu with their 95 % intervals.
 Exit status 1 if a screening point fails or there is no screening point, 2 on bad input.
 """
@@ -59,15 +60,23 @@ def main():
         s2, s2e, s2m = value(g, "S2"), value(g, "S2_err"), value(g, "model_S2")
         eta, etam = value(g, "eta_deg"), value(g, "model_eta_deg")
         ds2, deta = s2m - s2, etam - eta
+        # the model's solver status (files before model_status was written: unknown)
+        status = g["model_status"][()].decode() if "model_status" in g else "unknown"
+        if isinstance(status, bytes):
+            status = status.decode()
+        steady = status == "steady"
         scr = a >= 3.0 and mu <= 0.1
         if scr:
             screening += 1
-            ok = abs(ds2) <= DS2_MAX and abs(deta) <= DETA_MAX
+            ok = steady and abs(ds2) <= DS2_MAX and abs(deta) <= DETA_MAX
             verdict = "PASS" if ok else "FAIL"
             if not ok:
-                failures.append(f"alpha {a:g} mu_p {mu:g}: dS2 {ds2:+.3f}, d eta {deta:+.2f} deg")
+                why = "" if steady else f" (model {status}: no steady state to compare)"
+                failures.append(f"alpha {a:g} mu_p {mu:g}: dS2 {ds2:+.3f}, d eta {deta:+.2f} deg{why}")
         else:
             verdict = "info"
+        if not steady:
+            verdict += f" ({status})"
         print(f"{a:5.2f} {mu:7.3g} {s2:7.4f}+-{s2e:5.3f} {s2m:7.4f} {ds2:+7.3f} {eta:8.2f} {etam:8.2f} {deta:+7.2f} "
               f"{value(g, 'r'):6.3f} {value(g, 'omega_tilde'):7.4f} {value(g, 'model_omega_tilde'):7.4f} "
               f"{value(g, 'sqrt_jsd_model'):7.4f}  {verdict}")

@@ -63,6 +63,7 @@ struct TubeCalibration {
 struct RunRecord {
   std::string path;
   std::string config_toml;
+  std::string model_status;  // status of the calibrated model's solve (compare-model; "" if none)
   std::map<std::string, double> values;  // alpha, mu, phi, S2, ..., NaN where undefined
 };
 

@@ -9,6 +9,7 @@
 
 #include "calibration/Diagnostics.hpp"
 #include "calibration/DriveFit.hpp"
+#include "calibration/DriveSwitchFit.hpp"
 #include "calibration/TubeModelFit.hpp"
 #include "calibration/TwoStateFit.hpp"
 #include "core/Error.hpp"
@@ -163,25 +164,20 @@ CalibrationTable Calibrator::calibrate(const std::vector<RunSummary>& runs) {
                     alpha, a.omega0.value, a.omegaInf.value, a.muT.value, a.muT.error, a.k.value, a.k.error));
     const solver::TwoStateSwitch sw{a.muT.value, a.k.value};
     for (auto i : idx) S[i] = sw.weight(runs[i].mu);
+    // The switch applied to the drive coefficients (calibration/DriveSwitchFit.hpp).
+    std::vector<double> Si;
+    std::vector<FitResult> di;
+    for (auto i : idx) {
+      Si.push_back(S[i]);
+      di.push_back(drive[i]);
+    }
+    const DriveSwitchFit::Result sf = DriveSwitchFit::fit(Si, di, fmt::format("alpha = {:g}", alpha));
+    for (std::size_t r : sf.diagonalFallback)
+      warnings.push_back(runs[idx[r]].path + ": drive-fit covariance unusable; the switch fit uses its standard "
+                                             "errors only");
     for (const std::string c : {"c0", "c2", "s2"}) {
-      std::vector<double> x, y, e;
-      for (auto i : idx) {
-        x.push_back(S[i]);
-        y.push_back(drive[i].value(c));
-        e.push_back(drive[i].error(c));
-      }
-      stats::NonlinearLeastSquares::Options o;
-      o.context = fmt::format("two-state switch of {} at alpha = {:g}", c, alpha);
-      o.xName = "S";
-      o.yName = c;
-      stats::NonlinearLeastSquares lin(
-          {"low", "high"}, [](double s, const Eigen::VectorXd& q) { return (1 - s) * q(0) + s * q(1); },
-          [](double s, const Eigen::VectorXd&, Eigen::Ref<Eigen::VectorXd> g) { g(0) = 1 - s; g(1) = s; }, o);
-      Eigen::VectorXd p0(2);
-      p0 << y.front(), y.back();
-      const FitResult fr = lin.fit(x, y, e, p0);
-      a.low[c] = estimateOf(fr, "low");
-      a.high[c] = estimateOf(fr, "high");
+      a.low[c] = estimateOf(sf.fit, c + "_low");
+      a.high[c] = estimateOf(sf.fit, c + "_high");
     }
     t.entries.push_back(a);
   }
@@ -253,6 +249,7 @@ CalibrationTable Calibrator::calibrate(const std::vector<RunSummary>& runs) {
       t.runs.back().values["model_eta_deg"] = sr.observables.order.eta_deg;
       t.runs.back().values["model_omega_tilde"] = sr.observables.omega_tilde;
       t.runs.back().values["model_dr"] = sr.observables.dr;
+      t.runs.back().model_status = sr.steady.status;
       if (sr.steady.status != "steady") warnings.push_back(fmt::format("{}: calibrated model status {}", r.path, sr.steady.status));
     } else {
       t.runs.push_back({});

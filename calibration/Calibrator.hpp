@@ -35,9 +35,9 @@ struct CalibratorOptions {
   int lMax = 128;
   bool compareModel = true;      // √JSD against the calibrated continuum solution
   // drive fits also match the run's S2 and director angle η (errors floored, see below),
-  // not only ω̃(ϑ): at low friction the profile alone leaves η undetermined. Off by default: on this project's α = 3, μp = 0.001 run the fit did not finish in 15 min (its
-  // trial steps reach slow time-integration solves near the tumbling boundary).
-  bool fitDirector = false;
+  // not only ω̃(ϑ): at low friction the profile alone leaves η undetermined (measured: the
+  // profile-only table put the α = 3, μp ≤ 0.1 model at η ≈ 43° against the DEM's 21°).
+  bool fitDirector = true;
   double directorS2ErrorFloor = 0.005;  // floors of the S2 and η errors (block errors of
   double directorEtaErrorFloor = 0.5;   // short runs are optimistic); η in degrees
 };

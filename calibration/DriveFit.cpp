@@ -10,6 +10,7 @@
 #include <numbers>
 
 #include "core/Error.hpp"
+#include "solver/DriveSensitivity.hpp"
 #include "solver/ExcludedVolumeKernel.hpp"
 #include "solver/MaierSaupeDistribution.hpp"
 #include "solver/RotationalDiffusivity.hpp"
@@ -42,8 +43,6 @@ std::string coeffText(const solver::DriveCoefficients& c) {
 
 DriveFit::DriveFit(solver::SolveConfig base, Options options) : base_(std::move(base)), options_(options) {
   if (base_.L <= 0) throw ParameterError("drive fit L", "a fixed even truncation degree >= 2", std::to_string(base_.L));
-  if (!(options_.fdStep > 0.0 && options_.fdStep < 0.1))
-    throw ParameterError("drive fit fdStep", "in (0, 0.1)", fmt::format("{}", options_.fdStep));
   base_.drive = "empirical";
   base_.friction_switch = false;
   base_.mode = "steady";
@@ -85,6 +84,8 @@ std::vector<double> DriveFit::modelProfile(const solver::DriveCoefficients& c) {
   warmDegree_ = r.degree;
   warmOrder_ = r.order;
   warmValues_ = r.coeffs;
+  last_ = r;
+  lastAt_ = c;
   std::vector<double> out = r.observables.profile_omega;
   out.push_back(r.observables.order.S2);
   out.push_back(r.observables.order.eta_deg);
@@ -177,32 +178,25 @@ FitResult DriveFit::fit(const Profile& p, const solver::DriveCoefficients& start
     }
     return profile[static_cast<std::size_t>(xi)];
   };
+  // Jacobian by the implicit function theorem at the steady state of q
+  // (solver/DriveSensitivity.hpp): no solves beyond the one at q (usually cached).
   auto gradient = [&](double xi, const Eigen::VectorXd& q, Eigen::Ref<Eigen::VectorXd> g) {
     if (jac.empty() || jacobianAt.size() != q.size() || jacobianAt != q) {
+      const solver::DriveCoefficients c = toC(q);
+      if (!(last_.steady.status == "steady" && lastAt_.c0 == c.c0 && lastAt_.c2 == c.c2 && lastAt_.s2 == c.s2)) {
+        profile = modelProfile(c);  // throws NumericalError if q has no steady state
+        profileAt = q;
+      }
+      solver::SolveConfig cfg = base_;
+      cfg.c0 = c.c0;
+      cfg.c2 = c.c2;
+      cfg.s2 = c.s2;
+      const solver::DriveDerivatives d = solver::DriveSensitivity(cfg, last_).derivatives();
       const std::size_t nb = nbins + 2;
       jac.assign(nb, Eigen::Vector3d::Zero());
-      for (int j = 0; j < 3; ++j) {
-        const double h = options_.fdStep * std::max(1.0, std::abs(q(j)));
-        Eigen::VectorXd qp = q, qm = q;
-        qp(j) += h;
-        qm(j) -= h;
-        // one-sided where one side has no steady state
-        bool okp = true, okm = true;
-        const auto fp = profileOrPenalty(toC(qp), okp);
-        const auto fm = profileOrPenalty(toC(qm), okm);
-        if (!okp && !okm)
-          throw NumericalError(fmt::format("drive fit: no steady state on either side of {} for the Jacobian",
-                                           coeffText(toC(q))));
-        // the profile at q itself (usually cached by the model evaluation at q)
-        if (!(okp && okm) && !cached(q)) {
-          profile = modelProfile(toC(q));
-          profileAt = q;
-        }
-        const std::vector<double>& f0 = profile;
-        for (std::size_t i = 0; i < nb; ++i) {
-          jac[i](j) = okp && okm ? (fp[i] - fm[i]) / (2.0 * h) : okp ? (fp[i] - f0[i]) / h : (f0[i] - fm[i]) / h;
-        }
-      }
+      for (std::size_t i = 0; i < nb; ++i)
+        for (std::size_t j = 0; j < 3; ++j)
+          jac[i](static_cast<Eigen::Index>(j)) = i < nbins ? d.profile[j][i] : i == nbins ? d.S2[j] : d.eta_deg[j];
       jacobianAt = q;
     }
     g = jac[static_cast<std::size_t>(xi)];

@@ -10,10 +10,10 @@
 // the same bins as the measurement. GSL nonlinear least squares
 // (stats::NonlinearLeastSquares) with weights 1/σ_i² minimises
 //   χ² = Σ_i [ω̃_model(ϑ_i; c) − ω̃_i]² / σ_i²;
-// errors are the unscaled covariance (σ known; FitResult.hpp). The Jacobian is formed by
-// central differences of the steady state with step h·max(1, |c|) (h = 1e-4 by default,
-// far above the steady tolerance of the solves), one steady solve per evaluation point,
-// each warm-started from the previous solution (same L).
+// errors are the unscaled covariance (σ known; FitResult.hpp). The Jacobian comes from the
+// implicit function theorem at the steady state (solver/DriveSensitivity.hpp: one sparse
+// LU, no further solves); each steady solve is warm-started from the previous solution
+// (same L).
 //
 // Initial guess (DESIGN.md §3.3: J̃ ≈ measured current + D̃_r ∇(ln f + U)): for a grain in
 // the flow–gradient plane at angle ϑ the total rotation rate is
@@ -33,6 +33,7 @@
 #include <vector>
 
 #include "solver/DrivingFlux.hpp"
+#include "solver/SmoluchowskiSolver.hpp"
 #include "solver/SolveConfig.hpp"
 #include "stats/FitResult.hpp"
 
@@ -58,7 +59,6 @@ class DriveFit {
     double eta_deg = 0.0;
   };
   struct Options {
-    double fdStep = 1e-4;   // relative central-difference step of the Jacobian
     int maxIterations = 100;
   };
 
@@ -85,6 +85,8 @@ class DriveFit {
   Options options_;
   std::vector<int> warmDegree_, warmOrder_;
   std::vector<double> warmValues_;
+  solver::SolveResult last_;          // the last steady solve, at lastAt_
+  solver::DriveCoefficients lastAt_;
   int solves_ = 0;
 };
 

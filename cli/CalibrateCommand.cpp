@@ -40,7 +40,7 @@ class CalibrateCommand final : public granlc::cli::Command {
     ps.add("l-max", opt_.lMax, "1", "largest L of the drive fits", granlc::Range::closed(4, 512)).even_only = true;
     ps.add("fit-director", opt_.fitDirector,
            fmt::format("drive fits match the run's S2 and director angle eta as well as omega~(theta) (errors floored "
-                       "at {:g}, {:g} deg; experimental: slow at alpha 3, low friction)",
+                       "at {:g}, {:g} deg); false: omega~(theta) only",
                        opt_.directorS2ErrorFloor, opt_.directorEtaErrorFloor));
     ps.add("compare-model", opt_.compareModel,
            "solve the calibrated model at every run and report sqrt JSD of f~(theta) against it");

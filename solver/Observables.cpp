@@ -54,6 +54,53 @@ std::vector<double> degreeSpectrum(const SphericalHarmonicBasis& b, const std::v
   return s;
 }
 
+namespace {
+struct GridRotation {
+  double drift = 0.0, total = 0.0;                  // ω̃ from the drift and from the total current
+  std::vector<double> profile_deg, profile_omega;  // ω̃(ϑ) from the total current
+};
+
+// Rotation rates from the grid fields f and j_φ (SmoluchowskiProblem::gridFields, which
+// also leaves the drift in problem.driftPhi()).
+GridRotation gridRotation(SmoluchowskiProblem& problem, const std::vector<double>& f, const std::vector<double>& jp,
+                          int profileBins) {
+  SphericalTransform& t = problem.transform();
+  const auto& grid = t.grid();
+  const int nPhi = t.nPhi();
+  const auto& dPhi = problem.driftPhi();
+  double rotDrift = 0.0, rotTotal = 0.0;
+  std::vector<double> num(static_cast<std::size_t>(profileBins), 0.0), den(num.size(), 0.0);
+  for (int r = 0; r < t.rings(); ++r) {
+    const double st = grid.sinTheta(r), w = t.area(r);
+    for (int j = 0; j < nPhi; ++j) {
+      const std::size_t k = static_cast<std::size_t>(r) * nPhi + j;
+      // (u × v)_z = sin θ v_φ for a tangent vector v.
+      rotDrift += w * f[k] * st * dPhi[k];
+      rotTotal += w * st * jp[k];
+      double vt = grid.phi(j) * 180.0 / kPi;  // ϑ = φ, folded into [−90°, 90°)
+      while (vt >= 90.0) vt -= 180.0;
+      const auto bin = std::min<std::size_t>(num.size() - 1, static_cast<std::size_t>((vt + 90.0) / 180.0 * profileBins));
+      num[bin] += w * st * jp[k];
+      den[bin] += w * f[k];
+    }
+  }
+  GridRotation g;
+  g.drift = -2.0 * rotDrift;
+  g.total = -2.0 * rotTotal;
+  for (int i = 0; i < profileBins; ++i) {
+    g.profile_deg.push_back(-90.0 + (i + 0.5) * 180.0 / profileBins);
+    g.profile_omega.push_back(den[static_cast<std::size_t>(i)] > 0 ? -2.0 * num[static_cast<std::size_t>(i)] / den[static_cast<std::size_t>(i)] : 0.0);
+  }
+  return g;
+}
+}  // namespace
+
+std::vector<double> rotationProfile(SmoluchowskiProblem& problem, const std::vector<double>& coeffs, int profileBins) {
+  std::vector<double> f, jt, jp;
+  problem.gridFields(coeffs.data(), f, jt, jp);
+  return gridRotation(problem, f, jp, profileBins).profile_omega;
+}
+
 Observables computeObservables(SmoluchowskiProblem& problem, const std::vector<double>& coeffs,
                                int bins, int profileBins) {
   Observables o;
@@ -76,34 +123,14 @@ Observables computeObservables(SmoluchowskiProblem& problem, const std::vector<d
   // Grid quantities: f, total current, rotation.
   std::vector<double> f, jt, jp;
   problem.gridFields(coeffs.data(), f, jt, jp);
-  const auto& grid = t.grid();
-  const int nPhi = t.nPhi();
   o.f_min = *std::min_element(f.begin(), f.end());
   o.f_max = *std::max_element(f.begin(), f.end());
   o.normalisation = t.integrate(f.data());
-  const auto& dPhi = problem.driftPhi();
-  double rotDrift = 0.0, rotTotal = 0.0;
-  std::vector<double> num(static_cast<std::size_t>(profileBins), 0.0), den(num.size(), 0.0);
-  for (int r = 0; r < t.rings(); ++r) {
-    const double st = grid.sinTheta(r), w = t.area(r);
-    for (int j = 0; j < nPhi; ++j) {
-      const std::size_t k = static_cast<std::size_t>(r) * nPhi + j;
-      // (u × v)_z = sin θ v_φ for a tangent vector v.
-      rotDrift += w * f[k] * st * dPhi[k];
-      rotTotal += w * st * jp[k];
-      double vt = grid.phi(j) * 180.0 / kPi;  // ϑ = φ, folded into [−90°, 90°)
-      while (vt >= 90.0) vt -= 180.0;
-      const auto bin = std::min<std::size_t>(num.size() - 1, static_cast<std::size_t>((vt + 90.0) / 180.0 * profileBins));
-      num[bin] += w * st * jp[k];
-      den[bin] += w * f[k];
-    }
-  }
-  o.omega_tilde = -2.0 * rotDrift;
-  o.omega_tilde_total = -2.0 * rotTotal;
-  for (int i = 0; i < profileBins; ++i) {
-    o.profile_deg.push_back(-90.0 + (i + 0.5) * 180.0 / profileBins);
-    o.profile_omega.push_back(den[static_cast<std::size_t>(i)] > 0 ? -2.0 * num[static_cast<std::size_t>(i)] / den[static_cast<std::size_t>(i)] : 0.0);
-  }
+  const GridRotation rot = gridRotation(problem, f, jp, profileBins);
+  o.omega_tilde = rot.drift;
+  o.omega_tilde_total = rot.total;
+  o.profile_deg = rot.profile_deg;
+  o.profile_omega = rot.profile_omega;
 
   // Equilibrium reference and diagnostics (DESIGN.md §3.5).
   std::vector<double> Ueq(U.begin(), U.begin() + std::min<std::size_t>(U.size(), static_cast<std::size_t>(b.lmax()) + 1));

@@ -33,6 +33,9 @@ struct Observables {
 Observables computeObservables(SmoluchowskiProblem& problem, const std::vector<double>& coeffs,
                                int bins, int profileBins);
 
+// Only the ω̃(ϑ) profile of computeObservables (the same numbers, without the rest).
+std::vector<double> rotationProfile(SmoluchowskiProblem& problem, const std::vector<double>& coeffs, int profileBins);
+
 // max_m |f_lm| / f_00 for l = 0, 2, ..., L.
 std::vector<double> degreeSpectrum(const SphericalHarmonicBasis& b, const std::vector<double>& c);
 

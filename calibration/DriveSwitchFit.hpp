@@ -1,0 +1,37 @@
+#pragma once
+// The two-state switch applied to the drive coefficients (DESIGN.md §3.4; docs/calibration.md
+// step 2): for the runs of one aspect ratio with switch weights S_i = S(μp_i) and drive fits
+// c_i = (c0, c2, s2)_i with 3×3 covariances C_i (calibration/DriveFit.hpp),
+//   c_i = (1 − S_i) c_low + S_i c_high,
+// fitted jointly for the three coefficients by generalised least squares: each run's residual
+// is whitened, W_i (c_i − c(S_i)) with W_i C_i W_iᵀ = 1 (W = Λ^(−1/2) Vᵀ from C = V Λ Vᵀ,
+// eigenvalues floored at 1e-12 λ_max), and the whitened problem is solved by GSL
+// (stats::NonlinearLeastSquares, σ = 1, so the covariance is unscaled).
+//
+// Why not one fit per coefficient with the standard errors: near zero drive (low friction)
+// a drive fit fixes one combination of (c0, c2, s2) — the rotation rate at the director —
+// to round-off and leaves the others loose; the diagonal errors are then all large and the
+// low state is set by the high-friction runs instead (measured: the α = 3 low state came out
+// with c0 > 0 and the model director at −11° against the DEM's 21°).
+//
+// A covariance that is not finite or not positive (λ_max ≤ 0) falls back to the diagonal of
+// standard errors; those runs are listed in Result::diagonalFallback. Errors (InputError):
+// lengths differ, fewer than two runs, a fit without c0, c2, s2.
+#include <string>
+#include <vector>
+
+#include "stats/FitResult.hpp"
+
+namespace granlc::calibration {
+using stats::FitResult;
+
+class DriveSwitchFit {
+ public:
+  struct Result {
+    FitResult fit;  // c0_low, c2_low, s2_low, c0_high, c2_high, s2_high
+    std::vector<std::size_t> diagonalFallback;
+  };
+  static Result fit(const std::vector<double>& S, const std::vector<FitResult>& drives, const std::string& context);
+};
+
+}  // namespace granlc::calibration
