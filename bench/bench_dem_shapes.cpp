@@ -5,15 +5,25 @@
 // the same N and φ (constant volume), with their ratio (target ≤ 8) and the absolute
 // target ≤ 3 µs (LIGGGHTS's superquadric model: ≈ 18 µs on this machine, issue 4).
 //
+// The timing is taken in the sheared state, after --prepare-strain of shear (default 2: φ
+// and the contact number have settled; right after the compression φ is still ≈ 0.43 at
+// α = 5). Preparing takes ≈ 15 min at N = 2000; with --state FILE the prepared state is
+// written there as a checkpoint on the first run and resumed from on later runs (the same
+// options and build; a mismatching file is refused by the checkpoint reader).
+//
 //   bench_dem_shapes [--alpha A] [--grains N] [--steps S] [--shape spheroid|rod] [--skin S]
+//                    [--prepare-strain G] [--state FILE]
 #include <omp.h>
 
 #include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <ctime>
+#include <filesystem>
+#include <memory>
 #include <string>
 
+#include "dem/Checkpoint.hpp"
 #include "dem/DemConfig.hpp"
 #include "dem/DemSimulation.hpp"
 
@@ -38,7 +48,8 @@ Timing timeSteps(DemSimulation& sim, long steps) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  double alpha = 5.0, skin = 0.3;
+  double alpha = 5.0, skin = 0.3, prepareStrain = 2.0;
+  std::string state;
   int grains = 2000;
   long steps = 2000;
   std::string shape = "spheroid";
@@ -48,6 +59,8 @@ int main(int argc, char** argv) {
     if (!std::strcmp(argv[a], "--steps") && a + 1 < argc) steps = std::stol(argv[++a]);
     if (!std::strcmp(argv[a], "--shape") && a + 1 < argc) shape = argv[++a];
     if (!std::strcmp(argv[a], "--skin") && a + 1 < argc) skin = std::stod(argv[++a]);
+    if (!std::strcmp(argv[a], "--prepare-strain") && a + 1 < argc) prepareStrain = std::stod(argv[++a]);
+    if (!std::strcmp(argv[a], "--state") && a + 1 < argc) state = argv[++a];
   }
   omp_set_num_threads(1);
   DemConfig c;
@@ -61,14 +74,23 @@ int main(int argc, char** argv) {
   c.strain_stats = 1e9 - 1;
   c.snapshots = 0;
   const auto w0 = std::chrono::steady_clock::now();
-  DemSimulation sim(c);
-  while (sim.stage() != DemStage::Shear) sim.advance();
-  for (int s = 0; s < 500; ++s) sim.advance();
+  std::unique_ptr<DemSimulation> simp;
+  const bool resume = !state.empty() && std::filesystem::exists(state);
+  if (resume) {
+    simp = std::make_unique<DemSimulation>(c, Checkpoint::read(state));
+  } else {
+    simp = std::make_unique<DemSimulation>(c);
+    while (simp->stage() != DemStage::Shear) simp->advance();
+    while (simp->strain() < prepareStrain) simp->advance();
+    if (!state.empty()) simp->writeCheckpoint(state);
+  }
+  DemSimulation& sim = *simp;
   const double prep = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
   const auto& st = sim.engine().contactStatistics();
-  std::printf("%s alpha %.3g, N %d, skin %.2g: prepared in %.0f s (%ld steps), phi %.4f, dt %.3g, coordination %.2f, "
-              "%.1f listed pairs per grain\n",
-              shape.c_str(), alpha, grains, skin, prep, static_cast<long>(sim.steps()), sim.packingFraction(),
+  std::printf("%s alpha %.3g, N %d, skin %.2g: %s in %.0f s (%ld steps, strain %.2f), phi %.4f, dt %.3g, "
+              "coordination %.2f, %.1f listed pairs per grain\n",
+              shape.c_str(), alpha, grains, skin, resume ? "resumed" : "prepared", prep,
+              static_cast<long>(sim.steps()), sim.strain(), sim.packingFraction(),
               sim.dt(), 2.0 * static_cast<double>(st.contacts) / grains,
               static_cast<double>(sim.engine().neighbors().pairCount()) / grains);
   const auto b0 = sim.engine().builds();

@@ -421,7 +421,19 @@ ShapeContactResult ShapeContact::detect(const Superellipsoid& shapeI, const Quat
   CommonNormal c;
   Outcome outcome = Outcome::NoConvergence;
   if (warm.valid) {  // the previous step's common normal
-    c.n = warm.normalInBodyI;
+    c.n = warm.normalInBodyI.normalized();
+    evaluateCommon(P, c);
+    if (c.phi < 0.0) {
+      // Separating axis: the projections of the two grains on the previous normal do not
+      // overlap (φ(n) = h_I(n) + h_J(−n) − n·d < 0), a proof that they are apart; most
+      // listed pairs that passed the prefilter stop here without a Newton step.
+      out.status = ShapeContactStatus::Separated;
+      out.separation = c.phi;
+      out.geometry.touching = false;
+      out.warm.normalInBodyI = c.n;
+      out.warm.valid = true;
+      return out;
+    }
     outcome = solveCommon(P, c, opt_.maxIterations, opt_.tolerance, L, out.iterations);
     if (outcome != Outcome::Converged) out.coldRestart = true;
   }

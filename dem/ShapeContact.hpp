@@ -76,7 +76,9 @@ struct ShapeContactOptions {
 struct ShapeContactResult {
   ShapeContactStatus status = ShapeContactStatus::Prefiltered;
   ContactGeometry geometry;     // touching, normal, overlap, arms, R* (when Touching)
-  double separation = 0.0;      // δ when converged (negative when apart)
+  double separation = 0.0;      // δ when touching; negative when apart: −(a lower bound of
+                                // the gap) — exact when the common normal was solved, the
+                                // gap along the warm normal when that axis separates them
   Vec3 surfacePointI = Vec3::Zero();  // support point X_I, lab frame, relative to x_i
   Vec3 surfacePointJ = Vec3::Zero();  // support point X_J, lab frame, relative to x_i
   double radiusI = 0.0, radiusJ = 0.0;  // local radii (when Touching)

@@ -415,6 +415,54 @@ TEST(ShapeContact, WarmStartConvergesInAtMostThreeIterations) {
 
 // The prefilter never rejects a touching pair, and the capsule test removes most of the
 // bounding-sphere candidates for elongated grains.
+// The separating-axis shortcut of warm starts (ShapeContact::detect: φ(n_prev) < 0 proves
+// the pair apart without Newton) along trajectories that approach, touch and retreat: at
+// every step the warm-started status equals the cold detection's, touching overlaps agree,
+// and the shortcut is taken (0 Newton steps) for most separated steps.
+TEST(ShapeContact, SeparatingAxisShortcutAgreesWithColdDetection) {
+  std::mt19937_64 rng(23);
+  const ShapeContact sc;
+  long steps = 0, shortcuts = 0, apart = 0, mismatches = 0, touching = 0;
+  double worst = 0.0;
+  for (const auto& k : kClasses) {
+    for (int pair = 0; pair < 20; ++pair) {
+      long fails = 0, dets = 0;
+      Pair p = makePair(k, rng, sc, 1e-3, fails, dets);
+      const Vec3 dir = p.d.normalized();
+      const Vec3 d0 = p.d + 0.05 * dir;  // start apart, approach through contact, retreat
+      Quat qA = p.qA, qB = p.qB;
+      const Vec3 axA = randomUnit(rng), axB = randomUnit(rng);
+      ContactWarmStart warm;
+      for (int s = 0; s <= 400; ++s) {
+        const double t = s <= 200 ? s / 200.0 : (400 - s) / 200.0;
+        const Vec3 d = d0 - t * 0.06 * dir;
+        qA = (Quat(Eigen::AngleAxisd(2e-4, axA)) * qA).normalized();
+        qB = (Quat(Eigen::AngleAxisd(2e-4, axB)) * qB).normalized();
+        const auto w = sc.detect(p.A, qA, p.B, qB, d, warm);
+        const auto c = sc.detect(p.A, qA, p.B, qB, d);
+        ++steps;
+        const bool wt = w.status == ShapeContactStatus::Touching, ct = c.status == ShapeContactStatus::Touching;
+        mismatches += wt != ct;
+        if (wt && ct) {
+          ++touching;
+          worst = std::max(worst, std::abs(w.separation - c.separation));
+        } else if (!ct && w.status != ShapeContactStatus::Prefiltered) {
+          ++apart;
+          shortcuts += w.status == ShapeContactStatus::Separated && w.iterations == 0 && warm.valid;
+        }
+        warm = w.status == ShapeContactStatus::Prefiltered ? ContactWarmStart{} : w.warm;
+      }
+    }
+  }
+  std::printf("separating-axis shortcut: %ld steps, %ld touching (max overlap difference %.2e), %ld apart past the prefilter, of which "
+              "%ld by the shortcut, %ld status mismatches\n",
+              steps, touching, worst, apart, shortcuts, mismatches);
+  EXPECT_EQ(mismatches, 0);
+  EXPECT_GT(touching, 1000);
+  EXPECT_LT(worst, 1e-9);
+  EXPECT_GT(static_cast<double>(shortcuts), 0.8 * static_cast<double>(apart));
+}
+
 TEST(ShapeContact, PrefilterIsSafeAndTight) {
   std::mt19937_64 rng(9);
   ShapeContactOptions noPre;
