@@ -12,7 +12,7 @@
 // options and build; a mismatching file is refused by the checkpoint reader).
 //
 //   bench_dem_shapes [--alpha A] [--grains N] [--steps S] [--shape spheroid|rod] [--skin S]
-//                    [--prepare-strain G] [--state FILE]
+//                    [--prepare-strain G] [--state FILE] [--shapes-only]
 #include <omp.h>
 
 #include <chrono>
@@ -50,6 +50,7 @@ Timing timeSteps(DemSimulation& sim, long steps) {
 int main(int argc, char** argv) {
   double alpha = 5.0, skin = 0.3, prepareStrain = 2.0;
   std::string state;
+  bool shapesOnly = false;
   int grains = 2000;
   long steps = 2000;
   std::string shape = "spheroid";
@@ -61,6 +62,7 @@ int main(int argc, char** argv) {
     if (!std::strcmp(argv[a], "--skin") && a + 1 < argc) skin = std::stod(argv[++a]);
     if (!std::strcmp(argv[a], "--prepare-strain") && a + 1 < argc) prepareStrain = std::stod(argv[++a]);
     if (!std::strcmp(argv[a], "--state") && a + 1 < argc) state = argv[++a];
+    if (!std::strcmp(argv[a], "--shapes-only")) shapesOnly = true;
   }
   omp_set_num_threads(1);
   DemConfig c;
@@ -104,6 +106,7 @@ int main(int argc, char** argv) {
               ss.detections ? static_cast<double>(ss.newtonIterations) / static_cast<double>(ss.detections) : 0.0,
               sim.engine().totalNewtonFailures());
 
+  if (shapesOnly) return 0;
   DemConfig s;
   s.grains = grains;
   s.mode = "volume";

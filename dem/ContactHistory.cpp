@@ -11,7 +11,7 @@
 namespace granlc::dem {
 
 void ContactHistory::bind(const Particles& p, const PairListView& list) {
-  if (bound_ && pending_.empty() && list.version == version_ && list.pairs == active_.size() && list.rows == rows_)
+  if (bound_ && pending_.empty() && list.version == version_ && list.pairs == flags_.size() && list.rows == rows_)
     return;
   remap(p, list);
 }
@@ -29,13 +29,13 @@ void ContactHistory::remap(const Particles& p, const PairListView& list) {
   Map carry = std::move(pending_);
   pending_ = Map{};
   // Old slots → canonical carried entries (imports take precedence: emplace keeps them).
-  const bool warmOld = warmEnabled_ && warm_.size() == active_.size() && rowId_.size() == active_.size();
-  for (std::size_t k = 0; k < active_.size(); ++k) {
-    const bool w = warmOld && warm_[k].valid;
-    if (!active_[k] && !w) continue;
+  const bool warmOld = warmEnabled_ && warmNormal_.size() == flags_.size() && rowId_.size() == flags_.size();
+  for (std::size_t k = 0; k < flags_.size(); ++k) {
+    const bool w = warmOld && warmValid(k);
+    if (!active(k) && !w) continue;
     Carried c;
     std::uint64_t a = 0, b = 0;
-    if (active_[k]) {
+    if (active(k)) {
       a = keyI_[k];
       b = keyJ_[k];
       c.state = state_[k];
@@ -46,17 +46,17 @@ void ContactHistory::remap(const Particles& p, const PairListView& list) {
       c.active = false;
     }
     if (w) {
-      c.warm = warm_[k];
+      c.warm = warm(k);
       c.warmOwner = rowId_[k];
     }
     carry.emplace(std::make_pair(std::min(a, b), std::max(a, b)), c);
   }
   state_.assign(list.pairs, ContactState{});
-  active_.assign(list.pairs, 0);
+  flags_.assign(list.pairs, 0);
   keyI_.assign(list.pairs, 0);
   keyJ_.assign(list.pairs, 0);
   if (warmEnabled_) {
-    warm_.assign(list.pairs, ContactWarmStart{});
+    warmNormal_.assign(list.pairs, Vec3::UnitX());
     rowId_.assign(list.pairs, 0);
     colId_.assign(list.pairs, 0);
     for (std::size_t i = 0; i < list.rows; ++i)
@@ -76,14 +76,14 @@ void ContactHistory::remap(const Particles& p, const PairListView& list) {
         const Carried& c = it->second;
         if (c.active) {
           ++found;
-          active_[k] = 1;
+          flags_[k] |= kActive;
           keyI_[k] = a;
           keyJ_[k] = b;
           state_[k] = c.state;
           if (a > b) state_[k].spring = -state_[k].spring;
         }
         // the warm point lives in the body frame of its owner: kept only if that is still i
-        if (warmEnabled_ && c.warm.valid && c.warmOwner == a) warm_[k] = c.warm;
+        if (warmEnabled_ && c.warm.valid && c.warmOwner == a) setWarm(k, c.warm);
       }
     }
   }
@@ -97,22 +97,24 @@ void ContactHistory::remap(const Particles& p, const PairListView& list) {
 
 std::size_t ContactHistory::validWarmCount() const {
   std::size_t n = 0;
-  for (const ContactWarmStart& w : warm_) n += w.valid ? 1u : 0u;
+  for (std::uint8_t f : flags_) n += (f & kWarm) ? 1u : 0u;
   return n;
 }
 
 std::size_t ContactHistory::activeCount() const {
-  return static_cast<std::size_t>(std::count(active_.begin(), active_.end(), std::uint8_t{1}));
+  std::size_t n = 0;
+  for (std::uint8_t f : flags_) n += (f & kActive) ? 1u : 0u;
+  return n;
 }
 
 std::vector<ContactHistory::Entry> ContactHistory::entries() const {
   std::vector<Entry> out;
-  const bool warm = warmEnabled_ && warm_.size() == active_.size() && rowId_.size() == active_.size();
-  for (std::size_t k = 0; k < active_.size(); ++k) {
-    const bool w = warm && warm_[k].valid;
-    if (!active_[k] && !w) continue;
+  const bool warmOn = warmEnabled_ && warmNormal_.size() == flags_.size() && rowId_.size() == flags_.size();
+  for (std::size_t k = 0; k < flags_.size(); ++k) {
+    const bool w = warmOn && warmValid(k);
+    if (!active(k) && !w) continue;
     Entry e;
-    if (active_[k]) {
+    if (active(k)) {
       e.idI = keyI_[k];
       e.idJ = keyJ_[k];
       e.state = state_[k];
@@ -122,7 +124,7 @@ std::vector<ContactHistory::Entry> ContactHistory::entries() const {
       e.active = false;
     }
     if (w) {
-      e.warm = warm_[k];
+      e.warm = warm(k);
       e.warmOwner = rowId_[k];
     }
     if (e.idI > e.idJ) {
@@ -159,11 +161,11 @@ void ContactHistory::insert(const Entry& e) {
 
 void ContactHistory::clear() {
   state_.clear();
-  active_.clear();
+  flags_.clear();
   keyI_.clear();
   keyJ_.clear();
   pending_.clear();
-  warm_.clear();
+  warmNormal_.clear();
   rowId_.clear();
   colId_.clear();
   bound_ = false;

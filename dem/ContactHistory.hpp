@@ -75,29 +75,40 @@ class ContactHistory {
   void bind(const Particles& p, const PairListView& list);
 
   // Hot-loop access, valid after bind(); k = slot index.
-  bool active(std::size_t k) const { return active_[k] != 0; }
+  bool active(std::size_t k) const { return (flags_[k] & kActive) != 0; }
   ContactState& state(std::size_t k) { return state_[k]; }
   const ContactState& state(std::size_t k) const { return state_[k]; }
   // First touch of slot k's pair (id of the list's i and j): zero spring, active.
   void touch(std::size_t k, std::uint64_t idI, std::uint64_t idJ) {
-    active_[k] = 1;
+    flags_[k] |= kActive;
     state_[k] = ContactState{};
     keyI_[k] = idI;
     keyJ_[k] = idJ;
   }
   void erase(std::size_t k) {
-    active_[k] = 0;
+    flags_[k] &= static_cast<std::uint8_t>(~kActive);
     state_[k] = ContactState{};
   }
 
   // Warm starts (allocated once enabled; call before bind()).
   void enableWarmStarts() { warmEnabled_ = true; }
   bool warmStartsEnabled() const { return warmEnabled_; }
-  ContactWarmStart& warm(std::size_t k) { return warm_[k]; }
-  const ContactWarmStart& warm(std::size_t k) const { return warm_[k]; }
+  // Validity is a bit beside the active flag (one byte per slot: the hot loop tests it for
+  // every listed pair), the normal a separate array read only for valid warm starts.
+  bool warmValid(std::size_t k) const { return (flags_[k] & kWarm) != 0; }
+  ContactWarmStart warm(std::size_t k) const { return {warmNormal_[k], warmValid(k)}; }
+  void setWarm(std::size_t k, const ContactWarmStart& w) {
+    if (w.valid) {
+      warmNormal_[k] = w.normalInBodyI;
+      flags_[k] |= kWarm;
+    } else {
+      clearWarm(k);
+    }
+  }
+  void clearWarm(std::size_t k) { flags_[k] &= static_cast<std::uint8_t>(~kWarm); }
   std::size_t validWarmCount() const;
 
-  std::size_t slots() const { return active_.size(); }
+  std::size_t slots() const { return flags_.size(); }
   std::size_t activeCount() const;
   // Active entries (and, with warm starts, the slots holding only a valid warm start,
   // active = false) in canonical form, sorted by (idI, idJ) (deterministic).
@@ -124,12 +135,13 @@ class ContactHistory {
 
   void remap(const Particles& p, const PairListView& list);
 
+  static constexpr std::uint8_t kActive = 1, kWarm = 2;
   std::vector<ContactState> state_;
-  std::vector<std::uint8_t> active_;
+  std::vector<std::uint8_t> flags_;  // kActive: spring in use; kWarm: warm start valid
   std::vector<std::uint64_t> keyI_, keyJ_;
   // warm starts: per slot, and the ids of the slot's row i and partner j at the last bind
   bool warmEnabled_ = false;
-  std::vector<ContactWarmStart> warm_;
+  std::vector<Vec3> warmNormal_;
   std::vector<std::uint64_t> rowId_, colId_;
   Map pending_;
   bool bound_ = false;

@@ -202,10 +202,13 @@ void evaluateCommon(const PairFrame& P, CommonNormal& c) {
   c.gradT = G - c.phi * c.n;
 }
 
+// evaluated: c already holds evaluateCommon of its unit normal (skips a repeat)
 Outcome solveCommonNormal(const PairFrame& P, CommonNormal& c, int maxIt, double tolLength,
-                          int& iterations) {
-  c.n.normalize();
-  evaluateCommon(P, c);
+                          int& iterations, bool evaluated = false) {
+  if (!evaluated) {
+    c.n.normalize();
+    evaluateCommon(P, c);
+  }
   for (int it = 0;; ++it) {
     const double g = c.gradT.norm();
     if (!std::isfinite(g) || !std::isfinite(c.phi)) return Outcome::NonFinite;
@@ -376,11 +379,13 @@ Outcome solveCommonNormalPoints(const PairFrame& P, CommonNormal& c, int maxIt, 
 // seen for deep overlaps of rods — Newton in n (backtracking on φ or |G_t|, slow near flat
 // faces) and the surface-point Newton again from there, accepted only if it does not raise φ.
 Outcome solveCommon(const PairFrame& P, CommonNormal& c, int maxIt, double tol, double L,
-                    int& iterations) {
+                    int& iterations, bool evaluated = false) {
   if (P.A.isSpheroid() && P.B.isSpheroid())
-    return solveCommonNormal(P, c, maxIt, tol * L, iterations);
-  c.n.normalize();
-  evaluateCommon(P, c);
+    return solveCommonNormal(P, c, maxIt, tol * L, iterations, evaluated);
+  if (!evaluated) {
+    c.n.normalize();
+    evaluateCommon(P, c);
+  }
   const CommonNormal start = c;
   if (solveCommonNormalPoints(P, c, maxIt, tol, L, iterations) == Outcome::Converged)
     return Outcome::Converged;
@@ -406,15 +411,22 @@ ShapeContact::ShapeContact(const ShapeContactOptions& options) : opt_(options) {
 ShapeContactResult ShapeContact::detect(const Superellipsoid& shapeI, const Quat& qI,
                                         const Superellipsoid& shapeJ, const Quat& qJ,
                                         const Vec3& d, const ContactWarmStart& warm) const {
-  ShapeContactResult out;
   const Mat3 RI = qI.toRotationMatrix();
   const Mat3 RJ = qJ.toRotationMatrix();
   if (opt_.usePrefilter &&
       ShapePrefilter::test(shapeI, RI.col(2), shapeJ, RJ.col(2), d) !=
           ShapePrefilter::Result::Candidate) {
+    ShapeContactResult out;
     out.status = ShapeContactStatus::Prefiltered;
     return out;
   }
+  return detectCandidate(shapeI, RI, shapeJ, RJ, d, warm);
+}
+
+ShapeContactResult ShapeContact::detectCandidate(const Superellipsoid& shapeI, const Mat3& RI,
+                                                 const Superellipsoid& shapeJ, const Mat3& RJ, const Vec3& d,
+                                                 const ContactWarmStart& warm) const {
+  ShapeContactResult out;
   PairFrame P{shapeI, shapeJ, RI.transpose() * RJ, RI.transpose() * d};
   const double L = std::min(shapeI.a(), shapeJ.a());
 
@@ -434,7 +446,7 @@ ShapeContactResult ShapeContact::detect(const Superellipsoid& shapeI, const Quat
       out.warm.valid = true;
       return out;
     }
-    outcome = solveCommon(P, c, opt_.maxIterations, opt_.tolerance, L, out.iterations);
+    outcome = solveCommon(P, c, opt_.maxIterations, opt_.tolerance, L, out.iterations, true);
     if (outcome != Outcome::Converged) out.coldRestart = true;
   }
   if (outcome != Outcome::Converged) {

@@ -97,6 +97,10 @@ class ShapeContact {
   ShapeContactResult detect(const Superellipsoid& shapeI, const Quat& qI,
                             const Superellipsoid& shapeJ, const Quat& qJ, const Vec3& d,
                             const ContactWarmStart& warm = {}) const;
+  // The same for a pair that already passed ShapePrefilter (no prefilter here), with the
+  // body → lab rotation matrices given (a force loop computes them once per grain and step).
+  ShapeContactResult detectCandidate(const Superellipsoid& shapeI, const Mat3& RI, const Superellipsoid& shapeJ,
+                                     const Mat3& RJ, const Vec3& d, const ContactWarmStart& warm = {}) const;
 
  private:
   ShapeContactOptions opt_;

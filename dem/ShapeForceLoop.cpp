@@ -10,6 +10,7 @@
 #include "dem/LeesEdwardsBox.hpp"
 #include "dem/NeighborList.hpp"
 #include "dem/Particles.hpp"
+#include "dem/ShapePrefilter.hpp"
 
 namespace granlc::dem {
 
@@ -39,6 +40,17 @@ void ShapeForceLoop::compute(Particles& p, const LeesEdwardsBox& box, const Pair
   const std::uint32_t* offsets = list.offsets;
   const std::uint32_t* nbr = list.neighbors;
   const long rows = static_cast<long>(list.rows);
+  // Body → lab rotations once per grain and step (each grain is in ≈ 30 prefilter tests per
+  // step at α = 5; converting the quaternion per pair cost as much as the tests).
+  rotation_.resize(n);
+  {
+    const Quat* qq = p.q.data();
+    Mat3* rot = rotation_.data();
+#pragma omp parallel for schedule(static) num_threads(nThreads)
+    for (long ii = 0; ii < static_cast<long>(n); ++ii) rot[ii] = qq[ii].toRotationMatrix();
+  }
+  const Mat3* rot = rotation_.data();
+  const bool prefilter = contact_.options().usePrefilter;
   const HertzMindlinContact& law = law_;
   const ShapeContact& detector = contact_;
   ContactHistory& hist = history_;
@@ -56,7 +68,6 @@ void ShapeForceLoop::compute(Particles& p, const LeesEdwardsBox& box, const Pair
     const Vec3* x = p.x.data();
     const Vec3* v = p.v.data();
     const Vec3* w = p.omega.data();
-    const Quat* q = p.q.data();
     const double* r = p.radius.data();
     const double* m = p.mass.data();
     const Superellipsoid* shape = p.shape.data();
@@ -77,13 +88,17 @@ void ShapeForceLoop::compute(Particles& p, const LeesEdwardsBox& box, const Pair
           images = box.minimumImage(d);
         // bounding spheres first, inline (most listed pairs stop here)
         const double rs = ri + r[j];
-        ContactWarmStart& warm = hist.warm(k);
         if (!(d.squaredNorm() < rs * rs)) {
-          warm.valid = false;
+          hist.clearWarm(k);
           if (hist.active(k)) hist.erase(k);
           continue;
         }
-        const ShapeContactResult res = detector.detect(shape[i], q[i], shape[j], q[j], d, warm);
+        if (prefilter && ShapePrefilter::capsulesApart(shape[i], rot[i].col(2), shape[j], rot[j].col(2), d)) {
+          hist.clearWarm(k);
+          if (hist.active(k)) hist.erase(k);
+          continue;
+        }
+        const ShapeContactResult res = detector.detectCandidate(shape[i], rot[i], shape[j], rot[j], d, hist.warm(k));
         if (res.status != ShapeContactStatus::Prefiltered) {
           ++ss.detections;
           ss.newtonIterations += static_cast<std::size_t>(res.iterations);
@@ -92,11 +107,11 @@ void ShapeForceLoop::compute(Particles& p, const LeesEdwardsBox& box, const Pair
         }
         if (isFailure(res.status)) {
           ++ss.newtonFailures;
-          warm.valid = false;
+          hist.clearWarm(k);
           if (hist.active(k)) hist.erase(k);
           continue;
         }
-        warm = res.status == ShapeContactStatus::Prefiltered ? ContactWarmStart{} : res.warm;
+        hist.setWarm(k, res.warm);
         if (res.status != ShapeContactStatus::Touching) {
           if (hist.active(k)) hist.erase(k);
           continue;

@@ -72,6 +72,7 @@ class ShapeForceLoop {
   ShapeContact contact_;
   ContactHistory history_;
   std::vector<ThreadBuffer> buffers_;
+  std::vector<Mat3> rotation_;  // body → lab of every grain, this step
   ContactStatistics stats_;
   ShapeLoopStatistics shapeStats_;
   std::size_t totalFailures_ = 0;

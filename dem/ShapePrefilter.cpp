@@ -5,13 +5,13 @@
 
 namespace granlc::dem {
 
-double ShapePrefilter::segmentDistance(const Vec3& p1, const Vec3& q1, const Vec3& p2,
-                                       const Vec3& q2) {
+double ShapePrefilter::segmentDistanceSquared(const Vec3& p1, const Vec3& q1, const Vec3& p2,
+                                              const Vec3& q2) {
   const Vec3 d1 = q1 - p1, d2 = q2 - p2, r = p1 - p2;
   const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
   const double eps = 1e-300;
   double s = 0.0, t = 0.0;
-  if (a <= eps && e <= eps) return r.norm();
+  if (a <= eps && e <= eps) return r.squaredNorm();
   if (a <= eps) {
     t = std::clamp(f / e, 0.0, 1.0);
   } else {
@@ -31,7 +31,7 @@ double ShapePrefilter::segmentDistance(const Vec3& p1, const Vec3& q1, const Vec
       }
     }
   }
-  return ((p1 + s * d1) - (p2 + t * d2)).norm();
+  return ((p1 + s * d1) - (p2 + t * d2)).squaredNorm();
 }
 
 ShapePrefilter::Result ShapePrefilter::test(const Superellipsoid& shapeI, const Vec3& uI,
@@ -39,11 +39,7 @@ ShapePrefilter::Result ShapePrefilter::test(const Superellipsoid& shapeI, const 
                                             const Vec3& d, double margin) {
   const double rb = shapeI.boundingRadius() + shapeJ.boundingRadius() + margin;
   if (d.squaredNorm() > rb * rb) return Result::FarBoundingSpheres;
-  const double hI = shapeI.capsuleHalfLength(), hJ = shapeJ.capsuleHalfLength();
-  if (hI == 0.0 && hJ == 0.0) return Result::Candidate;  // capsules are the spheres
-  const double rc = shapeI.maxRadialExtent() + shapeJ.maxRadialExtent() + margin;
-  const double dist = segmentDistance(-hI * uI, hI * uI, d - hJ * uJ, d + hJ * uJ);
-  return dist > rc ? Result::FarCapsules : Result::Candidate;
+  return capsulesApart(shapeI, uI, shapeJ, uJ, d, margin) ? Result::FarCapsules : Result::Candidate;
 }
 
 }  // namespace granlc::dem
