@@ -12,9 +12,11 @@
 // options and build; a mismatching file is refused by the checkpoint reader).
 //
 //   bench_dem_shapes [--alpha A] [--grains N] [--steps S] [--shape spheroid|rod] [--skin S]
-//                    [--prepare-strain G] [--state FILE] [--shapes-only]
+//                    [--prepare-strain G] [--state FILE] [--shapes-only] [--threads T]
+// (--threads: OpenMP threads of the timed shear steps; preparation and spheres use one)
 #include <omp.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -51,6 +53,7 @@ int main(int argc, char** argv) {
   double alpha = 5.0, skin = 0.3, prepareStrain = 2.0;
   std::string state;
   bool shapesOnly = false;
+  int threads = 1;
   int grains = 2000;
   long steps = 2000;
   std::string shape = "spheroid";
@@ -63,6 +66,7 @@ int main(int argc, char** argv) {
     if (!std::strcmp(argv[a], "--prepare-strain") && a + 1 < argc) prepareStrain = std::stod(argv[++a]);
     if (!std::strcmp(argv[a], "--state") && a + 1 < argc) state = argv[++a];
     if (!std::strcmp(argv[a], "--shapes-only")) shapesOnly = true;
+    if (!std::strcmp(argv[a], "--threads") && a + 1 < argc) threads = std::max(1, std::stoi(argv[++a]));
   }
   omp_set_num_threads(1);
   DemConfig c;
@@ -96,11 +100,13 @@ int main(int argc, char** argv) {
               sim.dt(), 2.0 * static_cast<double>(st.contacts) / grains,
               static_cast<double>(sim.engine().neighbors().pairCount()) / grains);
   const auto b0 = sim.engine().builds();
+  omp_set_num_threads(threads);
   const Timing shaped = timeSteps(sim, steps);
+  omp_set_num_threads(1);
   const ShapeLoopStatistics& ss = sim.engine().shapeForces()->shapeStatistics();
-  std::printf("  %ld shear steps: %.0f ns per particle-step (CPU %.0f), %llu neighbour builds, Newton detections "
+  std::printf("  %ld shear steps on %d thread(s): %.0f ns per particle-step (CPU %.0f), %llu neighbour builds, Newton detections "
               "per grain %.2f, Newton steps per detection %.2f, failures %zu\n",
-              steps, shaped.nsPerParticleStep, shaped.cpuNsPerParticleStep,
+              steps, threads, shaped.nsPerParticleStep, shaped.cpuNsPerParticleStep,
               static_cast<unsigned long long>(sim.engine().builds() - b0),
               static_cast<double>(ss.detections) / grains,
               ss.detections ? static_cast<double>(ss.newtonIterations) / static_cast<double>(ss.detections) : 0.0,
