@@ -61,9 +61,8 @@ def main():
         eta, etam = value(g, "eta_deg"), value(g, "model_eta_deg")
         ds2, deta = s2m - s2, etam - eta
         # the model's solver status (files before model_status was written: unknown)
-        status = g["model_status"][()].decode() if "model_status" in g else "unknown"
-        if isinstance(status, bytes):
-            status = status.decode()
+        status = g["model_status"][()] if "model_status" in g else "unknown"
+        status = status.decode() if isinstance(status, bytes) else str(status)
         steady = status == "steady"
         scr = a >= 3.0 and mu <= 0.1
         if scr:
