@@ -149,19 +149,17 @@ FitResult DriveFit::fit(const Profile& p, const solver::DriveCoefficients& start
   }
 
   auto toC = [](const Eigen::VectorXd& q) { return solver::DriveCoefficients{q(0), q(1), q(2)}; };
-  // Caches: one steady solve per parameter vector, one Jacobian (6 solves) per vector.
+  // Caches: one steady solve per parameter vector, one Jacobian (no solve) per vector.
   Eigen::VectorXd profileAt, jacobianAt;
   std::vector<double> profile;
   std::vector<Eigen::Vector3d> jac;
   // A trial step of the fit may leave the region where the model has a steady state (it
   // tumbles for a weak drive): that step gets a penalty profile (residuals ~1e6 σ), so the
   // trust-region method rejects it and shrinks the step. The start itself must be steady.
-  auto profileOrPenalty = [&](const solver::DriveCoefficients& c, bool& steady) {
+  auto profileOrPenalty = [&](const solver::DriveCoefficients& c) {
     try {
-      steady = true;
       return modelProfile(c);
     } catch (const NumericalError&) {
-      steady = false;
       std::vector<double> pen(nbins + 2);
       for (std::size_t i = 0; i < nbins; ++i) pen[i] = p.omega[i] + 1e6 * std::max(p.sigma[i], 1e-3);
       pen[nbins] = 1e6;      // S2
@@ -172,8 +170,7 @@ FitResult DriveFit::fit(const Profile& p, const solver::DriveCoefficients& start
   auto cached = [&](const Eigen::VectorXd& q) { return !profile.empty() && profileAt.size() == q.size() && profileAt == q; };
   auto model = [&](double xi, const Eigen::VectorXd& q) {
     if (!cached(q)) {
-      bool steady = true;
-      profile = profileOrPenalty(toC(q), steady);
+      profile = profileOrPenalty(toC(q));
       profileAt = q;
     }
     return profile[static_cast<std::size_t>(xi)];

@@ -76,15 +76,14 @@ DriveDerivatives DriveSensitivity::derivatives() const {
 
   DriveDerivatives d;
   const int bins = config_.profile_bins;
-  std::vector<double> b(n), r(n), dt(n), At(n);
+  std::vector<double> b(n), r(n), dt(n), At(n), F0(n);
+  base.rhs(0.0, f.data(), F0.data());
   for (int j = 0; j < 3; ++j) {
-    // ∂F/∂c_j (exact: rhs is linear in c), b = −∂F/∂c_j.
+    // ∂F/∂c_j = rhs(f*; c + e_j) − rhs(f*; c) (exact: rhs is linear in c), b = −∂F/∂c_j.
     {
       SmoluchowskiProblem up(withDrive(config_, j, 1.0).model(L), L, steady_.symmetry);
-      SmoluchowskiProblem down(withDrive(config_, j, -1.0).model(L), L, steady_.symmetry);
       up.rhs(0.0, f.data(), rp.data());
-      down.rhs(0.0, f.data(), rm.data());
-      for (std::size_t i = 0; i < n; ++i) b[i] = -(rp[i] - rm[i]) / 2.0;
+      for (std::size_t i = 0; i < n; ++i) b[i] = -(rp[i] - F0[i]);
       b[0] = 0.0;
     }
     std::vector<double> t(n);

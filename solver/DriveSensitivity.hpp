@@ -13,7 +13,7 @@
 // up to round-off, O(step²) where D̃_r depends on the order) so that
 // the result does not rely on the assembled matrix being exact (it is not for potentials
 // above its degree cap). The drift is linear in c, so ∂F/∂c_j is the difference of rhs at
-// c ± e_j (exact to round-off; row 0 is zero). An observable O(f; c) — the profile depends
+// c + e_j and c (exact to round-off; row 0 is zero). An observable O(f; c) — the profile depends
 // on c also through the current — then has
 //   dO/dc_j = [O(f* + ε t_j; c + ε e_j) − O(f* − ε t_j; c − ε e_j)] / 2ε
 // (central differences of a smooth function, no solves), ε‖t_j‖∞ = 1e-5 f_00.
