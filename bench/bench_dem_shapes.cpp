@@ -12,6 +12,7 @@
 // options and build; a mismatching file is refused by the checkpoint reader).
 //
 //   bench_dem_shapes [--alpha A] [--grains N] [--steps S] [--shape spheroid|rod] [--skin S]
+//                    [--candidate-margin M]
 //                    [--prepare-strain G] [--state FILE] [--shapes-only] [--threads T]
 // (--threads: OpenMP threads of the timed shear steps; preparation and spheres use one)
 #include <omp.h>
@@ -50,7 +51,7 @@ Timing timeSteps(DemSimulation& sim, long steps) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  double alpha = 5.0, skin = 0.3, prepareStrain = 2.0;
+  double alpha = 5.0, skin = 0.3, prepareStrain = 2.0, margin = DemConfig{}.candidate_margin;
   std::string state;
   bool shapesOnly = false;
   int threads = 1;
@@ -63,6 +64,7 @@ int main(int argc, char** argv) {
     if (!std::strcmp(argv[a], "--steps") && a + 1 < argc) steps = std::stol(argv[++a]);
     if (!std::strcmp(argv[a], "--shape") && a + 1 < argc) shape = argv[++a];
     if (!std::strcmp(argv[a], "--skin") && a + 1 < argc) skin = std::stod(argv[++a]);
+    if (!std::strcmp(argv[a], "--candidate-margin") && a + 1 < argc) margin = std::stod(argv[++a]);
     if (!std::strcmp(argv[a], "--prepare-strain") && a + 1 < argc) prepareStrain = std::stod(argv[++a]);
     if (!std::strcmp(argv[a], "--state") && a + 1 < argc) state = argv[++a];
     if (!std::strcmp(argv[a], "--shapes-only")) shapesOnly = true;
@@ -74,6 +76,7 @@ int main(int argc, char** argv) {
   c.alpha = alpha;
   c.grains = grains;
   c.skin = skin;
+  c.candidate_margin = margin;
   c.mode = "stress";
   c.compress_tol = 0.05;
   c.strain_end = 1e9;
@@ -100,17 +103,21 @@ int main(int argc, char** argv) {
               sim.dt(), 2.0 * static_cast<double>(st.contacts) / grains,
               static_cast<double>(sim.engine().neighbors().pairCount()) / grains);
   const auto b0 = sim.engine().builds();
+  const std::size_t cb0 = sim.engine().shapeForces()->candidates().builds();
   omp_set_num_threads(threads);
   const Timing shaped = timeSteps(sim, steps);
   omp_set_num_threads(1);
   const ShapeLoopStatistics& ss = sim.engine().shapeForces()->shapeStatistics();
   std::printf("  %ld shear steps on %d thread(s): %.0f ns per particle-step (CPU %.0f), %llu neighbour builds, Newton detections "
-              "per grain %.2f, Newton steps per detection %.2f, failures %zu\n",
+              "per grain %.2f, Newton steps per detection %.2f, failures %zu\n"
+              "  candidate list (margin %.3g): %.1f pairs per grain, %zu builds\n",
               steps, threads, shaped.nsPerParticleStep, shaped.cpuNsPerParticleStep,
               static_cast<unsigned long long>(sim.engine().builds() - b0),
               static_cast<double>(ss.detections) / grains,
               ss.detections ? static_cast<double>(ss.newtonIterations) / static_cast<double>(ss.detections) : 0.0,
-              sim.engine().totalNewtonFailures());
+              sim.engine().totalNewtonFailures(), margin,
+              static_cast<double>(sim.engine().shapeForces()->candidates().size()) / grains,
+              sim.engine().shapeForces()->candidates().builds() - cb0);
 
   if (shapesOnly) return 0;
   DemConfig s;

@@ -58,12 +58,14 @@ run_case() {  # label
   [[ "$kind" == r ]] && shape=rod
   local nmin; nmin=$(min_grains "$shape" "$alpha")
   local n=$(( N > nmin ? N : nmin ))
-  local f="$OUT/$label.h5"
+  local f="$OUT/$label.h5" ck="$OUT/$label.checkpoint.h5" resume=()
   if [[ -f "$f" ]]; then echo "$label: $f exists, skipped"; return; fi
+  # a killed run continues from its checkpoint (written every 5 min of wall time)
+  if [[ -f "$ck" ]]; then resume=(--resume "$ck"); echo "$label: resuming from $ck"; fi
   echo "$label: shape $shape alpha $alpha mu $mu N $n ($(date +%T))"
   "$GRANLC" dem --shape "$shape" --alpha "$alpha" --mu "$mu" --grains "$n" --inertial-number 0.1 \
     --strain-end "$GEND" --strain-stats "$GSTATS" --snapshots "$SNAP" --threads "$THREADS" \
-    --checkpoint-interval 0 --out "$f" --quiet > "$OUT/$label.log" 2>&1 \
+    --checkpoint "$ck" --checkpoint-interval 300 "${resume[@]}" --out "$f" --quiet >> "$OUT/$label.log" 2>&1 \
     || echo "$label: FAILED (exit $?, see $OUT/$label.log)"
 }
 

@@ -70,6 +70,10 @@ void DemConfig::describe(ParameterSet& ps) {
          Range{0.0, 0.5, true, false});
   ps.add("dt", dt, "time", "time step (0: automatic from dt-fraction)", Range::nonnegative());
   ps.add("skin", skin, "d", "neighbour-list skin", Range{0.0, 5.0, true, false});
+  ps.add("candidate-margin", candidate_margin, "d",
+         "spheroids/rods: margin of the capsule candidate list (dem/CapsulePairList.hpp); changes the speed only, "
+         "never the trajectory",
+         Range{0.0, 5.0, true, false});
   ps.add("momentum-removal", momentum_removal, "remove the mean peculiar velocity every step");
   ps.add("seed", seed, "1", "random seed (insertion, orientations)", Range::atLeast(0));
   ps.add("threads", threads, "1", "OpenMP threads of the force loop", Range::closed(1, 256));
@@ -108,7 +112,7 @@ void DemConfig::validate() const {
 
 bool DemConfig::isRunControlKey(const std::string& key) {
   static const std::set<std::string> keys = {"resume", "checkpoint", "checkpoint-interval", "stop-after-steps",
-                                             "threads", "dump", "dump-every"};
+                                             "threads", "dump", "dump-every", "candidate-margin"};
   if (keys.count(key) != 0) return true;
   static const std::set<std::string> analysis = [] {
     MeasurementConfig m;

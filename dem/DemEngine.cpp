@@ -11,7 +11,7 @@ DemEngine::DemEngine(Particles particles, const LeesEdwardsBox& box, const Hertz
       options_(options),
       list_(options.skin),
       forces_(contact),
-      shapeForces_(p_.shaped() ? std::make_unique<ShapeForceLoop>(contact, options.shapeContact) : nullptr),
+      shapeForces_(p_.shaped() ? std::make_unique<ShapeForceLoop>(contact, options.shapeContact, options.candidateMargin) : nullptr),
       verlet_(p_.shaped() ? static_cast<const RotationIntegrator&>(noSquish_)
                           : static_cast<const RotationIntegrator&>(rotation_)) {
   if (p_.shaped()) NoSquishRotation::validate(p_);

@@ -36,6 +36,8 @@ class DemEngine {
     double skin = 0.3;
     bool momentumRemoval = true;
     ShapeContactOptions shapeContact;  // used only for shaped grains
+    // shaped grains: margin of the candidate list (CapsulePairList) [d]; speed only
+    double candidateMargin = ShapeForceLoop::kDefaultCandidateMargin;
   };
 
   DemEngine(Particles particles, const LeesEdwardsBox& box, const HertzMindlinContact::Params& contact,

@@ -35,7 +35,7 @@ ShapeContactOptions shapeOptions(const DemConfig& c) {
 }
 
 DemEngine::Options engineOptions(const DemConfig& c, double dt) {
-  DemEngine::Options o{dt, c.skin, c.momentum_removal, shapeOptions(c)};
+  DemEngine::Options o{dt, c.skin, c.momentum_removal, shapeOptions(c), c.candidate_margin};
   return o;
 }
 

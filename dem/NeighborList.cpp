@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "core/Error.hpp"
+#include "dem/AffineMotion.hpp"
 #include "dem/LeesEdwardsBox.hpp"
 #include "dem/Particles.hpp"
 
@@ -128,26 +129,16 @@ void NeighborList::buildFrom(const std::vector<Vec3>& x, const std::vector<doubl
 bool NeighborList::needsRebuild(const Particles& p, const LeesEdwardsBox& box) const {
   const std::size_t n = p.size();
   if (offsets_.empty() || xAtBuild_.size() != n) return true;
-  const Vec3& L = box.lengths();
-  const Vec3 scale = L.cwiseQuotient(lengthsAtBuild_);
-  // The shift scales with Lx under an affine remap (LeesEdwardsBox::remapLengths).
-  const double dShift = box.shift() - shiftAtBuild_ * scale.x();
-  const double eps = std::abs(dShift) / lengthsAtBuild_.y() + (scale.array() - 1.0).abs().maxCoeff();
-  const double budget = skin_ - eps * (2.0 * maxRadius_ + skin_);  // allowed 2 max|u|
+  const AffineMotion motion(lengthsAtBuild_, shiftAtBuild_, box);
+  const double budget = skin_ - motion.strain() * (2.0 * maxRadius_ + skin_);  // allowed 2 max|u|
   if (budget <= 0.0) return true;
   const double limit2 = 0.25 * budget * budget;
-  const double invLyB = 1.0 / lengthsAtBuild_.y();
-  const Vec3 half = 0.5 * L;
   const long nn = static_cast<long>(n);
   bool moved = false;
 #pragma omp parallel for schedule(static) reduction(|| : moved) if (nn > 512)
   for (long ii = 0; ii < nn; ++ii) {
     const auto i = static_cast<std::size_t>(ii);
-    const Vec3& xb = xAtBuild_[i];
-    Vec3 d(p.x[i].x() - (xb.x() * scale.x() + (xb.y() * invLyB - 0.5) * dShift), p.x[i].y() - xb.y() * scale.y(),
-           p.x[i].z() - xb.z() * scale.z());
-    if (std::abs(d.y()) > half.y() || std::abs(d.x()) > half.x() || std::abs(d.z()) > half.z()) box.minimumImage(d);
-    moved = moved || d.squaredNorm() > limit2;
+    moved = moved || motion.peculiar(p.x[i], xAtBuild_[i]).squaredNorm() > limit2;
   }
   return moved;
 }

@@ -15,12 +15,10 @@
 // at least twice the cutoff (one image per pair); a smaller box is an InputError.
 //
 // Validity (needsRebuild): between builds the grains are compared with the affine
-// motion predicted from the build — each coordinate scaled by L/L_build (the barostat's
-// and the compression's affine remaps), x displaced by (y_build/Ly_build − 1/2) ΔS with
-// ΔS the change of the unwrapped LE shift (LeesEdwardsBox::shift) — and the list is
-// rebuilt when
+// motion predicted from the build (AffineMotion: the barostat's and the compression's
+// remaps and the Lees–Edwards streaming) and the list is rebuilt when
 //     2 max|peculiar displacement| + ε (2 r_max + skin) > skin,
-// ε = |ΔS|/Ly_build + max_α |L_α/L_α,build − 1| bounding the affine strain since the build.
+// ε = AffineMotion::strain() bounding the affine strain since the build.
 // That bound guarantees that no pair outside the list can have come into contact (the
 // affine strain changes a distance r by at most ε r). A change of N forces a rebuild.
 //

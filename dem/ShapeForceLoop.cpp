@@ -14,8 +14,9 @@
 
 namespace granlc::dem {
 
-ShapeForceLoop::ShapeForceLoop(const HertzMindlinContact::Params& params, const ShapeContactOptions& options)
-    : law_(params), contact_(options) {
+ShapeForceLoop::ShapeForceLoop(const HertzMindlinContact::Params& params, const ShapeContactOptions& options,
+                               double candidateMargin)
+    : law_(params), contact_(options), candidates_(candidateMargin) {
   history_.enableWarmStarts();
 }
 
@@ -37,7 +38,6 @@ void ShapeForceLoop::compute(Particles& p, const LeesEdwardsBox& box, const Pair
     buffers_[t].force.resize(n);
     buffers_[t].torque.resize(n);
   }
-  const std::uint32_t* offsets = list.offsets;
   const std::uint32_t* nbr = list.neighbors;
   const long rows = static_cast<long>(list.rows);
   // Body → lab rotations once per grain and step (each grain is in ≈ 30 prefilter tests per
@@ -51,6 +51,10 @@ void ShapeForceLoop::compute(Particles& p, const LeesEdwardsBox& box, const Pair
   }
   const Mat3* rot = rotation_.data();
   const bool prefilter = contact_.options().usePrefilter;
+  // the pairs whose widened capsules overlap (all listed pairs without the prefilter)
+  candidates_.update(p, rot, box, list, history_, !prefilter);
+  const std::uint32_t* offsets = candidates_.offsets().data();
+  const std::uint32_t* slot = candidates_.slots().data();
   const HertzMindlinContact& law = law_;
   const ShapeContact& detector = contact_;
   ContactHistory& hist = history_;
@@ -80,7 +84,8 @@ void ShapeForceLoop::compute(Particles& p, const LeesEdwardsBox& box, const Pair
       const Vec3 xi = x[i];
       const double ri = r[i];
       Vec3 fi = Vec3::Zero(), ti = Vec3::Zero();
-      for (std::uint32_t k = offsets[i]; k < offsets[i + 1]; ++k) {
+      for (std::uint32_t e = offsets[i]; e < offsets[i + 1]; ++e) {
+        const std::uint32_t k = slot[e];  // slot of the neighbour list (and the history)
         const std::size_t j = nbr[k];
         Vec3 d = x[j] - xi;
         int images = 0;

@@ -1,7 +1,9 @@
 #pragma once
 // The contact force loop for non-spherical grains (spheroids, superellipsoid rods;
-// docs/dem-shapes.md): zero forces and torques, then for every pair of the neighbour half
-// list (bounding spheres + skin): ShapeContact::detect (ShapePrefilter bounding spheres and
+// docs/dem-shapes.md): zero forces and torques, then for every candidate pair — the pairs
+// of the neighbour half list (bounding spheres + skin) whose capsules widened by
+// candidateMargin overlap (CapsulePairList; the same result as visiting every listed
+// pair, bit for bit) — : ShapeContact::detect (ShapePrefilter bounding spheres and
 // capsules, then the common-normal Newton, warm-started from the contact history) →
 // HertzMindlinContact (the same law as the sphere loop) → force on j and −force on i,
 // torques with the lever arms; per-step statistics including the Newton failures.
@@ -21,6 +23,7 @@
 #include <cstddef>
 #include <vector>
 
+#include "dem/CapsulePairList.hpp"
 #include "dem/ContactForceLoop.hpp"
 #include "dem/ContactHistory.hpp"
 #include "dem/HertzMindlinContact.hpp"
@@ -43,7 +46,10 @@ struct ShapeLoopStatistics {
 
 class ShapeForceLoop {
  public:
-  ShapeForceLoop(const HertzMindlinContact::Params& params, const ShapeContactOptions& options);
+  // candidateMargin [d]: CapsulePairList margin (only speed depends on it).
+  static constexpr double kDefaultCandidateMargin = 0.15;  // = DemConfig::candidate_margin
+  ShapeForceLoop(const HertzMindlinContact::Params& params, const ShapeContactOptions& options,
+                 double candidateMargin = kDefaultCandidateMargin);
 
   // One step: needs p.shaped() (Particles::setShapes). As ContactForceLoop::compute.
   void compute(Particles& p, const LeesEdwardsBox& box, const NeighborList& list, double dt);
@@ -58,6 +64,7 @@ class ShapeForceLoop {
 
   const HertzMindlinContact& law() const { return law_; }
   const ShapeContact& detector() const { return contact_; }
+  const CapsulePairList& candidates() const { return candidates_; }
   ContactHistory& history() { return history_; }
   const ContactHistory& history() const { return history_; }
 
@@ -71,6 +78,7 @@ class ShapeForceLoop {
   HertzMindlinContact law_;
   ShapeContact contact_;
   ContactHistory history_;
+  CapsulePairList candidates_;
   std::vector<ThreadBuffer> buffers_;
   std::vector<Mat3> rotation_;  // body → lab of every grain, this step
   ContactStatistics stats_;
