@@ -164,6 +164,34 @@ TEST(CalibrationTable, RejectsOtherFiles) {
   std::filesystem::remove(path);
 }
 
+// The table the README's main command uses (data/README.md) is part of the checkout (it
+// once was not: *.h5 was ignored) and is what the issue asks of it: spheroids, >= 5 friction
+// values per aspect ratio in its phi table, the runs it came from recorded, and closures at
+// the main command's point (alpha 3, mu_p 0.01).
+TEST(CalibrationTable, ShippedTableIsCompleteAndReadable) {
+  const std::string path = std::string(GRANLC_SOURCE_DIR) + "/data/calibration-spheroids.h5";
+  ASSERT_TRUE(std::filesystem::exists(path)) << path << " missing from the checkout";
+  const CalibrationTable t = CalibrationTable::read(path);
+  EXPECT_EQ(t.shape, "spheroid");
+  ASSERT_GE(t.entries.size(), 3u);
+  for (const AspectRatioCalibration& a : t.entries) {
+    std::size_t mus = 0;
+    for (const auto& row : t.phiTable) mus += std::abs(row.alpha - a.alpha) < 1e-12 ? 1u : 0u;
+    EXPECT_GE(mus, 5u) << "alpha " << a.alpha;
+  }
+  EXPECT_EQ(t.runs.size(), t.phiTable.size());
+  for (const RunRecord& r : t.runs) EXPECT_FALSE(r.path.empty());
+  EXPECT_LE(t.alphaMin(), 3.0);
+  EXPECT_GE(t.alphaMax(), 3.0);
+  granlc::solver::SolveConfig cfg;
+  cfg.alpha = 3.0;
+  cfg.mu = 0.01;
+  t.apply(cfg, false);
+  EXPECT_FALSE(cfg.uncalibrated());
+  EXPECT_GT(cfg.phi, 0.5);
+  EXPECT_LT(cfg.phi, 0.75);
+}
+
 // ---- `granlc calibrate` end to end, on synthetic DEM run files --------------------------
 
 #include <fstream>
