@@ -60,7 +60,7 @@ inline void sincCos(double x, double& sc, double& c) {
 // Runs f(i) for i in [begin, end): OpenMP (static schedule) from kParallelThreshold grains
 // up, a plain loop below (no OpenMP call at all). Every grain is updated independently, so
 // the result does not depend on the thread count.
-constexpr std::int64_t kParallelThreshold = 2048;
+constexpr std::int64_t kParallelThreshold = 256;  // ≈ 0.2 µs per grain: worth a fork from a few hundred
 
 template <class F>
 void forEach(std::size_t begin, std::size_t end, const F& f) {

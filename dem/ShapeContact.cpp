@@ -232,8 +232,11 @@ Outcome solveCommonNormal(const PairFrame& P, CommonNormal& c, int maxIt, double
     }
     const double dd = m11 * m22 - m12 * m12;
     double s1 = -(m22 * g) / dd, s2 = (m12 * g) / dd;
-    const double len = std::hypot(s1, s2);  // trust region: at most 0.5 rad per step
-    if (len > 0.5) s1 *= 0.5 / len, s2 *= 0.5 / len;
+    const double len2 = s1 * s1 + s2 * s2;  // trust region: at most 0.5 rad per step
+    if (len2 > 0.25) {
+      const double len = std::isfinite(len2) ? std::sqrt(len2) : std::hypot(s1, s2);  // hypot: no overflow
+      s1 *= 0.5 / len, s2 *= 0.5 / len;
+    }
     ++iterations;
     if (!std::isfinite(s1) || !std::isfinite(s2)) return Outcome::NonFinite;
     // backtracking: accept a decrease of φ or of the residual |G_t|

@@ -1,10 +1,10 @@
 #pragma once
 // The contact force loop for non-spherical grains (spheroids, superellipsoid rods;
-// docs/dem-shapes.md): zero forces and torques, then for every candidate pair — the pairs
-// of the neighbour half list (bounding spheres + skin) whose capsules widened by
-// candidateMargin overlap (CapsulePairList; the same result as visiting every listed
-// pair, bit for bit) — : ShapeContact::detect (ShapePrefilter bounding spheres and
-// capsules, then the common-normal Newton, warm-started from the contact history) →
+// docs/dem-shapes.md): zero forces and torques, then for every candidate pair (the pairs
+// of the neighbour half list whose capsules, widened by candidateMargin, overlap:
+// CapsulePairList; bit for bit the result of visiting every listed pair): ShapeContact::detect
+// (ShapePrefilter bounding spheres and capsules, then the common-normal Newton,
+// warm-started from the contact history) →
 // HertzMindlinContact (the same law as the sphere loop) → force on j and −force on i,
 // torques with the lever arms; per-step statistics including the Newton failures.
 //

@@ -274,13 +274,9 @@ bool Superellipsoid::rayExit(const Vec3& origin, const Vec3& dir, double& s) con
   return false;
 }
 
-Vec3 Superellipsoid::supportPoint(const Vec3& n) const {
+Vec3 Superellipsoid::supportPointGeneral(const Vec3& n) const {
   // The shape is the unit ball of the norm N(X) = ‖(‖(x, y)‖_p / a, z/c)‖_q, so the support
   // point is ∇N*(n) with the dual norm N*(n) = ‖(a ‖(n_x, n_y)‖_{p'}, c n_z)‖_{q'}.
-  if (quadratic_) {
-    const Vec3 m(a_ * a_ * n.x(), a_ * a_ * n.y(), c_ * c_ * n.z());
-    return m / std::sqrt(n.dot(m));
-  }
   const double p = n2_, q = n1_, pd = p / (p - 1.0), qd = q / (q - 1.0);
   const double ax = std::abs(n.x()), ay = std::abs(n.y()), az = std::abs(n.z());
   const double r = std::pow(std::pow(ax, pd) + std::pow(ay, pd), 1.0 / pd);
@@ -296,14 +292,7 @@ Vec3 Superellipsoid::supportPoint(const Vec3& n) const {
   return X;
 }
 
-Mat3 Superellipsoid::supportHessian(const Vec3& n) const {
-  if (quadratic_) {  // h = √(nᵀMn), M = diag(a², a², c²): ∇²h = (M − p pᵀ)/h
-    const Vec3 m(a_ * a_ * n.x(), a_ * a_ * n.y(), c_ * c_ * n.z());
-    const double h = std::sqrt(n.dot(m));
-    Mat3 W = -(m * m.transpose()) / (h * h * h);
-    W.diagonal() += Vec3(a_ * a_, a_ * a_, c_ * c_) / h;
-    return W;
-  }
+Mat3 Superellipsoid::supportHessianGeneral(const Vec3& n) const {
   if (!n2Two_) {  // central differences of the support point (0-homogeneous in n)
     const double step = 1e-6;
     Mat3 W;
@@ -317,7 +306,7 @@ Mat3 Superellipsoid::supportHessian(const Vec3& n) const {
   // n2 = 2: h(n) = N(U, V) = (U^q + V^q)^{1/q} with U = a ρ, V = c|n_z|, ρ = |(n_x, n_y)|,
   // q = n1/(n1 − 1); U and V floored at 1e-9 N where the radius of curvature is infinite.
   const double q = n1_ / (n1_ - 1.0);
-  const double rho = std::hypot(n.x(), n.y());
+  const double rho = std::sqrt(n.x() * n.x() + n.y() * n.y());  // |n| = 1: no overflow
   const double U0 = a_ * rho, V0 = c_ * std::abs(n.z());
   const double N = std::pow(std::pow(U0, q) + std::pow(V0, q), 1.0 / q);
   const double U = std::max(U0, 1e-9 * N), V = std::max(V0, 1e-9 * N);

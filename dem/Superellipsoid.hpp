@@ -13,6 +13,8 @@
 // F + 1 is homogeneous of degree n1, so the ray from the centre in direction e meets the
 // surface at distance (F(e) + 1)^{−1/n1}. Both exponents must be ≥ 2 (F is then C¹ with
 // a bounded Hessian and convex). Lengths in units of d (DESIGN.md §2), density ρ.
+#include <cmath>
+
 #include "dem/Vec3.hpp"
 
 namespace granlc::dem {
@@ -59,7 +61,14 @@ class Superellipsoid {
   bool rayExit(const Vec3& origin, const Vec3& dir, double& s) const;
   // Surface point with outward normal n (unit, body frame): the support point, maximising
   // n·X over the shape (closed form for spheroids, Newton on the normal map otherwise).
-  Vec3 supportPoint(const Vec3& n) const;
+  // (The spheroid forms are inline: the contact Newton calls them several times per step.)
+  Vec3 supportPoint(const Vec3& n) const {
+    if (quadratic_) {
+      const Vec3 m(a_ * a_ * n.x(), a_ * a_ * n.y(), c_ * c_ * n.z());
+      return m / std::sqrt(n.dot(m));
+    }
+    return supportPointGeneral(n);
+  }
   // Support function h(n) = max n·X over the shape (= n·supportPoint(n)) for unit n.
   double supportValue(const Vec3& n) const { return n.dot(supportPoint(n)); }
   // Hessian of the support function at unit n: the tensor of principal radii of curvature
@@ -67,7 +76,16 @@ class Superellipsoid {
   // central differences of supportPoint otherwise. Where a principal curvature vanishes
   // (a rod's flank along its axis, its flat end) the radius is infinite; it is then
   // returned large but finite (the floor of docs/shapes.md).
-  Mat3 supportHessian(const Vec3& n) const;
+  Mat3 supportHessian(const Vec3& n) const {
+    if (quadratic_) {  // h = √(nᵀMn), M = diag(a², a², c²): ∇²h = (M − p pᵀ)/h
+      const Vec3 m(a_ * a_ * n.x(), a_ * a_ * n.y(), c_ * c_ * n.z());
+      const double h = std::sqrt(n.dot(m));
+      Mat3 W = -(m * m.transpose()) / (h * h * h);
+      W.diagonal() += Vec3(a_ * a_, a_ * a_, c_ * c_) / h;
+      return W;
+    }
+    return supportHessianGeneral(n);
+  }
 
   // Curvatures at a body-frame surface point (from ∇F and the Hessian, Goldman 2005).
   Curvatures curvatures(const Vec3& X) const;
@@ -87,6 +105,8 @@ class Superellipsoid {
 
  private:
   void computeProperties();
+  Vec3 supportPointGeneral(const Vec3& n) const;   // n1, n2 not both 2
+  Mat3 supportHessianGeneral(const Vec3& n) const;
   // the axial (x, y) part w = (|x|^{n2} + |y|^{n2})^{n1/n2} / a^{n1} and its derivatives
   double radialPart(double x, double y, double* gx, double* gy, double* hxx, double* hxy,
                     double* hyy) const;
