@@ -12,7 +12,9 @@
 // options and build; a mismatching file is refused by the checkpoint reader).
 //
 //   bench_dem_shapes [--alpha A] [--grains N] [--steps S] [--shape spheroid|rod] [--skin S]
-//                    [--candidate-margin M]
+//                    [--candidate-margin M] [--from-run CHECKPOINT]
+// --from-run: time the state of a `granlc dem` checkpoint (e.g. a dense validation run,
+// bench/dem_validation.sh) with that run's own configuration instead of preparing one.
 //                    [--prepare-strain G] [--state FILE] [--shapes-only] [--threads T]
 // (--threads: OpenMP threads of the timed shear steps; preparation and spheres use one)
 #include <omp.h>
@@ -26,6 +28,7 @@
 #include <memory>
 #include <string>
 
+#include "core/ParameterSet.hpp"
 #include "dem/Checkpoint.hpp"
 #include "dem/DemConfig.hpp"
 #include "dem/DemSimulation.hpp"
@@ -52,7 +55,7 @@ Timing timeSteps(DemSimulation& sim, long steps) {
 
 int main(int argc, char** argv) {
   double alpha = 5.0, skin = 0.3, prepareStrain = 2.0, margin = DemConfig{}.candidate_margin;
-  std::string state;
+  std::string state, fromRun;
   bool shapesOnly = false;
   int threads = 1;
   int grains = 2000;
@@ -65,6 +68,7 @@ int main(int argc, char** argv) {
     if (!std::strcmp(argv[a], "--shape") && a + 1 < argc) shape = argv[++a];
     if (!std::strcmp(argv[a], "--skin") && a + 1 < argc) skin = std::stod(argv[++a]);
     if (!std::strcmp(argv[a], "--candidate-margin") && a + 1 < argc) margin = std::stod(argv[++a]);
+    if (!std::strcmp(argv[a], "--from-run") && a + 1 < argc) fromRun = argv[++a];
     if (!std::strcmp(argv[a], "--prepare-strain") && a + 1 < argc) prepareStrain = std::stod(argv[++a]);
     if (!std::strcmp(argv[a], "--state") && a + 1 < argc) state = argv[++a];
     if (!std::strcmp(argv[a], "--shapes-only")) shapesOnly = true;
@@ -84,8 +88,23 @@ int main(int argc, char** argv) {
   c.snapshots = 0;
   const auto w0 = std::chrono::steady_clock::now();
   std::unique_ptr<DemSimulation> simp;
-  const bool resume = !state.empty() && std::filesystem::exists(state);
-  if (resume) {
+  const bool resume = !fromRun.empty() || (!state.empty() && std::filesystem::exists(state));
+  if (!fromRun.empty()) {  // the run's configuration, as stored in its checkpoint
+    const CheckpointData ck = Checkpoint::read(fromRun);
+    DemConfig rc;
+    granlc::ParameterSet ps("dem");
+    rc.describe(ps);
+    for (const auto& [key, text] : ck.config)
+      if (ps.find(key)) ps.set(key, text);
+    rc.candidate_margin = margin;
+    rc.threads = 1;
+    c = rc;
+    alpha = c.alpha;
+    grains = c.grains;
+    skin = c.skin;
+    shape = c.shape;
+    simp = std::make_unique<DemSimulation>(c, ck);
+  } else if (resume) {
     simp = std::make_unique<DemSimulation>(c, Checkpoint::read(state));
   } else {
     simp = std::make_unique<DemSimulation>(c);

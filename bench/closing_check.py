@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """Closing check of the DEM -> calibration -> continuum chain (issue 5).
 
-Usage: bench/closing_check.py [CALIBRATION.h5]   (default data/calibration-spheroids.h5)
+Usage: bench/closing_check.py [CALIBRATION.h5] [--samples K] [--seed S] [--granlc PATH]
+       (default data/calibration-spheroids.h5)
 
 Reads a file written by `granlc calibrate` (with --compare-model true, the default): for
 every run it holds the DEM observables and the steady state of the calibrated continuum
@@ -16,8 +17,22 @@ match within |dS2| <= 0.03 and |d eta| <= 3 deg (PASS / FAIL); a tumbling or wag
 S2 and eta are a snapshot, shown with its status. Elsewhere the same figures are reported (INFO). Then
 the two-state sharpness k per alpha and the tube-model exponents -nu with their 95 % intervals.
 Exit status 1 if a screening point fails or there is no screening point, 2 on bad input.
+
+--samples K (robustness of the screening-regime verdicts to the calibration's own
+uncertainty): for every screening point, K draws of the six drive coefficients
+(c0, c2, s2 at low and high friction) from the normal distribution of the joint switch fit
+(/calibration/closures/drive_covariance; calibration/DriveSwitchFit.hpp), every other
+closure as tabulated; each draw is solved as the table's model is (`granlc solve`, the run's
+phi, the DEM's director as the start, tail-tol 1e-6, l-max 128) and judged by the same
+bounds. Prints per point the fraction of draws that pass, that are not steady, and the
+spread of dS2 and d eta. Informational: the exit status is that of the table itself.
 """
+import json
+import os
+import shutil
+import subprocess
 import sys
+import tempfile
 
 try:
     import h5py
@@ -33,8 +48,110 @@ def value(g, name):
     return float(g[name][()]) if name in g else float("nan")
 
 
+def tabulated(cal, alpha):
+    """Per-alpha closures of the table at a tabulated alpha (index, dict) or None."""
+    alphas = cal["alpha"][()]
+    hits = [i for i, a in enumerate(alphas) if abs(a - alpha) <= 1e-9 * max(1.0, abs(a))]
+    if not hits:
+        return None
+    i = hits[0]
+    c = {k: float(cal[f"closures/{k}"][()][i]) for k in
+         ("c0_low", "c2_low", "s2_low", "c0_high", "c2_high", "s2_high", "cd_low", "cd_high", "nu_low", "nu_high")}
+    c["mu_t"] = float(cal["two_state/mu_t"][()][i])
+    c["k"] = float(cal["two_state/k"][()][i])
+    return i, c
+
+
+def solve_model(granlc, g, clos, shape, scratch):
+    """The calibrated model at run g's (alpha, mu_p, phi) with closures clos, as the table's own."""
+    a, mu, phi, eta = value(g, "alpha"), value(g, "mu"), value(g, "phi"), value(g, "eta_deg")
+    args = [granlc, "solve", "--shape", shape, "--alpha", repr(a), "--mu", repr(mu), "--phi", repr(phi),
+            "--drive", "empirical", "--diffusivity", "tube", "--friction-switch", "true",
+            "--mu-t", repr(clos["mu_t"]), "--k", repr(clos["k"]),
+            "--initial-angle", repr(max(-89.0, min(89.0, eta))), "--tail-tol", "1e-6", "--l-max", "128",
+            "--out", scratch, "--json", "--quiet"]
+    for k in ("c0_low", "c2_low", "s2_low", "c0_high", "c2_high", "s2_high", "cd_low", "cd_high", "nu_low", "nu_high"):
+        args += ["--" + k.replace("_", "-"), repr(clos[k])]
+    p = subprocess.run(args, capture_output=True, text=True)
+    if p.returncode != 0:
+        return {"status": f"error {p.returncode}: {p.stderr.strip()[-200:]}"}
+    return json.loads(p.stdout)
+
+
+def robustness(cal, rows, samples, seed, granlc):
+    shape = cal.attrs.get("shape", "spheroid")
+    shape = shape.decode() if isinstance(shape, bytes) else str(shape)
+    if "closures/drive_covariance" not in cal:
+        print("robustness: this table has no /calibration/closures/drive_covariance (calibrate again)")
+        return
+    cov_all = cal["closures/drive_covariance"][()]
+    rng = np.random.default_rng(seed)
+    scratch = os.path.join(tempfile.mkdtemp(prefix="granlc-closing-"), "model.h5")
+    names = ("c0_low", "c2_low", "s2_low", "c0_high", "c2_high", "s2_high")
+    print(f"robustness of the screening verdicts: {samples} draws per point of (c0, c2, s2)_low,high from the "
+          f"switch fit's joint covariance (seed {seed})")
+    print(f"{'alpha':>5} {'mu_p':>7} {'pass':>6} {'unsteady':>8} {'dS2 median [5%, 95%]':>28} "
+          f"{'d eta median [5%, 95%]':>28}")
+    for g in rows:
+        a, mu = value(g, "alpha"), value(g, "mu")
+        if not (a >= 3.0 and mu <= 0.1):
+            continue
+        t = tabulated(cal, a)
+        if t is None:
+            print(f"{a:5.2f} {mu:7.3g}  alpha not tabulated: skipped")
+            continue
+        i, clos = t
+        mean = np.array([clos[n] for n in names])
+        w, v = np.linalg.eigh(0.5 * (cov_all[i] + cov_all[i].T))
+        root = v * np.sqrt(np.clip(w, 0.0, None))
+        ok = unsteady = 0
+        ds2s, detas = [], []
+        for _ in range(samples):
+            x = mean + root @ rng.standard_normal(6)
+            c = dict(clos)
+            c.update({n: float(x[j]) for j, n in enumerate(names)})
+            r = solve_model(granlc, g, c, shape, scratch)
+            if r.get("status") != "steady":
+                unsteady += 1
+                continue
+            ds2, deta = r["S2"] - value(g, "S2"), r["eta_deg"] - value(g, "eta_deg")
+            ds2s.append(ds2)
+            detas.append(deta)
+            ok += abs(ds2) <= DS2_MAX and abs(deta) <= DETA_MAX
+        q = lambda z: (f"{np.median(z):+.3f} [{np.percentile(z, 5):+.3f}, {np.percentile(z, 95):+.3f}]"
+                       if z else "n/a")
+        print(f"{a:5.2f} {mu:7.3g} {ok / samples:6.1%} {unsteady / samples:8.1%} {q(ds2s):>28} {q(detas):>28}")
+    shutil.rmtree(os.path.dirname(scratch), ignore_errors=True)
+    print()
+
+
 def main():
-    path = sys.argv[1] if len(sys.argv) > 1 else "data/calibration-spheroids.h5"
+    argv = sys.argv[1:]
+    samples, seed = 0, 1
+    granlc = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "build", "granlc")
+    rest = []
+    try:
+        while argv:
+            a = argv.pop(0)
+            if a == "--samples":
+                samples = int(argv.pop(0))
+            elif a == "--seed":
+                seed = int(argv.pop(0))
+            elif a == "--granlc":
+                granlc = argv.pop(0)
+            else:
+                rest.append(a)
+    except (IndexError, ValueError):
+        print("closing_check: --samples K and --seed S take an integer, --granlc a path", file=sys.stderr)
+        return 2
+    if samples < 0:
+        print(f"closing_check: --samples must be >= 0, got {samples}", file=sys.stderr)
+        return 2
+    if samples > 0 and not os.access(granlc, os.X_OK):
+        print(f"closing_check: --samples needs the granlc binary; not found at {granlc} (use --granlc PATH)",
+              file=sys.stderr)
+        return 2
+    path = rest[0] if rest else "data/calibration-spheroids.h5"
     try:
         f = h5py.File(path, "r")
     except OSError as e:
@@ -92,6 +209,8 @@ def main():
               f"[{-t['nu_hi'][0]:.3f}, {-t['nu_lo'][0]:.3f}], C_D = {t['cd'][0]:.3g}   "
               f"(paper: {'-2.2' if side == 'low' else '-1.41'})")
     print()
+    if samples > 0:
+        robustness(cal, rows, samples, seed, granlc)
     if screening == 0:
         print("no screening-regime point (alpha >= 3, mu_p <= 0.1) in this calibration: nothing to check")
         return 1

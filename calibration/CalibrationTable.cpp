@@ -79,6 +79,13 @@ void CalibrationTable::write(io::H5Output& out) const {
     writeEstimates(out, kRoot + "/closures/" + c + "_low", lo);
     writeEstimates(out, kRoot + "/closures/" + c + "_high", hi);
   }
+  if (std::all_of(entries.begin(), entries.end(), [](const auto& e) { return e.driveCovariance.size() == 36; })) {
+    std::vector<double> cov;
+    for (const auto& e : entries) cov.insert(cov.end(), e.driveCovariance.begin(), e.driveCovariance.end());
+    out.write(kRoot + "/closures/drive_covariance", cov, {entries.size(), 6, 6});
+    out.attribute(kRoot + "/closures/drive_covariance", "order",
+                  std::string("c0_low, c2_low, s2_low, c0_high, c2_high, s2_high"));
+  }
   for (const auto& [name, t] : {std::pair{"low", &tubeLow}, std::pair{"high", &tubeHigh}}) {
     const std::string g = kRoot + "/tube/" + name;
     writeEstimates(out, g + "/cd", {t->cd});
@@ -136,6 +143,14 @@ CalibrationTable CalibrationTable::read(const std::string& path) {
       t.entries[i].low[c] = lo[i];
       t.entries[i].high[c] = hi[i];
     }
+  }
+  if (in.exists(kRoot + "/closures/drive_covariance")) {
+    const auto cov = in.readDoubles(kRoot + "/closures/drive_covariance");
+    if (cov.size() != 36 * alpha.size())
+      throw InputError(path + ": /calibration/closures/drive_covariance is not n_alpha x 6 x 6");
+    for (std::size_t i = 0; i < alpha.size(); ++i)
+      t.entries[i].driveCovariance.assign(cov.begin() + static_cast<std::ptrdiff_t>(36 * i),
+                                          cov.begin() + static_cast<std::ptrdiff_t>(36 * (i + 1)));
   }
   for (const auto& [name, tp] : {std::pair{"low", &t.tubeLow}, std::pair{"high", &t.tubeHigh}}) {
     const std::string g = kRoot + "/tube/" + name;

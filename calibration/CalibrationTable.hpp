@@ -26,6 +26,8 @@
 //   alpha
 //   two_state/{omega_0,omega_inf,mu_t,k}{,_err,_lo,_hi}
 //   closures/{c0,c2,s2,cd,nu}_{low,high}{,_err,_lo,_hi}
+//   closures/drive_covariance  [n_α × 6 × 6] (AspectRatioCalibration::driveCovariance;
+//       optional on reading)
 //   tube/{low,high}/{cd,nu}{,_err,_lo,_hi}, tube/{low,high}/points
 //   phi_table/{alpha,mu,phi,phi_err}
 //   runs/<NNN>/path, config_toml (strings), and scalars alpha, mu, phi, S2, eta_deg, r,
@@ -53,6 +55,11 @@ struct AspectRatioCalibration {
   Estimate omega0, omegaInf, muT, k;     // two-state fit of ω̃(μp)
   std::map<std::string, Estimate> low;   // c0, c2, s2, cd, nu at μp → 0
   std::map<std::string, Estimate> high;  // ... at μp → ∞
+  // Joint covariance of the drive switch fit (calibration/DriveSwitchFit.hpp), 6 × 6
+  // row-major in the order c0_low, c2_low, s2_low, c0_high, c2_high, s2_high (the
+  // combinations the low-friction runs fix sharply are only visible here, not in the
+  // standard errors); empty when not known (tables written before it was stored).
+  std::vector<double> driveCovariance;
 };
 
 struct TubeCalibration {

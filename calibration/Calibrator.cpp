@@ -125,7 +125,9 @@ CalibrationTable Calibrator::calibrate(const std::vector<RunSummary>& runs) {
         L = solver::SmoluchowskiSolver(probe).solve().L;
       }
       base.L = L;
-      DriveFit fit(base);
+      DriveFit::Options fo;
+      fo.profileOffset = options_.profileOffset;
+      DriveFit fit(base, fo);
       drive[i] = fit.fit(p, st);
       log(fmt::format("{}: alpha {:g}, mu {:g}: c0 = {:.4f} +- {:.4f}, c2 = {:.4f} +- {:.4f}, s2 = {:.4f} +- {:.4f} "
                       "(L = {}, chi2/dof = {:.3g}, {} solves)",
@@ -178,6 +180,15 @@ CalibrationTable Calibrator::calibrate(const std::vector<RunSummary>& runs) {
     for (const std::string c : {"c0", "c2", "s2"}) {
       a.low[c] = estimateOf(sf.fit, c + "_low");
       a.high[c] = estimateOf(sf.fit, c + "_high");
+    }
+    // joint covariance in the table's order (names of sf.fit: c0_low, c2_low, s2_low, c0_high, ...)
+    {
+      const std::vector<std::string> order = {"c0_low", "c2_low", "s2_low", "c0_high", "c2_high", "s2_high"};
+      std::vector<Eigen::Index> at;
+      for (const auto& name : order) at.push_back(static_cast<Eigen::Index>(sf.fit.index(name)));
+      a.driveCovariance.resize(36);
+      for (std::size_t r = 0; r < 6; ++r)
+        for (std::size_t c = 0; c < 6; ++c) a.driveCovariance[6 * r + c] = sf.fit.covariance(at[r], at[c]);
     }
     t.entries.push_back(a);
   }
@@ -277,6 +288,10 @@ CalibrationTable Calibrator::calibrate(const std::vector<RunSummary>& runs) {
       v[c + "_err"] = drive[i].error(c);
     }
     v["drive_chi2_dof"] = drive[i].reducedChi2();
+    if (options_.profileOffset) {
+      v["omega_offset"] = drive[i].value("offset");
+      v["omega_offset_err"] = drive[i].error("offset");
+    }
     v["S2eq"] = d.S2eq;
     v["Pi"] = d.Pi ? *d.Pi : NAN;
     v["Pe"] = d.Pe;

@@ -40,6 +40,8 @@ struct CalibratorOptions {
   bool fitDirector = true;
   double directorS2ErrorFloor = 0.005;  // floors of the S2 and η errors (block errors of
   double directorEtaErrorFloor = 0.5;   // short runs are optimistic); η in degrees
+  // drive fits with a free offset of the profile (DriveFit::Options::profileOffset)
+  bool profileOffset = false;
 };
 
 class Calibrator {

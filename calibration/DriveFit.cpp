@@ -168,16 +168,22 @@ FitResult DriveFit::fit(const Profile& p, const solver::DriveCoefficients& start
     }
   };
   auto cached = [&](const Eigen::VectorXd& q) { return !profile.empty() && profileAt.size() == q.size() && profileAt == q; };
+  const bool withOffset = options_.profileOffset;
+  // the steady state depends on (c0, c2, s2) only: caches keyed by those
+  auto head = [](const Eigen::VectorXd& q) { return Eigen::VectorXd(q.head(3)); };
   auto model = [&](double xi, const Eigen::VectorXd& q) {
-    if (!cached(q)) {
-      profile = profileOrPenalty(toC(q));
-      profileAt = q;
+    const Eigen::VectorXd c3 = head(q);
+    if (!cached(c3)) {
+      profile = profileOrPenalty(toC(c3));
+      profileAt = c3;
     }
-    return profile[static_cast<std::size_t>(xi)];
+    const auto i = static_cast<std::size_t>(xi);
+    return profile[i] + (withOffset && i < nbins ? q(3) : 0.0);
   };
   // Jacobian by the implicit function theorem at the steady state of q
   // (solver/DriveSensitivity.hpp): no solves beyond the one at q (usually cached).
-  auto gradient = [&](double xi, const Eigen::VectorXd& q, Eigen::Ref<Eigen::VectorXd> g) {
+  auto gradient = [&](double xi, const Eigen::VectorXd& qFull, Eigen::Ref<Eigen::VectorXd> g) {
+    const Eigen::VectorXd q = head(qFull);
     if (jac.empty() || jacobianAt.size() != q.size() || jacobianAt != q) {
       const solver::DriveCoefficients c = toC(q);
       if (!(last_.steady.status == "steady" && lastAt_.c0 == c.c0 && lastAt_.c2 == c.c2 && lastAt_.s2 == c.s2)) {
@@ -196,7 +202,9 @@ FitResult DriveFit::fit(const Profile& p, const solver::DriveCoefficients& start
           jac[i](static_cast<Eigen::Index>(j)) = i < nbins ? d.profile[j][i] : i == nbins ? d.S2[j] : d.eta_deg[j];
       jacobianAt = q;
     }
-    g = jac[static_cast<std::size_t>(xi)];
+    const auto i = static_cast<std::size_t>(xi);
+    g.head(3) = jac[i];
+    if (withOffset) g(3) = i < nbins ? 1.0 : 0.0;
   };
   stats::NonlinearLeastSquares::Options o;
   o.context = "drive fit";
@@ -205,11 +213,26 @@ FitResult DriveFit::fit(const Profile& p, const solver::DriveCoefficients& start
   o.maxIterations = options_.maxIterations;
   o.xtol = 1e-6;
   o.gtol = 1e-8;
-  stats::NonlinearLeastSquares nlls({"c0", "c2", "s2"}, model, gradient, o);
-  Eigen::VectorXd p0(3);
-  p0 << start.c0, start.c2, start.s2;
+  std::vector<std::string> names{"c0", "c2", "s2"};
+  if (withOffset) names.push_back("offset");
+  stats::NonlinearLeastSquares nlls(names, model, gradient, o);
+  Eigen::VectorXd c3(3);
+  c3 << start.c0, start.c2, start.s2;
   profile = modelProfile(start);  // throws NumericalError if the start has no steady state
-  profileAt = p0;                 // and seeds the cache of the first model evaluation
+  profileAt = c3;                 // and seeds the cache of the first model evaluation
+  Eigen::VectorXd p0 = c3;
+  if (withOffset) {  // the weighted mean of DEM − model over the profile bins
+    double sw = 0.0, swd = 0.0;
+    for (std::size_t k = 0; k < x.size(); ++k) {
+      const auto i = static_cast<std::size_t>(x[k]);
+      if (i >= nbins) continue;
+      const double w = 1.0 / (sig[k] * sig[k]);
+      sw += w;
+      swd += w * (y[k] - profile[i]);
+    }
+    p0.conservativeResize(4);
+    p0(3) = sw > 0.0 ? swd / sw : 0.0;
+  }
   return nlls.fit(x, y, sig, p0);
 }
 

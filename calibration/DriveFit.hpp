@@ -60,6 +60,12 @@ class DriveFit {
   };
   struct Options {
     int maxIterations = 100;
+    // A fourth parameter `offset` b added to every model profile bin: the fit then matches
+    // the shape of ω̃(ϑ), not its mean (docs/calibration.md "Profile offset"). A steady
+    // mean-field state this ordered carries almost no net rotation (ω̃ ≈ 1e-5 at S2 = 0.9)
+    // while the DEM's grains flip individually (ω̃ = 0.03–0.09): without the offset the fit
+    // is pushed to the edge of director tumbling. The S2 and η residuals take no offset.
+    bool profileOffset = false;
   };
 
   // `base` provides every closure except the drive; base.profile_bins and base.drive are
@@ -73,7 +79,8 @@ class DriveFit {
   // The guess described above (U2 from the kernel at base.alpha, base.phi; D̃_r = base
   // constant value or the tube model at S2).
   solver::DriveCoefficients initialGuess(const Profile& p, const State& s) const;
-  // Fit from the guess (or from `start`). Result names: c0, c2, s2.
+  // Fit from the guess (or from `start`). Result names: c0, c2, s2 (then offset, with
+  // Options::profileOffset; started at the weighted mean of DEM − model at the start).
   FitResult fit(const Profile& p, const State& s);
   FitResult fit(const Profile& p, const solver::DriveCoefficients& start);
 

@@ -42,6 +42,10 @@ class CalibrateCommand final : public granlc::cli::Command {
            fmt::format("drive fits match the run's S2 and director angle eta as well as omega~(theta) (errors floored "
                        "at {:g}, {:g} deg); false: omega~(theta) only",
                        opt_.directorS2ErrorFloor, opt_.directorEtaErrorFloor));
+    ps.add("profile-offset", opt_.profileOffset,
+           "drive fits add a free offset to the model's omega~(theta): they match its shape, not its mean (the "
+           "mean-field steady state carries almost no net rotation where the DEM's grains flip individually; "
+           "docs/calibration.md)");
     ps.add("compare-model", opt_.compareModel,
            "solve the calibrated model at every run and report sqrt JSD of f~(theta) against it");
   }

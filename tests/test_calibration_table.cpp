@@ -36,6 +36,7 @@ CalibrationTable sample() {
              {"cd", est(0.5, 0.05)}, {"nu", est(2.2, 0.1)}};
     a.high = {{"c0", est(-0.4, 0.01)}, {"c2", est(0.35 + 0.1 * base, 0.01)}, {"s2", est(0.05, 0.01)},
               {"cd", est(0.7, 0.05)}, {"nu", est(1.41, 0.1)}};
+    for (int k = 0; k < 36; ++k) a.driveCovariance.push_back(1e-4 * (k % 7 == 0 ? 2.0 : 0.1) + i * 1e-6 * k);
     t.entries.push_back(a);
   }
   t.tubeLow = {est(0.5, 0.05), est(2.2, 0.1), 6};
@@ -81,6 +82,8 @@ TEST(CalibrationTable, RoundTripThroughHdf5) {
   EXPECT_EQ(r.runs[0].config_toml, t.runs[0].config_toml);
   EXPECT_TRUE(std::isnan(r.runs[0].values.at("Pi")));
   EXPECT_DOUBLE_EQ(r.runs[0].values.at("Pe"), 2.5);
+  EXPECT_EQ(r.entries[0].driveCovariance, t.entries[0].driveCovariance);
+  EXPECT_EQ(r.entries[1].driveCovariance, t.entries[1].driveCovariance);
   std::filesystem::remove(path);
 }
 

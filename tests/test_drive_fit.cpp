@@ -121,6 +121,47 @@ TEST(DriveFit, DirectorConstraintsRecoverCoefficientsAndAddTwoResiduals) {
   EXPECT_EQ(r.dof, kBins + 2 - 3);
 }
 
+// With the profile offset (DriveFit::Options::profileOffset): a measured profile = model at
+// known (c0, c2, s2) + a uniform offset b = 0.05 + noise, with the director constraints, is
+// fitted back with all four parameters within 3 standard errors (the offset is not taken by
+// S2 and η); the fit without the offset has a worse χ² by far (it must bend c to absorb b).
+TEST(DriveFit, ProfileOffsetRecoversCoefficientsAndOffset) {
+  SolveConfig b = smoothBase("auto");
+  b.profile_bins = kBins;
+  DriveFit gen(b);
+  const auto full = gen.modelProfile(kTruth);
+  const double offset = 0.05;
+  auto shifted = full;
+  for (int i = 0; i < kBins; ++i) shifted[static_cast<std::size_t>(i)] += offset;
+  std::mt19937_64 rng(4242);
+  auto p = noisy(shifted, rng);
+  std::normal_distribution<double> g(0.0, 1.0);
+  p.S2 = full[kBins] + 0.005 * g(rng);
+  p.S2_err = 0.005;
+  p.eta_deg = full[kBins + 1] + 0.5 * g(rng);
+  p.eta_err = 0.5;
+  DriveFit::Options o;
+  o.profileOffset = true;
+  DriveFit fit(smoothBase("auto"), o);
+  const auto r = fit.fit(p, DriveCoefficients{-0.2, 0.3, 0.0});
+  ASSERT_EQ(r.names.size(), 4u);
+  EXPECT_EQ(r.names[3], "offset");
+  const double truth[4] = {kTruth.c0, kTruth.c2, kTruth.s2, offset};
+  for (Eigen::Index j = 0; j < 4; ++j) {
+    std::printf("%s: %.5f +- %.5f, truth %.5f\n", r.names[static_cast<std::size_t>(j)].c_str(), r.values(j),
+                r.errors(j), truth[j]);
+    EXPECT_LT(std::abs(r.values(j) - truth[j]), 3.0 * r.errors(j));
+    EXPECT_GT(r.errors(j), 0.0);
+  }
+  EXPECT_TRUE(r.converged);
+  EXPECT_EQ(r.dof, kBins + 2 - 4);
+  DriveFit plain(smoothBase("auto"));
+  const auto r0 = plain.fit(p, DriveCoefficients{-0.2, 0.3, 0.0});
+  std::printf("chi2/dof with offset %.3f, without %.3f\n", r.reducedChi2(), r0.reducedChi2());
+  EXPECT_LT(r.reducedChi2(), 34.5 / 13.0);  // the 99.9 % quantile of chi2 with 13 degrees of freedom
+  EXPECT_GT(r0.reducedChi2(), 3.0 * r.reducedChi2());
+}
+
 TEST(DriveFit, NinetyFivePercentIntervalsCoverTheTruth) {
   // Without the mean field (kernel none): 10x cheaper solves, same fitting problem.
   // Two checks: (1) the coverage of the 95 % intervals over kReplicates replicates, pooled
