@@ -55,7 +55,7 @@ Timing timeSteps(DemSimulation& sim, long steps) {
 
 int main(int argc, char** argv) {
   double alpha = 5.0, skin = 0.3, prepareStrain = 2.0, margin = DemConfig{}.candidate_margin;
-  std::string state, fromRun;
+  std::string state, fromRun, newtonTol;
   bool shapesOnly = false;
   int threads = 1;
   int grains = 2000;
@@ -69,6 +69,7 @@ int main(int argc, char** argv) {
     if (!std::strcmp(argv[a], "--skin") && a + 1 < argc) skin = std::stod(argv[++a]);
     if (!std::strcmp(argv[a], "--candidate-margin") && a + 1 < argc) margin = std::stod(argv[++a]);
     if (!std::strcmp(argv[a], "--from-run") && a + 1 < argc) fromRun = argv[++a];
+    if (!std::strcmp(argv[a], "--newton-tolerance") && a + 1 < argc) newtonTol = argv[++a];
     if (!std::strcmp(argv[a], "--prepare-strain") && a + 1 < argc) prepareStrain = std::stod(argv[++a]);
     if (!std::strcmp(argv[a], "--state") && a + 1 < argc) state = argv[++a];
     if (!std::strcmp(argv[a], "--shapes-only")) shapesOnly = true;
@@ -90,7 +91,10 @@ int main(int argc, char** argv) {
   std::unique_ptr<DemSimulation> simp;
   const bool resume = !fromRun.empty() || (!state.empty() && std::filesystem::exists(state));
   if (!fromRun.empty()) {  // the run's configuration, as stored in its checkpoint
-    const CheckpointData ck = Checkpoint::read(fromRun);
+    CheckpointData ck = Checkpoint::read(fromRun);
+    // --newton-tolerance: the stored state continued with another detection tolerance
+    // (a numerical parameter; the checkpoint's own value is replaced for the comparison)
+    if (!newtonTol.empty()) ck.config["newton-tolerance"] = newtonTol;
     DemConfig rc;
     granlc::ParameterSet ps("dem");
     rc.describe(ps);

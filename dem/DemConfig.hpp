@@ -26,7 +26,7 @@ struct DemConfig {
   double n1 = 5.0, n2 = 2.0;           // superellipsoid exponents (rods: 5, 2), [2, 100]
   std::string radius_model = "curvature";  // R*: curvature (Gaussian, capped) | mean-curvature | volume-equivalent
   double radius_cap = 1.0;             // local radius ≤ cap × max(a, c)
-  double newton_tolerance = 1e-11;     // ShapeContactOptions::tolerance
+  double newton_tolerance = 1e-7;      // ShapeContactOptions::tolerance
   int newton_max_iterations = 40;      // ShapeContactOptions::maxIterations
   int grains = 2000;                   // N >= 2
   double polydispersity = -1.0;        // δ: diameters uniform in [1 − δ, 1 + δ] × nominal;

@@ -64,8 +64,12 @@ struct ShapeContactOptions {
   int maxIterations = 40;          // Newton steps before NoConvergence
   // converged when the lateral offset of the two support points, |G − (n·G) n|, is
   // ≤ tolerance × L (L = min(a_i, a_j); the normal's error is then ≲ tolerance, δ's error
-  // second order); the midway-point start uses the same tolerance on its scaled residuals
-  double tolerance = 1e-11;
+  // second order); the midway-point start uses the same tolerance on its scaled residuals.
+  // 1e-7: normal error ~1e-7 rad and δ error ~1e-14 L, far inside the accuracy asked of the
+  // geometry (1e-3 rad, 1 % of δ at δ/d = 1e-3) — and a warm-started pair, whose normal
+  // moves by ~1e-6 per step, then mostly needs no Newton step: 0.72 instead of 1.36 steps
+  // per detection, −18 % instructions per step in the sheared α = 5 state (was 1e-11).
+  double tolerance = 1e-7;
   bool usePrefilter = true;        // bounding spheres + capsules before Newton
   EffectiveRadiusModel radius = EffectiveRadiusModel::GaussianCurvature;
   // Cap of the local radius of each grain: R ≤ radiusCap × max(a, c) of that grain

@@ -289,10 +289,19 @@ TEST(ShapeContact, SphereLimitReproducesSphereFormula) {
 }
 
 // 10^4 random overlapping pairs (all classes): symmetry under exchange and no failures;
-// a subset (all with GRANLC_FULL_BRUTE_FORCE=1) against the brute force.
+// a subset (all with GRANLC_FULL_BRUTE_FORCE=1) against the brute force, with the default
+// Newton tolerance τ = 1e-7 (what runs use). Exchange symmetry is checked twice: at τ to the
+// bounds τ allows (normals 10 τ, δ 1e-3 relative, a tenth of the accuracy asked; measured
+// 1.1 τ and 3e-5, the rods' flat flanks), and at τ = 1e-11 to round-off level (normals
+// 1e-9, δ 1e-6), which shows the two orderings solve the same problem.
 TEST(ShapeContact, RandomPairsAgainstBruteForceAndSymmetric) {
   std::mt19937_64 rng(2024);
   const ShapeContact sc;
+  ShapeContactOptions strictOptions;
+  strictOptions.tolerance = 1e-11;
+  const ShapeContact strict(strictOptions);
+  const double tau = sc.options().tolerance;
+  double strictSymN = 0, strictSymD = 0;
   const int perClass = 1430;  // 7 classes → 10010 pairs
   // the brute force costs ≈ 0.15 s per pair: 30 per class in CI, all 10^4 with
   // GRANLC_FULL_BRUTE_FORCE=1 (docs/shapes.md gives that run's figures)
@@ -315,8 +324,16 @@ TEST(ShapeContact, RandomPairsAgainstBruteForceAndSymmetric) {
       worstSymN = std::max(worstSymN, (ab.geometry.normal + ba.geometry.normal).norm());
       worstSymD = std::max(worstSymD, std::abs(ab.geometry.overlap - ba.geometry.overlap) /
                                           ab.geometry.overlap);
-      // same contact point (midway) from both sides
-      EXPECT_LT((ab.geometry.armI - (ba.geometry.armJ)).norm(), 1e-8);
+      {
+        const auto sab = strict.detect(p.A, p.qA, p.B, p.qB, p.d);
+        const auto sba = strict.detect(p.B, p.qB, p.A, p.qA, -p.d);
+        failures += isFailure(sab.status) + isFailure(sba.status);
+        strictSymN = std::max(strictSymN, (sab.geometry.normal + sba.geometry.normal).norm());
+        strictSymD = std::max(strictSymD, std::abs(sab.geometry.overlap - sba.geometry.overlap) / sab.geometry.overlap);
+      }
+      // same contact point (midway) from both sides, to the lateral offset the Newton
+      // tolerance τ allows (10 τ; measured ≤ 0.7 τ at τ = 1e-7)
+      EXPECT_LT((ab.geometry.armI - (ba.geometry.armJ)).norm(), 10.0 * sc.options().tolerance);
       if (m < bfPerClass) {  // against the brute force
         const RefShape A = refOf(p.A, p.qA, Vec3::Zero()), B = refOf(p.B, p.qB, p.d);
         const RefContact ref = bruteForce(A, B);
@@ -335,21 +352,28 @@ TEST(ShapeContact, RandomPairsAgainstBruteForceAndSymmetric) {
     EXPECT_LT(worstRel, 0.01);
     EXPECT_LT(worstAng, 1e-3);
   }
-  std::printf("exchange symmetry: max |n_ij + n_ji| = %.2e, max rel |delta_ij - delta_ji| = %.2e\n",
-              worstSymN, worstSymD);
+  std::printf("exchange symmetry at tau = %.0e: max |n_ij + n_ji| = %.2e, max rel |delta_ij - delta_ji| = %.2e; "
+              "at tau = 1e-11: %.2e, %.2e\n",
+              tau, worstSymN, worstSymD, strictSymN, strictSymD);
   std::printf("Newton failures: %ld of %ld detections (cold starts at random distances)\n",
               failures, detections);
-  EXPECT_LT(worstSymN, 1e-9);
-  EXPECT_LT(worstSymD, 1e-6);
+  EXPECT_LT(worstSymN, 10.0 * tau);
+  EXPECT_LT(worstSymD, 1e-3);
+  EXPECT_LT(strictSymN, 1e-9);
+  EXPECT_LT(strictSymD, 1e-6);
   EXPECT_EQ(failures, 0);
   EXPECT_GE(bfCount, full ? 10000 : 210);
 }
 
 // From the previous step's point, small relative motion: ≤ 3 Newton steps, same answer as
-// a cold start.
+// a cold start. Both stop when the lateral offset is below the Newton tolerance τ
+// (ShapeContactOptions::tolerance, default 1e-7), so the bounds on their difference are
+// multiples of τ: every touching step within 100 τ, the worst within τ (measured at
+// τ = 1e-11: ≤ 1.5e-15 for spheroids; at τ = 1e-7: 2.2e-8 for rods, ~1e-15 for spheroids).
 TEST(ShapeContact, WarmStartConvergesInAtMostThreeIterations) {
   std::mt19937_64 rng(77);
   const ShapeContact sc;
+  const double tau = sc.options().tolerance;
   long failures = 0, detections = 0;
   std::array<long, 8> hist{};
   long coldIt = 0, nCold = 0;
@@ -382,7 +406,7 @@ TEST(ShapeContact, WarmStartConvergesInAtMostThreeIterations) {
         if (cold.status == ShapeContactStatus::Touching) {  // apart: a cold start only bounds the gap
           const double diff = std::abs(warm.separation - cold.separation);
           classDiff = std::max(classDiff, diff);
-          differ += diff > 1e-9;
+          differ += diff > 100.0 * tau;
           worstDiff = std::max(worstDiff, diff);
         }
         res = warm;
@@ -390,8 +414,8 @@ TEST(ShapeContact, WarmStartConvergesInAtMostThreeIterations) {
     }
     EXPECT_EQ(differ, 0);
     std::printf("%-8s alpha=%-4g: max warm-start iterations %d, %ld of %ld steps need > 3; warm and cold "
-                "start differ (> 1e-9) in %ld steps, by up to %.2e\n",
-                k.name, k.alpha, maxIt, over3, steps, differ, classDiff);
+                "start differ (> 100 tau = %.0e) in %ld steps, by up to %.2e\n",
+                k.name, k.alpha, maxIt, over3, steps, 100.0 * tau, differ, classDiff);
     if (k.n1 == 2.0) {
       EXPECT_LE(maxIt, 3);
     } else {
@@ -409,7 +433,7 @@ TEST(ShapeContact, WarmStartConvergesInAtMostThreeIterations) {
               "of %ld\n",
               static_cast<double>(coldIt) / static_cast<double>(nCold), worstDiff, failures,
               detections);
-  EXPECT_LT(worstDiff, 1e-11);
+  EXPECT_LT(worstDiff, tau);
   EXPECT_EQ(failures, 0);
 }
 
@@ -422,6 +446,7 @@ TEST(ShapeContact, WarmStartConvergesInAtMostThreeIterations) {
 TEST(ShapeContact, SeparatingAxisShortcutAgreesWithColdDetection) {
   std::mt19937_64 rng(23);
   const ShapeContact sc;
+  const double tau = sc.options().tolerance;  // touching overlaps agree within 100 τ (see above)
   long steps = 0, shortcuts = 0, apart = 0, mismatches = 0, touching = 0;
   double worst = 0.0;
   for (const auto& k : kClasses) {
@@ -459,7 +484,7 @@ TEST(ShapeContact, SeparatingAxisShortcutAgreesWithColdDetection) {
               steps, touching, worst, apart, shortcuts, mismatches);
   EXPECT_EQ(mismatches, 0);
   EXPECT_GT(touching, 1000);
-  EXPECT_LT(worst, 1e-9);
+  EXPECT_LT(worst, 100.0 * tau);
   EXPECT_GT(static_cast<double>(shortcuts), 0.8 * static_cast<double>(apart));
 }
 
