@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <random>
 #include <set>
 
 #include "calibration/Diagnostics.hpp"
@@ -128,7 +129,17 @@ CalibrationTable Calibrator::calibrate(const std::vector<RunSummary>& runs) {
       DriveFit::Options fo;
       fo.profileOffset = options_.profileOffset;
       DriveFit fit(base, fo);
-      drive[i] = fit.fit(p, st);
+      if (options_.startJitter > 0.0) {
+        std::mt19937_64 rng(static_cast<std::uint64_t>(options_.startSeed) * 1000003u + i);
+        std::uniform_real_distribution<double> u(-options_.startJitter, options_.startJitter);
+        solver::DriveCoefficients start = fit.initialGuess(p, st);
+        start.c0 += u(rng);
+        start.c2 += u(rng);
+        start.s2 += u(rng);
+        drive[i] = fit.fit(p, start);
+      } else {
+        drive[i] = fit.fit(p, st);
+      }
       log(fmt::format("{}: alpha {:g}, mu {:g}: c0 = {:.4f} +- {:.4f}, c2 = {:.4f} +- {:.4f}, s2 = {:.4f} +- {:.4f} "
                       "(L = {}, chi2/dof = {:.3g}, {} solves)",
                       r.path, r.alpha, r.mu, drive[i].value("c0"), drive[i].error("c0"), drive[i].value("c2"),

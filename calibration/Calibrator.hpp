@@ -42,6 +42,11 @@ struct CalibratorOptions {
   double directorEtaErrorFloor = 0.5;   // short runs are optimistic); η in degrees
   // drive fits with a free offset of the profile (DriveFit::Options::profileOffset)
   bool profileOffset = false;
+  // robustness studies: every drive fit starts from its guess with each coefficient moved by
+  // a uniform random amount in [-startJitter, startJitter] (seeded by startSeed and the run's
+  // index); 0: the guess itself
+  double startJitter = 0.0;
+  int startSeed = 1;
 };
 
 class Calibrator {

@@ -46,6 +46,11 @@ class CalibrateCommand final : public granlc::cli::Command {
            "drive fits add a free offset to the model's omega~(theta): they match its shape, not its mean (the "
            "mean-field steady state carries almost no net rotation where the DEM's grains flip individually; "
            "docs/calibration.md)");
+    ps.add("start-jitter", opt_.startJitter, "1",
+           "robustness studies: start every drive fit from its guess moved by up to this much per coefficient "
+           "(uniform, seeded by start-seed; 0: the guess)",
+           granlc::Range::closed(0.0, 1.0));
+    ps.add("start-seed", opt_.startSeed, "1", "seed of start-jitter", granlc::Range::atLeast(0));
     ps.add("compare-model", opt_.compareModel,
            "solve the calibrated model at every run and report sqrt JSD of f~(theta) against it");
   }

@@ -347,6 +347,38 @@ TEST_F(CalibrateCliTest, CalibratesSyntheticRunsAndSolveUsesTheTable) {
   EXPECT_FALSE(fs::exists(dir_ / "s2.h5"));
 }
 
+// --start-jitter (robustness studies, docs/calibration.md): on well-conditioned synthetic
+// runs the drive fits do not depend on their start — every run's coefficients agree with
+// the unjittered fit within its standard error — and the joint drive covariance is stored
+// (6 x 6, symmetric, positive diagonal equal to the squared errors of the low/high values).
+// Out of range: exit 2 naming the parameter.
+TEST_F(CalibrateCliTest, StartJitterLeavesWellConditionedFitsAndStoresTheDriveCovariance) {
+  const auto files = makeSeries({0.0, 0.01, 0.05, 0.2, 1.0, 10.0});
+  ASSERT_EQ(run("calibrate", join(files) + "--kernel none --L 24 --compare-model false --out a.h5").code, 0);
+  const CliRun r = run("calibrate", join(files) + "--kernel none --L 24 --compare-model false --start-jitter 0.02 "
+                                                   "--start-seed 7 --out b.h5");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto a = CalibrationTable::read((dir_ / "a.h5").string());
+  const auto b = CalibrationTable::read((dir_ / "b.h5").string());
+  ASSERT_EQ(a.runs.size(), b.runs.size());
+  for (std::size_t i = 0; i < a.runs.size(); ++i)
+    for (const std::string c : {"c0", "c2", "s2"})
+      EXPECT_LT(std::abs(a.runs[i].values.at(c) - b.runs[i].values.at(c)), a.runs[i].values.at(c + "_err"))
+          << a.runs[i].path << " " << c;
+  const auto& cov = a.entries.at(0).driveCovariance;
+  ASSERT_EQ(cov.size(), 36u);
+  const char* names[6] = {"c0", "c2", "s2", "c0", "c2", "s2"};
+  for (int r6 = 0; r6 < 6; ++r6) {
+    for (int c6 = 0; c6 < 6; ++c6) EXPECT_NEAR(cov[6 * r6 + c6], cov[6 * c6 + r6], 1e-12 * std::abs(cov[6 * r6 + r6]));
+    const double err = r6 < 3 ? a.entries[0].low.at(names[r6]).error : a.entries[0].high.at(names[r6]).error;
+    EXPECT_NEAR(cov[6 * r6 + r6], err * err, 1e-9 * err * err);
+  }
+  const CliRun bad = run("calibrate", join(files) + "--start-jitter 2 --out c.h5");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_TRUE(contains(bad.err, "start-jitter")) << bad.err;
+  EXPECT_FALSE(fs::exists(dir_ / "c.h5"));
+}
+
 TEST_F(CalibrateCliTest, RejectsAFileThatIsNotADemRun) {
   auto files = makeSeries({0.0, 0.01, 0.05, 0.2, 1.0});
   {
