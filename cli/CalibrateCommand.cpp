@@ -44,8 +44,8 @@ class CalibrateCommand final : public granlc::cli::Command {
                        opt_.directorS2ErrorFloor, opt_.directorEtaErrorFloor));
     ps.add("profile-offset", opt_.profileOffset,
            "drive fits add a free offset to the model's omega~(theta): they match its shape, not its mean (the "
-           "mean-field steady state carries almost no net rotation where the DEM's grains flip individually; "
-           "docs/calibration.md)");
+           "mean-field steady state carries almost no net rotation where the DEM's grains flip individually); measured "
+           "worse than without on this project's runs (docs/calibration.md)");
     ps.add("start-jitter", opt_.startJitter, "1",
            "robustness studies: start every drive fit from its guess moved by up to this much per coefficient "
            "(uniform, seeded by start-seed; 0: the guess)",
