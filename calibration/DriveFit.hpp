@@ -65,6 +65,7 @@ class DriveFit {
     // mean-field state this ordered carries almost no net rotation (ω̃ ≈ 1e-5 at S2 = 0.9)
     // while the DEM's grains flip individually (ω̃ = 0.03–0.09): without the offset the fit
     // is pushed to the edge of director tumbling. The S2 and η residuals take no offset.
+    // Measured worse than without on data/'s runs (docs/calibration.md): off by default.
     bool profileOffset = false;
   };
 
