@@ -368,73 +368,80 @@ TEST(ShapeContact, RandomPairsAgainstBruteForceAndSymmetric) {
 // From the previous step's point, small relative motion: ≤ 3 Newton steps, same answer as
 // a cold start. Both stop when the lateral offset is below the Newton tolerance τ
 // (ShapeContactOptions::tolerance, default 1e-7), so the bounds on their difference are
-// multiples of τ: every touching step within 100 τ, the worst within τ (measured at
-// τ = 1e-11: ≤ 1.5e-15 for spheroids; at τ = 1e-7: 2.2e-8 for rods, ~1e-15 for spheroids).
+// multiples of τ: every touching step within 100 τ, the worst within τ — checked at the
+// default τ and at τ = 1e-11, where these are the bounds the test had before the default
+// changed (measured worst: 1.8e-12 at τ = 1e-11; 2.2e-8 at τ = 1e-7, the rods).
 TEST(ShapeContact, WarmStartConvergesInAtMostThreeIterations) {
-  std::mt19937_64 rng(77);
-  const ShapeContact sc;
-  const double tau = sc.options().tolerance;
-  long failures = 0, detections = 0;
-  std::array<long, 8> hist{};
-  long coldIt = 0, nCold = 0;
-  double worstDiff = 0;
-  for (const auto& k : kClasses) {
-    int maxIt = 0;
-    long over3 = 0, steps = 0, differ = 0;
-    double classDiff = 0;
-    for (int m = 0; m < 300; ++m) {
-      const Pair p = makePair(k, rng, sc, 1e-3, failures, detections);
-      auto res = sc.detect(p.A, p.qA, p.B, p.qB, p.d);
-      coldIt += res.iterations;
-      ++nCold;
-      ASSERT_TRUE(res.warm.valid);
-      Quat qA = p.qA, qB = p.qB;
-      Vec3 d = p.d;
-      for (int step = 0; step < 20; ++step) {  // a short trajectory
-        qA = (Quat(Eigen::AngleAxisd(1e-3, randomUnit(rng))) * qA).normalized();
-        qB = (Quat(Eigen::AngleAxisd(1e-3, randomUnit(rng))) * qB).normalized();
-        d += 1e-4 * randomUnit(rng);
-        const auto warm = sc.detect(p.A, qA, p.B, qB, d, res.warm);
-        const auto cold = sc.detect(p.A, qA, p.B, qB, d);
-        detections += 2;
-        failures += isFailure(warm.status) + isFailure(cold.status);
-        ASSERT_FALSE(warm.coldRestart);
-        maxIt = std::max(maxIt, warm.iterations);
-        ++steps;
-        over3 += warm.iterations > 3;
-        ++hist[static_cast<size_t>(std::min(warm.iterations, 7))];
-        if (cold.status == ShapeContactStatus::Touching) {  // apart: a cold start only bounds the gap
-          const double diff = std::abs(warm.separation - cold.separation);
-          classDiff = std::max(classDiff, diff);
-          differ += diff > 100.0 * tau;
-          worstDiff = std::max(worstDiff, diff);
+  // at the default tolerance and at 1e-11 (the bounds scale with it)
+  ShapeContactOptions strictOptions;
+  strictOptions.tolerance = 1e-11;
+  const ShapeContact detectors[2] = {ShapeContact(), ShapeContact(strictOptions)};
+  for (const ShapeContact& sc : detectors) {
+    SCOPED_TRACE("tolerance " + std::to_string(sc.options().tolerance));
+    std::mt19937_64 rng(77);
+    const double tau = sc.options().tolerance;
+    long failures = 0, detections = 0;
+    std::array<long, 8> hist{};
+    long coldIt = 0, nCold = 0;
+    double worstDiff = 0;
+    for (const auto& k : kClasses) {
+      int maxIt = 0;
+      long over3 = 0, steps = 0, differ = 0;
+      double classDiff = 0;
+      for (int m = 0; m < 300; ++m) {
+        const Pair p = makePair(k, rng, sc, 1e-3, failures, detections);
+        auto res = sc.detect(p.A, p.qA, p.B, p.qB, p.d);
+        coldIt += res.iterations;
+        ++nCold;
+        ASSERT_TRUE(res.warm.valid);
+        Quat qA = p.qA, qB = p.qB;
+        Vec3 d = p.d;
+        for (int step = 0; step < 20; ++step) {  // a short trajectory
+          qA = (Quat(Eigen::AngleAxisd(1e-3, randomUnit(rng))) * qA).normalized();
+          qB = (Quat(Eigen::AngleAxisd(1e-3, randomUnit(rng))) * qB).normalized();
+          d += 1e-4 * randomUnit(rng);
+          const auto warm = sc.detect(p.A, qA, p.B, qB, d, res.warm);
+          const auto cold = sc.detect(p.A, qA, p.B, qB, d);
+          detections += 2;
+          failures += isFailure(warm.status) + isFailure(cold.status);
+          ASSERT_FALSE(warm.coldRestart);
+          maxIt = std::max(maxIt, warm.iterations);
+          ++steps;
+          over3 += warm.iterations > 3;
+          ++hist[static_cast<size_t>(std::min(warm.iterations, 7))];
+          if (cold.status == ShapeContactStatus::Touching) {  // apart: a cold start only bounds the gap
+            const double diff = std::abs(warm.separation - cold.separation);
+            classDiff = std::max(classDiff, diff);
+            differ += diff > 100.0 * tau;
+            worstDiff = std::max(worstDiff, diff);
+          }
+          res = warm;
         }
-        res = warm;
+      }
+      EXPECT_EQ(differ, 0);
+      std::printf("%-8s alpha=%-4g: max warm-start iterations %d, %ld of %ld steps need > 3; warm and cold "
+                  "start differ (> 100 tau = %.0e) in %ld steps, by up to %.2e\n",
+                  k.name, k.alpha, maxIt, over3, steps, 100.0 * tau, differ, classDiff);
+      if (k.n1 == 2.0) {
+        EXPECT_LE(maxIt, 3);
+      } else {
+        // rods: the surface-point Newton from the previous normal; near-parallel flanks are
+        // flat along the axis (K → 0) and the support points move far for a small change of
+        // n, so more steps are needed there (measured: 395, 531, 1163 of 6000 steps need
+        // > 3 iterations, at most 10; bounds 25 % and 15)
+        EXPECT_LE(over3, steps / 4);
+        EXPECT_LE(maxIt, 15);
       }
     }
-    EXPECT_EQ(differ, 0);
-    std::printf("%-8s alpha=%-4g: max warm-start iterations %d, %ld of %ld steps need > 3; warm and cold "
-                "start differ (> 100 tau = %.0e) in %ld steps, by up to %.2e\n",
-                k.name, k.alpha, maxIt, over3, steps, 100.0 * tau, differ, classDiff);
-    if (k.n1 == 2.0) {
-      EXPECT_LE(maxIt, 3);
-    } else {
-      // rods: the surface-point Newton from the previous normal; near-parallel flanks are
-      // flat along the axis (K → 0) and the support points move far for a small change of
-      // n, so more steps are needed there (measured: 395, 531, 1163 of 6000 steps need
-      // > 3 iterations, at most 10; bounds 25 % and 15)
-      EXPECT_LE(over3, steps / 4);
-      EXPECT_LE(maxIt, 15);
-    }
+    std::printf("warm-start iteration histogram (0..7+):");
+    for (long h : hist) std::printf(" %ld", h);
+    std::printf("\nmean cold-start iterations %.2f; max |delta_warm - delta_cold| (touching) = %.2e; failures %ld "
+                "of %ld\n",
+                static_cast<double>(coldIt) / static_cast<double>(nCold), worstDiff, failures,
+                detections);
+    EXPECT_LT(worstDiff, tau);
+    EXPECT_EQ(failures, 0);
   }
-  std::printf("warm-start iteration histogram (0..7+):");
-  for (long h : hist) std::printf(" %ld", h);
-  std::printf("\nmean cold-start iterations %.2f; max |delta_warm - delta_cold| (touching) = %.2e; failures %ld "
-              "of %ld\n",
-              static_cast<double>(coldIt) / static_cast<double>(nCold), worstDiff, failures,
-              detections);
-  EXPECT_LT(worstDiff, tau);
-  EXPECT_EQ(failures, 0);
 }
 
 // The prefilter never rejects a touching pair, and the capsule test removes most of the
@@ -444,48 +451,54 @@ TEST(ShapeContact, WarmStartConvergesInAtMostThreeIterations) {
 // every step the warm-started status equals the cold detection's, touching overlaps agree,
 // and the shortcut is taken (0 Newton steps) for most separated steps.
 TEST(ShapeContact, SeparatingAxisShortcutAgreesWithColdDetection) {
-  std::mt19937_64 rng(23);
-  const ShapeContact sc;
-  const double tau = sc.options().tolerance;  // touching overlaps agree within 100 τ (see above)
-  long steps = 0, shortcuts = 0, apart = 0, mismatches = 0, touching = 0;
-  double worst = 0.0;
-  for (const auto& k : kClasses) {
-    for (int pair = 0; pair < 20; ++pair) {
-      long fails = 0, dets = 0;
-      Pair p = makePair(k, rng, sc, 1e-3, fails, dets);
-      const Vec3 dir = p.d.normalized();
-      const Vec3 d0 = p.d + 0.05 * dir;  // start apart, approach through contact, retreat
-      Quat qA = p.qA, qB = p.qB;
-      const Vec3 axA = randomUnit(rng), axB = randomUnit(rng);
-      ContactWarmStart warm;
-      for (int s = 0; s <= 400; ++s) {
-        const double t = s <= 200 ? s / 200.0 : (400 - s) / 200.0;
-        const Vec3 d = d0 - t * 0.06 * dir;
-        qA = (Quat(Eigen::AngleAxisd(2e-4, axA)) * qA).normalized();
-        qB = (Quat(Eigen::AngleAxisd(2e-4, axB)) * qB).normalized();
-        const auto w = sc.detect(p.A, qA, p.B, qB, d, warm);
-        const auto c = sc.detect(p.A, qA, p.B, qB, d);
-        ++steps;
-        const bool wt = w.status == ShapeContactStatus::Touching, ct = c.status == ShapeContactStatus::Touching;
-        mismatches += wt != ct;
-        if (wt && ct) {
-          ++touching;
-          worst = std::max(worst, std::abs(w.separation - c.separation));
-        } else if (!ct && w.status != ShapeContactStatus::Prefiltered) {
-          ++apart;
-          shortcuts += w.status == ShapeContactStatus::Separated && w.iterations == 0 && warm.valid;
+  // at the default tolerance and at 1e-11 (the bounds scale with it)
+  ShapeContactOptions strictOptions;
+  strictOptions.tolerance = 1e-11;
+  const ShapeContact detectors[2] = {ShapeContact(), ShapeContact(strictOptions)};
+  for (const ShapeContact& sc : detectors) {
+    SCOPED_TRACE("tolerance " + std::to_string(sc.options().tolerance));
+    std::mt19937_64 rng(23);
+    const double tau = sc.options().tolerance;  // touching overlaps agree within 100 τ (see above)
+    long steps = 0, shortcuts = 0, apart = 0, mismatches = 0, touching = 0;
+    double worst = 0.0;
+    for (const auto& k : kClasses) {
+      for (int pair = 0; pair < 20; ++pair) {
+        long fails = 0, dets = 0;
+        Pair p = makePair(k, rng, sc, 1e-3, fails, dets);
+        const Vec3 dir = p.d.normalized();
+        const Vec3 d0 = p.d + 0.05 * dir;  // start apart, approach through contact, retreat
+        Quat qA = p.qA, qB = p.qB;
+        const Vec3 axA = randomUnit(rng), axB = randomUnit(rng);
+        ContactWarmStart warm;
+        for (int s = 0; s <= 400; ++s) {
+          const double t = s <= 200 ? s / 200.0 : (400 - s) / 200.0;
+          const Vec3 d = d0 - t * 0.06 * dir;
+          qA = (Quat(Eigen::AngleAxisd(2e-4, axA)) * qA).normalized();
+          qB = (Quat(Eigen::AngleAxisd(2e-4, axB)) * qB).normalized();
+          const auto w = sc.detect(p.A, qA, p.B, qB, d, warm);
+          const auto c = sc.detect(p.A, qA, p.B, qB, d);
+          ++steps;
+          const bool wt = w.status == ShapeContactStatus::Touching, ct = c.status == ShapeContactStatus::Touching;
+          mismatches += wt != ct;
+          if (wt && ct) {
+            ++touching;
+            worst = std::max(worst, std::abs(w.separation - c.separation));
+          } else if (!ct && w.status != ShapeContactStatus::Prefiltered) {
+            ++apart;
+            shortcuts += w.status == ShapeContactStatus::Separated && w.iterations == 0 && warm.valid;
+          }
+          warm = w.status == ShapeContactStatus::Prefiltered ? ContactWarmStart{} : w.warm;
         }
-        warm = w.status == ShapeContactStatus::Prefiltered ? ContactWarmStart{} : w.warm;
       }
     }
+    std::printf("separating-axis shortcut: %ld steps, %ld touching (max overlap difference %.2e), %ld apart past the prefilter, of which "
+                "%ld by the shortcut, %ld status mismatches\n",
+                steps, touching, worst, apart, shortcuts, mismatches);
+    EXPECT_EQ(mismatches, 0);
+    EXPECT_GT(touching, 1000);
+    EXPECT_LT(worst, 100.0 * tau);
+    EXPECT_GT(static_cast<double>(shortcuts), 0.8 * static_cast<double>(apart));
   }
-  std::printf("separating-axis shortcut: %ld steps, %ld touching (max overlap difference %.2e), %ld apart past the prefilter, of which "
-              "%ld by the shortcut, %ld status mismatches\n",
-              steps, touching, worst, apart, shortcuts, mismatches);
-  EXPECT_EQ(mismatches, 0);
-  EXPECT_GT(touching, 1000);
-  EXPECT_LT(worst, 100.0 * tau);
-  EXPECT_GT(static_cast<double>(shortcuts), 0.8 * static_cast<double>(apart));
 }
 
 TEST(ShapeContact, PrefilterIsSafeAndTight) {
