@@ -330,6 +330,7 @@ TEST(ShapeContact, RandomPairsAgainstBruteForceAndSymmetric) {
         failures += isFailure(sab.status) + isFailure(sba.status);
         strictSymN = std::max(strictSymN, (sab.geometry.normal + sba.geometry.normal).norm());
         strictSymD = std::max(strictSymD, std::abs(sab.geometry.overlap - sba.geometry.overlap) / sab.geometry.overlap);
+        EXPECT_LT((sab.geometry.armI - sba.geometry.armJ).norm(), 1e-8);  // the bound before the default changed
       }
       // same contact point (midway) from both sides, to the lateral offset the Newton
       // tolerance τ allows (10 τ; measured ≤ 0.7 τ at τ = 1e-7)
