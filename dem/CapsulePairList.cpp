@@ -66,10 +66,10 @@ bool CapsulePairList::update(const Particles& p, const Mat3* rotation, const Lee
         const std::size_t j = nbr[k];
         Vec3 d = p.x[j] - p.x[i];
         box.minimumImage(d);  // as the force loop
-        const double rs = p.radius[i] + p.radius[j] + m;
-        const bool near = d.squaredNorm() < rs * rs &&
-                          !ShapePrefilter::capsulesApart(p.shape[i], ui, p.shape[j], rotation[j].col(2), d, m);
-        keep_[k] = near ? 1 : 0;
+        keep_[k] = ShapePrefilter::test(p.shape[i], ui, p.shape[j], rotation[j].col(2), d, m) ==
+                           ShapePrefilter::Result::Candidate
+                       ? 1
+                       : 0;
       }
     }
   }
@@ -80,8 +80,7 @@ bool CapsulePairList::update(const Particles& p, const Mat3* rotation, const Lee
       if (keep_[k]) {
         slots_.push_back(k);
       } else {  // apart: what the per-step capsule test would have done
-        hist.clearWarm(k);
-        if (hist.active(k)) hist.erase(k);
+        hist.forget(k);
       }
     }
     offsets_[i + 1] = static_cast<std::uint32_t>(slots_.size());

@@ -36,6 +36,7 @@ class ContactHistory;
 
 class CapsulePairList {
  public:
+  static constexpr double kDefaultMargin = 0.15;  // [d]; DemConfig candidate-margin
   explicit CapsulePairList(double margin);  // margin > 0, else ParameterError
 
   // Make the list valid for this step (p.shaped(); rotation: body → lab of every grain;

@@ -106,6 +106,11 @@ class ContactHistory {
     }
   }
   void clearWarm(std::size_t k) { flags_[k] &= static_cast<std::uint8_t>(~kWarm); }
+  // The pair of slot k is apart: no spring, no warm start.
+  void forget(std::size_t k) {
+    clearWarm(k);
+    if (active(k)) erase(k);
+  }
   std::size_t validWarmCount() const;
 
   std::size_t slots() const { return flags_.size(); }

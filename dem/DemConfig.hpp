@@ -11,6 +11,7 @@
 // controller of dem/StressBarostat.hpp; constant volume: the box stays fixed.
 #include <string>
 
+#include "dem/CapsulePairList.hpp"
 #include "dem/DemMeasurement.hpp"
 
 namespace granlc {
@@ -65,7 +66,7 @@ struct DemConfig {
   double dt_fraction = 0.12;           // of min(Rayleigh, Hertz) time of the smallest grain
   double dt = 0.0;                     // 0: automatic
   double skin = 0.3;                   // neighbour-list skin [d]
-  double candidate_margin = 0.15;      // shaped grains: CapsulePairList margin [d] (speed only)
+  double candidate_margin = CapsulePairList::kDefaultMargin;  // shaped grains [d] (speed only)
   bool momentum_removal = true;
   int seed = 1;
   int threads = 1;                     // OpenMP threads of the force loop

@@ -37,7 +37,7 @@ class DemEngine {
     bool momentumRemoval = true;
     ShapeContactOptions shapeContact;  // used only for shaped grains
     // shaped grains: margin of the candidate list (CapsulePairList) [d]; speed only
-    double candidateMargin = ShapeForceLoop::kDefaultCandidateMargin;
+    double candidateMargin = CapsulePairList::kDefaultMargin;
   };
 
   DemEngine(Particles particles, const LeesEdwardsBox& box, const HertzMindlinContact::Params& contact,

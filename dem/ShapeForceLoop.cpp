@@ -94,13 +94,11 @@ void ShapeForceLoop::compute(Particles& p, const LeesEdwardsBox& box, const Pair
         // bounding spheres first, inline (most listed pairs stop here)
         const double rs = ri + r[j];
         if (!(d.squaredNorm() < rs * rs)) {
-          hist.clearWarm(k);
-          if (hist.active(k)) hist.erase(k);
+          hist.forget(k);
           continue;
         }
         if (prefilter && ShapePrefilter::capsulesApart(shape[i], rot[i].col(2), shape[j], rot[j].col(2), d)) {
-          hist.clearWarm(k);
-          if (hist.active(k)) hist.erase(k);
+          hist.forget(k);
           continue;
         }
         const ShapeContactResult res = detector.detectCandidate(shape[i], rot[i], shape[j], rot[j], d, hist.warm(k));
@@ -112,8 +110,7 @@ void ShapeForceLoop::compute(Particles& p, const LeesEdwardsBox& box, const Pair
         }
         if (isFailure(res.status)) {
           ++ss.newtonFailures;
-          hist.clearWarm(k);
-          if (hist.active(k)) hist.erase(k);
+          hist.forget(k);
           continue;
         }
         hist.setWarm(k, res.warm);

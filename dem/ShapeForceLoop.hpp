@@ -47,9 +47,8 @@ struct ShapeLoopStatistics {
 class ShapeForceLoop {
  public:
   // candidateMargin [d]: CapsulePairList margin (only speed depends on it).
-  static constexpr double kDefaultCandidateMargin = 0.15;  // = DemConfig::candidate_margin
   ShapeForceLoop(const HertzMindlinContact::Params& params, const ShapeContactOptions& options,
-                 double candidateMargin = kDefaultCandidateMargin);
+                 double candidateMargin = CapsulePairList::kDefaultMargin);
 
   // One step: needs p.shaped() (Particles::setShapes). As ContactForceLoop::compute.
   void compute(Particles& p, const LeesEdwardsBox& box, const NeighborList& list, double dt);

@@ -105,7 +105,7 @@ TEST(CapsulePairList, NoMissedPairsAndMarginIndependentTrajectory) {
   double dt = 0.0;
   const Particles p0 = hotGas(L, dt);
   DemEngine small = makeEngine(p0, L, dt, 0.02);
-  DemEngine normal = makeEngine(p0, L, dt, ShapeForceLoop::kDefaultCandidateMargin);
+  DemEngine normal = makeEngine(p0, L, dt, CapsulePairList::kDefaultMargin);
   DemEngine all = makeEngine(p0, L, dt, 100.0);
   small.initialize();
   normal.initialize();
@@ -128,7 +128,7 @@ TEST(CapsulePairList, NoMissedPairsAndMarginIndependentTrajectory) {
   std::printf("hot sheared alpha 3 gas, N 200, %d steps: %zu contact-steps, %zu exact-test pairs (max %zu per step); "
               "margin 0.02: %zu builds, %zu candidates; margin %.2f: %zu builds, %zu candidates; margin 100: %zu "
               "builds, %zu candidates (listed pairs %zu, neighbour builds %zu); missed %zu\n",
-              steps, contacts, exact, exactMax, cs.builds(), cs.size(), ShapeForceLoop::kDefaultCandidateMargin,
+              steps, contacts, exact, exactMax, cs.builds(), cs.size(), CapsulePairList::kDefaultMargin,
               cn.builds(), cn.size(), ca.builds(), ca.size(), all.neighbors().pairCount(),
               static_cast<std::size_t>(all.builds()), missed);
   EXPECT_GT(contacts, 1000u);                 // a real test: many contacts ...
