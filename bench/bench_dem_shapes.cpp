@@ -16,7 +16,12 @@
 // --from-run: time the state of a `granlc dem` checkpoint (e.g. a dense validation run,
 // bench/dem_validation.sh) with that run's own configuration instead of preparing one.
 //                    [--prepare-strain G] [--state FILE] [--shapes-only] [--threads T]
-// (--threads: OpenMP threads of the timed shear steps; preparation and spheres use one)
+//                    [--repeats R]
+// (--threads: OpenMP threads of the timed shear steps; preparation and spheres use one.)
+// --repeats R (default 5): R blocks of --steps shape steps, each followed by a block of
+// spheres (4 × --steps steps), alternating so that both see the same machine; the figures
+// printed are medians over the blocks, the ratio the median of the per-block ratios (this
+// VM's speed drifts by ±30 % between seconds, docs/dem-shapes.md "Performance").
 #include <omp.h>
 
 #include <algorithm>
@@ -27,6 +32,7 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "core/ParameterSet.hpp"
 #include "dem/Checkpoint.hpp"
@@ -51,13 +57,19 @@ Timing timeSteps(DemSimulation& sim, long steps) {
   return {1e9 * secs / ps, 1e9 * cpu / ps};
 }
 
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n == 0 ? 0.0 : n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   double alpha = 5.0, skin = 0.3, prepareStrain = 2.0, margin = DemConfig{}.candidate_margin;
   std::string state, fromRun, newtonTol;
   bool shapesOnly = false;
-  int threads = 1;
+  int threads = 1, repeats = 5;
   int grains = 2000;
   long steps = 2000;
   std::string shape = "spheroid";
@@ -74,6 +86,7 @@ int main(int argc, char** argv) {
     if (!std::strcmp(argv[a], "--state") && a + 1 < argc) state = argv[++a];
     if (!std::strcmp(argv[a], "--shapes-only")) shapesOnly = true;
     if (!std::strcmp(argv[a], "--threads") && a + 1 < argc) threads = std::max(1, std::stoi(argv[++a]));
+    if (!std::strcmp(argv[a], "--repeats") && a + 1 < argc) repeats = std::max(1, std::stoi(argv[++a]));
   }
   omp_set_num_threads(1);
   DemConfig c;
@@ -125,39 +138,59 @@ int main(int argc, char** argv) {
               static_cast<long>(sim.steps()), sim.strain(), sim.packingFraction(),
               sim.dt(), 2.0 * static_cast<double>(st.contacts) / grains,
               static_cast<double>(sim.engine().neighbors().pairCount()) / grains);
+  // spheres at the same N and φ (constant volume), prepared before any timing
+  std::unique_ptr<DemSimulation> sph;
+  if (!shapesOnly) {
+    DemConfig s;
+    s.grains = grains;
+    s.mode = "volume";
+    s.phi = sim.packingFraction();
+    s.compress_rate = 0.1;
+    s.strain_end = 1e9;
+    s.strain_stats = 1e9 - 1;
+    s.snapshots = 0;
+    sph = std::make_unique<DemSimulation>(s);
+    while (sph->stage() != DemStage::Shear) sph->advance();
+    for (int k = 0; k < 500; ++k) sph->advance();
+  }
   const auto b0 = sim.engine().builds();
   const std::size_t cb0 = sim.engine().shapeForces()->candidates().builds();
-  omp_set_num_threads(threads);
-  const Timing shaped = timeSteps(sim, steps);
-  omp_set_num_threads(1);
-  const ShapeLoopStatistics& ss = sim.engine().shapeForces()->shapeStatistics();
-  std::printf("  %ld shear steps on %d thread(s): %.0f ns per particle-step (CPU %.0f), %llu neighbour builds, Newton detections "
-              "per grain %.2f, Newton steps per detection %.2f, failures %zu\n"
+  std::vector<double> shapeWall, shapeCpu, sphereCpu, ratio;
+  double detections = 0.0, iterations = 0.0;
+  for (int r = 0; r < repeats; ++r) {
+    omp_set_num_threads(threads);
+    const Timing shaped = timeSteps(sim, steps);
+    omp_set_num_threads(1);
+    const ShapeLoopStatistics& ss = sim.engine().shapeForces()->shapeStatistics();  // last step's
+    detections += static_cast<double>(ss.detections);
+    iterations += static_cast<double>(ss.newtonIterations);
+    shapeWall.push_back(shaped.nsPerParticleStep);
+    shapeCpu.push_back(shaped.cpuNsPerParticleStep);
+    std::printf("  block %d: shapes %.0f ns per particle-step (CPU %.0f)", r + 1, shaped.nsPerParticleStep,
+                shaped.cpuNsPerParticleStep);
+    if (sph) {
+      const Timing sphere = timeSteps(*sph, steps * 4);
+      sphereCpu.push_back(sphere.cpuNsPerParticleStep);
+      ratio.push_back(shaped.cpuNsPerParticleStep / sphere.cpuNsPerParticleStep);
+      std::printf(", spheres %.0f ns (CPU %.0f), ratio %.2f", sphere.nsPerParticleStep, sphere.cpuNsPerParticleStep,
+                  ratio.back());
+    }
+    std::printf("\n");
+  }
+  std::printf("  %d x %ld shear steps on %d thread(s): median %.0f ns per particle-step (CPU %.0f), %llu neighbour "
+              "builds, Newton detections per grain %.2f, Newton steps per detection %.2f (at the blocks' last steps), "
+              "failures %zu\n"
               "  candidate list (margin %.3g): %.1f pairs per grain, %zu builds\n",
-              steps, threads, shaped.nsPerParticleStep, shaped.cpuNsPerParticleStep,
-              static_cast<unsigned long long>(sim.engine().builds() - b0),
-              static_cast<double>(ss.detections) / grains,
-              ss.detections ? static_cast<double>(ss.newtonIterations) / static_cast<double>(ss.detections) : 0.0,
-              sim.engine().totalNewtonFailures(), margin,
+              repeats, steps, threads, median(shapeWall), median(shapeCpu),
+              static_cast<unsigned long long>(sim.engine().builds() - b0), detections / repeats / grains,
+              detections > 0 ? iterations / detections : 0.0, sim.engine().totalNewtonFailures(), margin,
               static_cast<double>(sim.engine().shapeForces()->candidates().size()) / grains,
               sim.engine().shapeForces()->candidates().builds() - cb0);
-
-  if (shapesOnly) return 0;
-  DemConfig s;
-  s.grains = grains;
-  s.mode = "volume";
-  s.phi = sim.packingFraction();
-  s.compress_rate = 0.1;
-  s.strain_end = 1e9;
-  s.strain_stats = 1e9 - 1;
-  s.snapshots = 0;
-  DemSimulation sph(s);
-  while (sph.stage() != DemStage::Shear) sph.advance();
-  for (int k = 0; k < 500; ++k) sph.advance();
-  const Timing sphere = timeSteps(sph, steps * 4);
-  std::printf("spheres, same N and phi %.4f: %.0f ns per particle-step (CPU %.0f)\n", s.phi, sphere.nsPerParticleStep,
-              sphere.cpuNsPerParticleStep);
-  std::printf("ratio shape/sphere %.2f (target <= 8), absolute %.2f us (target <= 3 us; LIGGGHTS ~18 us)\n",
-              shaped.cpuNsPerParticleStep / sphere.cpuNsPerParticleStep, shaped.cpuNsPerParticleStep * 1e-3);
+  if (!sph) return 0;
+  std::printf("spheres, same N and phi %.4f: median %.0f ns per particle-step (CPU)\n", sim.packingFraction(),
+              median(sphereCpu));
+  std::printf("ratio shape/sphere %.2f (median of %d blocks; target <= 8), absolute %.2f us (median CPU; target <= 3 us; "
+              "LIGGGHTS ~18 us)\n",
+              median(ratio), repeats, median(shapeCpu) * 1e-3);
   return 0;
 }

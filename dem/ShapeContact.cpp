@@ -8,6 +8,7 @@
 
 #include "core/Error.hpp"
 #include "dem/ShapePrefilter.hpp"
+#include "dem/SpheroidCommonNormal.hpp"
 
 namespace granlc::dem {
 
@@ -47,7 +48,7 @@ struct PairFrame {
   }
 };
 
-enum class Outcome { Converged, NoConvergence, NonFinite };
+using Outcome = NewtonOutcome;
 
 struct State {
   Vec3 X;
@@ -426,9 +427,102 @@ ShapeContactResult ShapeContact::detect(const Superellipsoid& shapeI, const Quat
   return detectCandidate(shapeI, RI, shapeJ, RJ, d, warm);
 }
 
+namespace {
+
+// The cold start of both paths: the midway point X of the pair from the sphere limit (the
+// point dividing the centre line in the ratio of the radial extents along it), with the dual
+// bisection if Newton stalls. e is the unit centre line in i's body frame.
+Outcome coldMidway(PairFrame& P, const ShapeContactOptions& opt, double L, State& s, Vec3& e,
+                   ShapeContactResult& out) {
+  if (P.B.isSpheroid()) {  // the midway Newton's constant Hessian of B (warm starts skip it)
+    Vec3 g0;
+    Mat3 h0;
+    P.B.valueGradientHessian(Vec3::Zero(), g0, h0);
+    P.HBconst.noalias() = P.R * h0 * P.R.transpose();
+  }
+  const double dn = P.dJ.norm();
+  e = dn > 0.0 ? Vec3(P.dJ / dn) : Vec3(Vec3::UnitX());
+  const double rA = P.A.radialExtent(e);
+  const double rB = P.B.radialExtent(P.R.transpose() * (-e));
+  s.X = e * (dn * rA / (rA + rB));
+  s.mu = 0.0;  // from the gradients
+  Outcome midway = solveMidway(P, s, opt.maxIterations, opt.tolerance, L, out.iterations);
+  if (midway != Outcome::Converged) {
+    out.usedFallback = true;
+    if (dualBracket(P, s, L, out.iterations))
+      midway = solveMidway(P, s, opt.maxIterations, opt.tolerance, L, out.iterations);
+  }
+  return midway;
+}
+
+// X minimises max(F_I, F_J) and F > 0 there: the grains have no common point. Apart, proven
+// without the common normal; the gap is the first-order estimate from F, the warm start the
+// midway normal (i's body frame).
+void separatedAtMidway(const State& s, ShapeContactResult& out) {
+  out.status = ShapeContactStatus::Separated;
+  out.separation = -s.fA / s.gA.norm();
+  out.geometry.touching = false;
+  out.warm.normalInBodyI = s.gA.normalized();
+  out.warm.valid = true;
+}
+
+// Apart along a warm normal (nBody, i's body frame): the separating-axis proof.
+void separatedAlongAxis(double phi, const Vec3& nBody, ShapeContactResult& out) {
+  out.status = ShapeContactStatus::Separated;
+  out.separation = phi;
+  out.geometry.touching = false;
+  out.warm.normalInBodyI = nBody;
+  out.warm.valid = true;
+}
+
+// The result of a converged common normal, all in the lab frame: normal n, support points
+// pI, pJ relative to x_i; radii(R_I, R_J) sets the local radii (called when touching).
+template <class Radii>
+void fillConverged(const Vec3& n, const Vec3& nBodyI, const Vec3& pI, const Vec3& pJ, double phi,
+                   const Vec3& d, Radii&& radii, ShapeContactResult& out) {
+  out.warm.normalInBodyI = nBodyI;
+  out.warm.valid = true;
+  out.separation = phi;
+  out.surfacePointI = pI;
+  out.surfacePointJ = pJ;
+  ContactGeometry& g = out.geometry;
+  g.normal = n;
+  // contact point: the middle of the overlap segment between the two support points (on
+  // the normal line through both, so the normal force has the same torque as at either)
+  g.armI = 0.5 * (pI + pJ);
+  g.armJ = g.armI - d;
+  g.overlap = phi;
+  if (phi > 0.0) {
+    out.status = ShapeContactStatus::Touching;
+    g.touching = true;
+    radii(out.radiusI, out.radiusJ);
+    g.effectiveRadius = out.radiusI * out.radiusJ / (out.radiusI + out.radiusJ);
+  } else {
+    out.status = ShapeContactStatus::Separated;
+    g.touching = false;
+  }
+}
+
+void fillFailure(Outcome outcome, ShapeContactResult& out) {
+  out.status = outcome == Outcome::NonFinite ? ShapeContactStatus::NonFinite
+                                             : ShapeContactStatus::NoConvergence;
+}
+
+// A surface point of an axisymmetric shape (n2 = 2) in its body frame, from its lab offset p
+// and axis u: (ρ, 0, z) with z = p·u, ρ = distance from the axis — the same curvatures as
+// the true body-frame point, which differs only by a rotation about the axis.
+Vec3 axisymmetricBodyPoint(const Vec3& p, const Vec3& u) {
+  const double z = p.dot(u);
+  return {std::sqrt(std::max(p.squaredNorm() - z * z, 0.0)), 0.0, z};
+}
+
+}  // namespace
+
 ShapeContactResult ShapeContact::detectCandidate(const Superellipsoid& shapeI, const Mat3& RI,
                                                  const Superellipsoid& shapeJ, const Mat3& RJ, const Vec3& d,
                                                  const ContactWarmStart& warm) const {
+  if (opt_.spheroidLabFrame && shapeI.isSpheroid() && shapeJ.isSpheroid())
+    return detectSpheroids(shapeI, RI, shapeJ, RJ, d, warm);
   ShapeContactResult out;
   PairFrame P{shapeI, shapeJ, RI.transpose() * RJ, RI.transpose() * d};
   const double L = std::min(shapeI.a(), shapeJ.a());
@@ -442,48 +536,18 @@ ShapeContactResult ShapeContact::detectCandidate(const Superellipsoid& shapeI, c
       // Separating axis: the projections of the two grains on the previous normal do not
       // overlap (φ(n) = h_I(n) + h_J(−n) − n·d < 0), a proof that they are apart; most
       // listed pairs that passed the prefilter stop here without a Newton step.
-      out.status = ShapeContactStatus::Separated;
-      out.separation = c.phi;
-      out.geometry.touching = false;
-      out.warm.normalInBodyI = c.n;
-      out.warm.valid = true;
+      separatedAlongAxis(c.phi, c.n, out);
       return out;
     }
     outcome = solveCommon(P, c, opt_.maxIterations, opt_.tolerance, L, out.iterations, true);
     if (outcome != Outcome::Converged) out.coldRestart = true;
   }
   if (outcome != Outcome::Converged) {
-    // cold start: the midway point's normal, within O(δ/R) of the common normal
-    if (shapeJ.isSpheroid()) {  // the midway Newton's constant Hessian of B (warm starts skip it)
-      Vec3 g0;
-      Mat3 h0;
-      shapeJ.valueGradientHessian(Vec3::Zero(), g0, h0);
-      P.HBconst.noalias() = P.R * h0 * P.R.transpose();
-    }
     State s;
-    const double dn = P.dJ.norm();
-    const Vec3 e = dn > 0.0 ? Vec3(P.dJ / dn) : Vec3(Vec3::UnitX());
-    const double rA = shapeI.radialExtent(e);
-    const double rB = shapeJ.radialExtent(P.R.transpose() * (-e));
-    // sphere limit: divide the centre line in the ratio of the radial extents along it
-    s.X = e * (dn * rA / (rA + rB));
-    s.mu = 0.0;  // from the gradients
-    Outcome midway = solveMidway(P, s, opt_.maxIterations, opt_.tolerance, L, out.iterations);
-    if (midway != Outcome::Converged) {
-      out.usedFallback = true;
-      if (dualBracket(P, s, L, out.iterations)) {
-        midway = solveMidway(P, s, opt_.maxIterations, opt_.tolerance, L, out.iterations);
-      }
-    }
+    Vec3 e;
+    const Outcome midway = coldMidway(P, opt_, L, s, e, out);
     if (midway == Outcome::Converged && s.fA > 0.0) {
-      // X minimises max(F_I, F_J) and F > 0 there: the grains have no common point. Apart,
-      // proven without the common normal; the gap is the first-order estimate from F, the
-      // warm start the midway normal.
-      out.status = ShapeContactStatus::Separated;
-      out.separation = -s.fA / s.gA.norm();
-      out.geometry.touching = false;
-      out.warm.normalInBodyI = s.gA.normalized();
-      out.warm.valid = true;
+      separatedAtMidway(s, out);
       return out;
     }
     // overlapping: the common normal from the midway normal, else from the centre line
@@ -497,35 +561,77 @@ ShapeContactResult ShapeContact::detectCandidate(const Superellipsoid& shapeI, c
     }
   }
   if (outcome != Outcome::Converged) {
-    out.status = outcome == Outcome::NonFinite ? ShapeContactStatus::NonFinite
-                                               : ShapeContactStatus::NoConvergence;
+    fillFailure(outcome, out);
     return out;
   }
+  fillConverged(RI * c.n, c.n, RI * c.pA, RI * c.pB, c.phi, d,
+                [&](double& rI, double& rJ) {
+                  rI = localRadius(shapeI, c.pA, opt_.radius, opt_.radiusCap);
+                  rJ = localRadius(shapeJ, P.R.transpose() * (c.pB - P.dJ), opt_.radius, opt_.radiusCap);
+                },
+                out);
+  return out;
+}
 
-  out.warm.normalInBodyI = c.n;
-  out.warm.valid = true;
-  out.separation = c.phi;
-  out.surfacePointI = RI * c.pA;
-  out.surfacePointJ = RI * c.pB;
-
-  ContactGeometry& g = out.geometry;
-  g.normal = RI * c.n;
-  // contact point: the middle of the overlap segment between the two support points (on
-  // the normal line through both, so the normal force has the same torque as at either)
-  g.armI = RI * (0.5 * (c.pA + c.pB));
-  g.armJ = g.armI - d;
-  g.overlap = out.separation;
-  if (out.separation > 0.0) {
-    out.status = ShapeContactStatus::Touching;
-    g.touching = true;
-    out.radiusI = localRadius(shapeI, c.pA, opt_.radius, opt_.radiusCap);
-    out.radiusJ =
-        localRadius(shapeJ, P.R.transpose() * (c.pB - P.dJ), opt_.radius, opt_.radiusCap);
-    g.effectiveRadius = out.radiusI * out.radiusJ / (out.radiusI + out.radiusJ);
-  } else {
-    out.status = ShapeContactStatus::Separated;
-    g.touching = false;
+// Two spheroids: the common normal in the lab frame (SpheroidCommonNormal); the cold start
+// as above, in i's body frame.
+ShapeContactResult ShapeContact::detectSpheroids(const Superellipsoid& shapeI, const Mat3& RI,
+                                                 const Superellipsoid& shapeJ, const Mat3& RJ,
+                                                 const Vec3& d, const ContactWarmStart& warm) const {
+  ShapeContactResult out;
+  const SpheroidCommonNormal S(shapeI, RI.col(2), shapeJ, RJ.col(2), d);
+  const double tolLength = opt_.tolerance * std::min(shapeI.a(), shapeJ.a());
+  SpheroidCommonNormal::Point c;
+  Outcome outcome = Outcome::NoConvergence;
+  if (warm.valid) {
+    const Vec3 nBody = warm.normalInBodyI.normalized();
+    c.n = RI * nBody;
+    S.evaluate(c);
+    if (c.phi < 0.0) {  // separating axis (above)
+      separatedAlongAxis(c.phi, nBody, out);
+      return out;
+    }
+    outcome = S.solve(c, opt_.maxIterations, tolLength, out.iterations, true);
+    if (outcome != Outcome::Converged) out.coldRestart = true;
   }
+  if (outcome != Outcome::Converged) {
+    PairFrame P{shapeI, shapeJ, RI.transpose() * RJ, RI.transpose() * d};
+    State s;
+    Vec3 e;
+    const Outcome midway = coldMidway(P, opt_, std::min(shapeI.a(), shapeJ.a()), s, e, out);
+    if (midway == Outcome::Converged && s.fA > 0.0) {
+      separatedAtMidway(s, out);
+      return out;
+    }
+    if (midway == Outcome::Converged) {
+      c.n = RI * s.gA;
+      outcome = S.solve(c, opt_.maxIterations, tolLength, out.iterations);
+    }
+    if (outcome != Outcome::Converged && midway != Outcome::NonFinite) {
+      c.n = RI * e;
+      outcome = S.solve(c, opt_.maxIterations, tolLength, out.iterations);
+    }
+  }
+  if (outcome != Outcome::Converged) {
+    fillFailure(outcome, out);
+    return out;
+  }
+  fillConverged(c.n, RI.transpose() * c.n, c.pI, c.pJ, c.phi, d,
+                [&](double& rI, double& rJ) {
+                  if (opt_.radius == EffectiveRadiusModel::GaussianCurvature) {
+                    // at the support point of direction s, K = h(s)⁴/(a⁴c²): R = a²c/h², capped
+                    rI = std::min(shapeI.a() * shapeI.a() * shapeI.c() / (c.hI * c.hI),
+                                  opt_.radiusCap * std::max(shapeI.a(), shapeI.c()));
+                    rJ = std::min(shapeJ.a() * shapeJ.a() * shapeJ.c() / (c.hJ * c.hJ),
+                                  opt_.radiusCap * std::max(shapeJ.a(), shapeJ.c()));
+                  } else {
+                    rI = localRadius(shapeI, axisymmetricBodyPoint(c.pI, S.axisI()), opt_.radius,
+                                     opt_.radiusCap);
+                    rJ = localRadius(shapeJ, axisymmetricBodyPoint(c.pJ - d, S.axisJ()), opt_.radius,
+                                     opt_.radiusCap);
+                  }
+                },
+                out);
   return out;
 }
 

@@ -71,6 +71,10 @@ struct ShapeContactOptions {
   // per detection, −18 % instructions per step in the sheared α = 5 state (was 1e-11).
   double tolerance = 1e-7;
   bool usePrefilter = true;        // bounding spheres + capsules before Newton
+  // Two spheroids: the common normal in the lab frame with closed forms
+  // (SpheroidCommonNormal; −45 % instructions per detection). false: the general
+  // body-frame solver that superellipsoids use, kept so that a test can hold the two equal.
+  bool spheroidLabFrame = true;
   EffectiveRadiusModel radius = EffectiveRadiusModel::GaussianCurvature;
   // Cap of the local radius of each grain: R ≤ radiusCap × max(a, c) of that grain
   // (flat faces of rods have K → 0). Must be > 0.
@@ -107,6 +111,8 @@ class ShapeContact {
                                      const Mat3& RJ, const Vec3& d, const ContactWarmStart& warm = {}) const;
 
  private:
+  ShapeContactResult detectSpheroids(const Superellipsoid& shapeI, const Mat3& RI, const Superellipsoid& shapeJ,
+                                     const Mat3& RJ, const Vec3& d, const ContactWarmStart& warm) const;
   ShapeContactOptions opt_;
 };
 

@@ -97,7 +97,10 @@ void ShapeForceLoop::compute(Particles& p, const LeesEdwardsBox& box, const Pair
           hist.forget(k);
           continue;
         }
-        if (prefilter && ShapePrefilter::capsulesApart(shape[i], rot[i].col(2), shape[j], rot[j].col(2), d)) {
+        // the exact capsule test, except for pairs that touched at the previous step (they
+        // mostly still do, and the detection decides exactly either way)
+        if (prefilter && !hist.active(k) &&
+            ShapePrefilter::capsulesApart(shape[i], rot[i].col(2), shape[j], rot[j].col(2), d)) {
           hist.forget(k);
           continue;
         }

@@ -541,6 +541,76 @@ TEST(ShapeContact, PrefilterIsSafeAndTight) {
   }
 }
 
+// The spheroid fast path (SpheroidCommonNormal: lab frame, closed-form radii of curvature)
+// against the general body-frame solver of superellipsoids on the same spheroid pairs, at
+// τ = 1e-11 so that both converge to round-off: touching, grazing and separated pairs, cold
+// and along warm-started trajectories, every radius model. Same status, δ and gap, normal,
+// contact point, R* and stored warm normal; the same Newton step counts within one.
+TEST(ShapeContact, SpheroidLabFrameSolverEqualsBodyFrameSolver) {
+  ShapeContactOptions fast, general;
+  fast.tolerance = general.tolerance = 1e-11;
+  general.spheroidLabFrame = false;
+  std::mt19937_64 rng(31);
+  long compared = 0, touching = 0, separated = 0, failures = 0, detections = 0;
+  double dDelta = 0, dNormal = 0, dArm = 0, dRadius = 0, dWarm = 0;
+  int dIter = 0;
+  for (const EffectiveRadiusModel model : {EffectiveRadiusModel::GaussianCurvature,
+                                           EffectiveRadiusModel::MeanCurvature,
+                                           EffectiveRadiusModel::VolumeEquivalent}) {
+    fast.radius = general.radius = model;
+    const ShapeContact F(fast), G(general);
+    for (const double alpha : {1.0, 1.5, 3.0, 5.0, 7.0}) {
+      const ShapeClass k{"spheroid", alpha, 2.0};
+      for (int m = 0; m < 60; ++m) {
+        const double target = (m % 3 == 0 ? -1e-3 : m % 3 == 1 ? 1e-5 : 1e-2);
+        Pair p = makePair(k, rng, G, target, failures, detections);
+        ContactWarmStart wf, wg;
+        for (int step = 0; step < 15; ++step) {
+          const auto a = F.detect(p.A, p.qA, p.B, p.qB, p.d, wf);
+          const auto b = G.detect(p.A, p.qA, p.B, p.qB, p.d, wg);
+          failures += isFailure(a.status) + isFailure(b.status);
+          ASSERT_EQ(a.status, b.status) << "alpha " << alpha << " pair " << m << " step " << step;
+          ++compared;
+          if (a.status == ShapeContactStatus::Touching) {
+            ++touching;
+            dDelta = std::max(dDelta, std::abs(a.geometry.overlap - b.geometry.overlap));
+            dNormal = std::max(dNormal, (a.geometry.normal - b.geometry.normal).norm());
+            dArm = std::max(dArm, (a.geometry.armI - b.geometry.armI).norm() +
+                                      (a.geometry.armJ - b.geometry.armJ).norm());
+            dRadius = std::max(dRadius, std::abs(a.geometry.effectiveRadius - b.geometry.effectiveRadius) /
+                                            b.geometry.effectiveRadius);
+            dIter = std::max(dIter, std::abs(a.iterations - b.iterations));
+          } else if (a.status == ShapeContactStatus::Separated) {
+            ++separated;
+            dDelta = std::max(dDelta, std::abs(a.separation - b.separation));
+          }
+          if (a.warm.valid && b.warm.valid)
+            dWarm = std::max(dWarm, (a.warm.normalInBodyI - b.warm.normalInBodyI).norm());
+          wf = a.warm;
+          wg = b.warm;
+          // move on: small rotations and a drift of the centre line through contact
+          p.qA = (Quat(Eigen::AngleAxisd(2e-3, randomUnit(rng))) * p.qA).normalized();
+          p.qB = (Quat(Eigen::AngleAxisd(2e-3, randomUnit(rng))) * p.qB).normalized();
+          p.d += 2e-4 * randomUnit(rng);
+        }
+      }
+    }
+  }
+  std::printf("lab-frame vs body-frame spheroid solver, %ld detections (%ld touching, %ld separated): "
+              "max |d delta| %.2e, |d n| %.2e, |d arms| %.2e, rel |d R*| %.2e, |d warm n| %.2e, "
+              "|d Newton steps| %d\n",
+              compared, touching, separated, dDelta, dNormal, dArm, dRadius, dWarm, dIter);
+  EXPECT_EQ(failures, 0);
+  EXPECT_GT(touching, compared / 3);
+  EXPECT_GT(separated, compared / 10);
+  EXPECT_LT(dDelta, 1e-12);
+  EXPECT_LT(dNormal, 1e-9);
+  EXPECT_LT(dArm, 1e-9);
+  EXPECT_LT(dRadius, 1e-9);
+  EXPECT_LT(dWarm, 1e-9);
+  EXPECT_LE(dIter, 1);
+}
+
 TEST(ShapeContact, SegmentDistance) {
   EXPECT_NEAR(ShapePrefilter::segmentDistance(Vec3(-1, 0, 0), Vec3(1, 0, 0), Vec3(0, -1, 2),
                                               Vec3(0, 1, 2)),
