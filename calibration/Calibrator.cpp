@@ -11,6 +11,7 @@
 #include "calibration/Diagnostics.hpp"
 #include "calibration/DriveFit.hpp"
 #include "calibration/DriveSwitchFit.hpp"
+#include "calibration/JointDriveFit.hpp"
 #include "calibration/TubeModelFit.hpp"
 #include "calibration/TwoStateFit.hpp"
 #include "core/Error.hpp"
@@ -90,6 +91,8 @@ CalibrationTable Calibrator::calibrate(const std::vector<RunSummary>& runs) {
   t.shape = runs.front().shape;
   const std::size_t n = runs.size();
   std::vector<FitResult> drive(n);
+  std::vector<int> driveL(n, 0);
+  std::vector<DriveFit::Profile> profiles(n);
 
   // 2. Drive coefficients per run.
   for (std::size_t i = 0; i < n; ++i) {
@@ -126,6 +129,8 @@ CalibrationTable Calibrator::calibrate(const std::vector<RunSummary>& runs) {
         L = solver::SmoluchowskiSolver(probe).solve().L;
       }
       base.L = L;
+      driveL[i] = L;
+      profiles[i] = p;
       DriveFit::Options fo;
       fo.profileOffset = options_.profileOffset;
       DriveFit fit(base, fo);
@@ -233,6 +238,62 @@ CalibrationTable Calibrator::calibrate(const std::vector<RunSummary>& runs) {
     a.high["cd"] = t.tubeHigh.cd;
     a.low["nu"] = t.tubeLow.nu;
     a.high["nu"] = t.tubeHigh.nu;
+  }
+
+  // 4b. The joint drive fit per aspect ratio (calibration/JointDriveFit.hpp), from the
+  // switch fit of step 3, with each run's calibrated closures (tube D̃_r of step 4).
+  if (options_.jointDrive) {
+    for (auto& a : t.entries) {
+      std::vector<JointDriveFit::Run> jr;
+      for (std::size_t i = 0; i < n; ++i) {
+        if (!sameAlpha(runs[i].alpha, a.alpha)) continue;
+        const RunSummary& r = runs[i];
+        JointDriveFit::Run run;
+        run.name = r.path;
+        solver::SolveConfig& m = run.base;
+        m.shape = r.solverShape();
+        m.kernel = options_.kernel;
+        m.alpha = r.alpha;
+        m.mu = r.mu;
+        m.phi = r.phi;
+        m.tail_tol = options_.tailTol;
+        m.l_max = options_.lMax;
+        m.initial_angle = std::clamp(r.eta_deg, -89.0, 89.0);
+        t.apply(m, true);  // closures at (α, μp): switched C_D, ν; the drive is the fit's
+        m.friction_switch = false;
+        m.L = driveL[i];
+        run.profile = profiles[i];
+        run.S = S[i];
+        jr.push_back(std::move(run));
+      }
+      Eigen::Matrix<double, 6, 1> start;
+      start << a.low["c0"].value, a.low["c2"].value, a.low["s2"].value, a.high["c0"].value, a.high["c2"].value,
+          a.high["s2"].value;
+      try {
+        const JointDriveFit::Result jf = JointDriveFit::fit(jr, start, fmt::format("alpha = {:g}", a.alpha));
+        for (const std::string c : {"c0", "c2", "s2"}) {
+          a.low[c] = estimateOf(jf.fit, c + "_low");
+          a.high[c] = estimateOf(jf.fit, c + "_high");
+        }
+        for (std::size_t r = 0; r < 6; ++r)
+          for (std::size_t c = 0; c < 6; ++c)
+            a.driveCovariance[6 * r + c] =
+                jf.fit.covariance(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c));
+        log(fmt::format("alpha {:g}: joint drive fit: low (c0, c2, s2) = ({:.4f}, {:.4f}, {:.4f}), high = ({:.4f}, "
+                        "{:.4f}, {:.4f}), chi2/dof = {:.3g} ({} solves)",
+                        a.alpha, a.low["c0"].value, a.low["c2"].value, a.low["s2"].value, a.high["c0"].value,
+                        a.high["c2"].value, a.high["s2"].value, jf.fit.reducedChi2(), jf.solves));
+        for (std::size_t r : jf.excluded)
+          warnings.push_back(fmt::format("{}: left out of the joint drive fit of alpha = {:g} (no steady state at its "
+                                         "start)",
+                                         jr[r].name, a.alpha));
+        if (!jf.fit.converged) warnings.push_back(fmt::format("alpha = {:g}: the joint drive fit did not converge", a.alpha));
+      } catch (const NumericalError& e) {
+        warnings.push_back(fmt::format("alpha = {:g}: joint drive fit not possible ({}); the table keeps the switch "
+                                       "fit of the per-run coefficients",
+                                       a.alpha, e.what()));
+      }
+    }
   }
 
   // 5. φ table, run records, diagnostics.

@@ -16,6 +16,11 @@
 //     (S(μp) < 1/2 with their α's μt, k) and separately on the "high-friction" runs
 //     (S ≥ 1/2); each needs ≥ 3 runs (InputError naming the set otherwise). Its C_D, ν are
 //     the cd/nu low/high values of every α.
+//  4b. Per aspect ratio (options.jointDrive): JointDriveFit of the two drive states to the
+//     raw profiles and director constraints of all its runs at once, each run with its
+//     calibrated closures (φ, the tube D̃_r of step 4, switched), started from step 3; it
+//     replaces step 3's drive states and covariance. If its start has no steady state at
+//     some run, step 3's result is kept with a warning.
 //  5. φ table, run records and diagnostics per run (calibration/Diagnostics.hpp); with
 //     options.compareModel the calibrated continuum solution at each run's (α, μp, φ) is
 //     solved and its f̃(θ) compared with the run's by √JSD.
@@ -47,6 +52,8 @@ struct CalibratorOptions {
   // index); 0: the guess itself
   double startJitter = 0.0;
   int startSeed = 1;
+  // step 4b: the joint drive fit (calibration/JointDriveFit.hpp); false: step 3's states
+  bool jointDrive = true;
 };
 
 class Calibrator {

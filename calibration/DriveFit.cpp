@@ -86,10 +86,30 @@ std::vector<double> DriveFit::modelProfile(const solver::DriveCoefficients& c) {
   warmValues_ = r.coeffs;
   last_ = r;
   lastAt_ = c;
-  std::vector<double> out = r.observables.profile_omega;
-  out.push_back(r.observables.order.S2);
-  out.push_back(r.observables.order.eta_deg);
+  return lastProfile();
+}
+
+std::vector<double> DriveFit::lastProfile() const {
+  std::vector<double> out = last_.observables.profile_omega;
+  out.push_back(last_.observables.order.S2);
+  out.push_back(last_.observables.order.eta_deg);
   return out;
+}
+
+std::vector<Eigen::Vector3d> DriveFit::modelJacobian(const solver::DriveCoefficients& c) {
+  if (!(last_.steady.status == "steady" && lastAt_.c0 == c.c0 && lastAt_.c2 == c.c2 && lastAt_.s2 == c.s2))
+    modelProfile(c);  // throws NumericalError if c has no steady state
+  solver::SolveConfig cfg = base_;
+  cfg.c0 = c.c0;
+  cfg.c2 = c.c2;
+  cfg.s2 = c.s2;
+  const solver::DriveDerivatives d = solver::DriveSensitivity(cfg, last_).derivatives();
+  const std::size_t nbins = last_.observables.profile_omega.size();
+  std::vector<Eigen::Vector3d> jac(nbins + 2, Eigen::Vector3d::Zero());
+  for (std::size_t i = 0; i < nbins + 2; ++i)
+    for (std::size_t j = 0; j < 3; ++j)
+      jac[i](static_cast<Eigen::Index>(j)) = i < nbins ? d.profile[j][i] : i == nbins ? d.S2[j] : d.eta_deg[j];
+  return jac;
 }
 
 solver::DriveCoefficients DriveFit::initialGuess(const Profile& p, const State& st) const {
@@ -186,20 +206,13 @@ FitResult DriveFit::fit(const Profile& p, const solver::DriveCoefficients& start
     const Eigen::VectorXd q = head(qFull);
     if (jac.empty() || jacobianAt.size() != q.size() || jacobianAt != q) {
       const solver::DriveCoefficients c = toC(q);
-      if (!(last_.steady.status == "steady" && lastAt_.c0 == c.c0 && lastAt_.c2 == c.c2 && lastAt_.s2 == c.s2)) {
-        profile = modelProfile(c);  // throws NumericalError if q has no steady state
+      const bool solved = last_.steady.status == "steady" && lastAt_.c0 == c.c0 && lastAt_.c2 == c.c2 &&
+                          lastAt_.s2 == c.s2;
+      jac = modelJacobian(c);  // throws NumericalError if q has no steady state
+      if (!solved) {
+        profile = lastProfile();
         profileAt = q;
       }
-      solver::SolveConfig cfg = base_;
-      cfg.c0 = c.c0;
-      cfg.c2 = c.c2;
-      cfg.s2 = c.s2;
-      const solver::DriveDerivatives d = solver::DriveSensitivity(cfg, last_).derivatives();
-      const std::size_t nb = nbins + 2;
-      jac.assign(nb, Eigen::Vector3d::Zero());
-      for (std::size_t i = 0; i < nb; ++i)
-        for (std::size_t j = 0; j < 3; ++j)
-          jac[i](static_cast<Eigen::Index>(j)) = i < nbins ? d.profile[j][i] : i == nbins ? d.S2[j] : d.eta_deg[j];
       jacobianAt = q;
     }
     const auto i = static_cast<std::size_t>(xi);

@@ -32,6 +32,8 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Core>
+
 #include "solver/DrivingFlux.hpp"
 #include "solver/SmoluchowskiSolver.hpp"
 #include "solver/SolveConfig.hpp"
@@ -77,6 +79,10 @@ class DriveFit {
   // The model profile for coefficients c (bins of base.profile_bins), warm-started, followed
   // by the model's S2 and η (degrees).
   std::vector<double> modelProfile(const solver::DriveCoefficients& c);
+  // ∂(model profile, S2, η)/∂(c0, c2, s2) at the steady state of c (solved first unless it
+  // is the last one solved; NumericalError if c has no steady state): one row per entry of
+  // modelProfile's vector.
+  std::vector<Eigen::Vector3d> modelJacobian(const solver::DriveCoefficients& c);
   // The guess described above (U2 from the kernel at base.alpha, base.phi; D̃_r = base
   // constant value or the tube model at S2).
   solver::DriveCoefficients initialGuess(const Profile& p, const State& s) const;
@@ -89,6 +95,7 @@ class DriveFit {
 
  private:
   void checkProfile(const Profile& p) const;
+  std::vector<double> lastProfile() const;  // modelProfile's vector of the last solve
   solver::SolveConfig base_;
   Options options_;
   std::vector<int> warmDegree_, warmOrder_;

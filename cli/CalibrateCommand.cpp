@@ -46,6 +46,10 @@ class CalibrateCommand final : public granlc::cli::Command {
            "drive fits add a free offset to the model's omega~(theta): they match its shape, not its mean (the "
            "mean-field steady state carries almost no net rotation where the DEM's grains flip individually); measured "
            "worse than without on this project's runs (docs/calibration.md)");
+    ps.add("joint-drive-fit", opt_.jointDrive,
+           "fit the two drive states of each aspect ratio to all its runs' profiles and directors at once, every run "
+           "with its calibrated closures (calibration/JointDriveFit.hpp), from the switch fit of the per-run "
+           "coefficients; false: that switch fit");
     ps.add("start-jitter", opt_.startJitter, "1",
            "robustness studies: start every drive fit from its guess moved by up to this much per coefficient "
            "(uniform, seeded by start-seed; 0: the guess)",

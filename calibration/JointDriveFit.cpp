@@ -1,0 +1,155 @@
+#include "calibration/JointDriveFit.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <utility>
+
+#include "core/Error.hpp"
+#include "stats/NonlinearLeastSquares.hpp"
+
+namespace granlc::calibration {
+
+namespace {
+
+// One run's model with caches: its vector (profile bins, S2, η) and Jacobian at the last c.
+struct RunModel {
+  RunModel(DriveFit d, const DriveFit::Profile* p, double s, std::size_t nb)
+      : drive(std::move(d)), profile(p), S(s), bins(nb) {}
+  DriveFit drive;
+  const DriveFit::Profile* profile;
+  double S;
+  std::size_t bins;
+  Eigen::Vector3d valuesAt = Eigen::Vector3d::Constant(NAN), jacobianAt = Eigen::Vector3d::Constant(NAN);
+  std::vector<double> values;
+  std::vector<Eigen::Vector3d> jacobian;
+  bool penalised = false;
+
+  static solver::DriveCoefficients coeffs(const Eigen::Vector3d& c) { return {c(0), c(1), c(2)}; }
+
+  const std::vector<double>& at(const Eigen::Vector3d& c) {
+    if (values.empty() || c != valuesAt) {
+      try {
+        values = drive.modelProfile(coeffs(c));
+        penalised = false;
+      } catch (const NumericalError&) {  // no steady state: a penalty the trust region rejects
+        values.assign(bins + 2, 1e6);
+        for (std::size_t i = 0; i < bins; ++i)
+          values[i] = profile->omega[i] + 1e6 * std::max(profile->sigma[i], 1e-3);
+        penalised = true;
+      }
+      valuesAt = c;
+    }
+    return values;
+  }
+  const std::vector<Eigen::Vector3d>& gradient(const Eigen::Vector3d& c) {
+    if (jacobian.empty() || c != jacobianAt) {
+      at(c);
+      if (penalised) {
+        jacobian.assign(bins + 2, Eigen::Vector3d::Zero());  // flat: the step is rejected anyway
+      } else {
+        jacobian = drive.modelJacobian(coeffs(c));
+      }
+      jacobianAt = c;
+    }
+    return jacobian;
+  }
+};
+
+}  // namespace
+
+JointDriveFit::Result JointDriveFit::fit(const std::vector<Run>& runs, const Eigen::Matrix<double, 6, 1>& start,
+                                         const std::string& context, const Options& options) {
+  if (runs.size() < 2)
+    throw InputError(fmt::format("joint drive fit ({}): needs at least 2 runs, got {}", context, runs.size()));
+  std::vector<RunModel> models;
+  models.reserve(runs.size());
+  std::vector<double> x, y, sig;
+  std::vector<std::pair<std::size_t, std::size_t>> where;  // data row → (run, model row)
+  for (std::size_t r = 0; r < runs.size(); ++r) {
+    const Run& run = runs[r];
+    if (!(run.S >= 0.0 && run.S <= 1.0))
+      throw InputError(fmt::format("joint drive fit ({}): {}: switch weight S = {} outside [0, 1]", context,
+                                   run.name, run.S));
+    const DriveFit::Profile& p = run.profile;
+    const std::size_t nb = p.theta_deg.size();
+    solver::SolveConfig base = run.base;
+    base.profile_bins = static_cast<int>(nb);
+    models.emplace_back(DriveFit(base), &p, run.S, nb);
+    // the rows DriveFit::fit uses: finite bins with σ > 0, then S2 and η when given
+    for (std::size_t i = 0; i < nb; ++i) {
+      if (!(i < p.omega.size() && i < p.sigma.size() && std::isfinite(p.omega[i]) && std::isfinite(p.sigma[i]) &&
+            p.sigma[i] > 0.0))
+        continue;
+      where.push_back({r, i});
+      y.push_back(p.omega[i]);
+      sig.push_back(p.sigma[i]);
+    }
+    if (std::isfinite(p.S2) && std::isfinite(p.S2_err) && p.S2_err > 0.0) {
+      where.push_back({r, nb});
+      y.push_back(p.S2);
+      sig.push_back(p.S2_err);
+    }
+    if (std::isfinite(p.eta_deg) && std::isfinite(p.eta_err) && p.eta_err > 0.0) {
+      where.push_back({r, nb + 1});
+      y.push_back(p.eta_deg);
+      sig.push_back(p.eta_err);
+    }
+  }
+  auto cOf = [&](std::size_t r, const Eigen::VectorXd& q) -> Eigen::Vector3d {
+    return (1.0 - models[r].S) * q.head<3>() + models[r].S * q.tail<3>();
+  };
+  // runs whose model has no steady state at the start are left out (no Jacobian there)
+  Result out;
+  std::vector<bool> keep(runs.size(), true);
+  for (std::size_t r = 0; r < runs.size(); ++r) {
+    models[r].at(cOf(r, start));
+    if (models[r].penalised) {
+      keep[r] = false;
+      out.excluded.push_back(r);
+    }
+  }
+  if (runs.size() - out.excluded.size() < 2)
+    throw NumericalError(fmt::format("joint drive fit ({}): the model has a steady state at the start for only {} of {} "
+                                     "runs (need 2)",
+                                     context, runs.size() - out.excluded.size(), runs.size()));
+  {
+    std::vector<double> y2, s2;
+    std::vector<std::pair<std::size_t, std::size_t>> w2;
+    for (std::size_t k = 0; k < where.size(); ++k)
+      if (keep[where[k].first]) {
+        w2.push_back(where[k]);
+        y2.push_back(y[k]);
+        s2.push_back(sig[k]);
+      }
+    where = std::move(w2);
+    y = std::move(y2);
+    sig = std::move(s2);
+    x.clear();
+    for (std::size_t k = 0; k < where.size(); ++k) x.push_back(static_cast<double>(k));
+  }
+  auto model = [&](double xi, const Eigen::VectorXd& q) {
+    const auto [r, row] = where[static_cast<std::size_t>(xi)];
+    return models[r].at(cOf(r, q))[row];
+  };
+  auto gradient = [&](double xi, const Eigen::VectorXd& q, Eigen::Ref<Eigen::VectorXd> g) {
+    const auto [r, row] = where[static_cast<std::size_t>(xi)];
+    const Eigen::Vector3d& j = models[r].gradient(cOf(r, q))[row];
+    g.head(3) = (1.0 - models[r].S) * j;
+    g.tail(3) = models[r].S * j;
+  };
+  stats::NonlinearLeastSquares::Options o;
+  o.context = "joint drive fit (" + context + ")";
+  o.xName = "data row";
+  o.yName = "omega_tilde, S2, eta";
+  o.maxIterations = options.maxIterations;
+  o.xtol = 1e-6;
+  o.gtol = 1e-8;
+  stats::NonlinearLeastSquares nlls({"c0_low", "c2_low", "s2_low", "c0_high", "c2_high", "s2_high"}, model, gradient,
+                                    o);
+  out.fit = nlls.fit(x, y, sig, Eigen::VectorXd(start));
+  for (const RunModel& m : models) out.solves += m.drive.solves();
+  return out;
+}
+
+}  // namespace granlc::calibration

@@ -1,0 +1,62 @@
+#pragma once
+// The two states of the drive of one aspect ratio fitted to the raw data of all its runs at
+// once (docs/calibration.md "Joint drive fit"; DESIGN.md §3.3–3.4). Parameters
+// θ = (c0, c2, s2)_low, (c0, c2, s2)_high; run i is modelled with
+//   c_i = (1 − S_i) c_low + S_i c_high,   S_i = S(μp_i) (the two-state switch),
+// by its own continuum model (`base`: the calibrated closures at the run's point — φ, the
+// tube-model D̃_r, kernel, fixed L — everything but the drive), and every run's residuals
+// enter one χ²: its ω̃(ϑ) profile bins and its director constraints (S2, η), exactly as in
+// DriveFit (calibration/DriveFit.hpp), whose steady solves and implicit-function-theorem
+// Jacobians it uses (chain rule: ∂c_i/∂c_low = 1 − S_i, ∂c_i/∂c_high = S_i). GSL nonlinear
+// least squares (stats::NonlinearLeastSquares), σ known: unscaled covariance.
+//
+// Why, after DriveSwitchFit's generalised least squares of the per-run coefficients: at low
+// friction a per-run fit fixes one combination of (c0, c2, s2) and ends anywhere in a flat
+// χ² valley next to a saddle-node of the director, so its linearised covariance misstates
+// where the run's data allow the coefficients to go. Combining such fits is fragile
+// (measured: tables from two start jitters of 0.01 failed the screening closing check,
+// Δη ≈ −4°, or tumbled). Fitted here, the switched model at every calibration point is the
+// model whose residuals are minimised, so a start in the valley does not decide the result.
+//
+// A trial θ where some run's model has no steady state gets a penalty (residuals ~1e6 σ)
+// and is rejected by the trust region, as in DriveFit. A run whose model has no steady
+// state at the start (measured: α = 3, μp = 0.4 tumbles) is left out of the fit and listed
+// in Result::excluded; fewer than two runs left is a NumericalError. Errors (InputError):
+// fewer than two runs, S outside [0, 1].
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "calibration/DriveFit.hpp"
+#include "solver/SolveConfig.hpp"
+#include "stats/FitResult.hpp"
+
+namespace granlc::calibration {
+
+class JointDriveFit {
+ public:
+  struct Run {
+    std::string name;           // for messages (the run file)
+    solver::SolveConfig base;   // the run's model without the drive; fixed L > 0
+    DriveFit::Profile profile;  // ω̃(ϑ) with errors and (optionally) the director constraints
+    double S = 0.0;             // switch weight S(μp) in [0, 1]
+  };
+  struct Options {
+    int maxIterations = 60;
+  };
+  struct Result {
+    FitResult fit;  // c0_low, c2_low, s2_low, c0_high, c2_high, s2_high
+    std::vector<std::size_t> excluded;  // indices of runs left out (no steady state at the start)
+    int solves = 0;
+  };
+  // start: (c0, c2, s2)_low then _high (e.g. DriveSwitchFit's result).
+  static Result fit(const std::vector<Run>& runs, const Eigen::Matrix<double, 6, 1>& start,
+                    const std::string& context, const Options& options);
+  static Result fit(const std::vector<Run>& runs, const Eigen::Matrix<double, 6, 1>& start,
+                    const std::string& context) {
+    return fit(runs, start, context, Options{});
+  }
+};
+
+}  // namespace granlc::calibration
