@@ -75,10 +75,20 @@ if [[ $TABLE_ONLY -eq 0 ]]; then
   done
 fi
 
-/usr/bin/python3 - "$OUT" "${cases[@]}" <<'PY'
-import os, sys
+/usr/bin/python3 - "$OUT" "$GRANLC" "${cases[@]}" <<'PY'
+import os, subprocess, sys
 import h5py, numpy as np
-out, cases = sys.argv[1], sys.argv[2:]
+out, granlc, cases = sys.argv[1], sys.argv[2], sys.argv[3:]
+def dr_longer_lags(p):
+    # D~_r not measured (fast decorrelation at high friction: the default largest lag, a
+    # quarter of the window, does not resolve the decay): re-measured by `granlc analyze`
+    # with lags up to half the window (cached next to the run, marked * in the table)
+    a = p[:-3] + ".acf50.h5"
+    if not os.path.exists(a):
+        subprocess.run([granlc, "analyze", p, "--acf-max-lag-fraction", "0.5", "--out", a, "--quiet"], check=False)
+    if not os.path.exists(a): return float("nan"), float("nan")
+    with h5py.File(a, "r") as g:
+        return obs(g, "dr")
 def obs(f, k):
     g = f["observables"]
     if k not in g: return float("nan"), float("nan")
@@ -90,6 +100,7 @@ def s2_at(f, gam):
     i = np.argmin(abs(gs - gam)); return float(np.mean(s2[max(0, i - 5):i + 6]))
 hdr = f"{'case':12s} {'N':>5s} {'phi':>14s} {'S2':>14s} {'eta_deg':>14s} {'r':>14s} {'omega~':>14s} {'Dr~':>14s} {'S2(10)':>7s} {'S2(20)':>7s} {'S2(30)':>7s} {'fail':>5s}"
 print(hdr)
+print("(* D~_r from `granlc analyze --acf-max-lag-fraction 0.5`: the default lags did not resolve the decay)")
 for c in cases:
     p = os.path.join(out, c + ".h5")
     if not os.path.exists(p): continue
@@ -97,7 +108,10 @@ for c in cases:
         n = f["grains/id"].shape[0]
         cols = []
         for k in ("phi", "S2", "eta_deg", "r", "omega_tilde", "dr"):
-            v, e = obs(f, k); cols.append(f"{v:7.4f}±{e:6.4f}")
+            v, e = obs(f, k); mark = " "
+            if k == "dr" and not np.isfinite(v):
+                v, e = dr_longer_lags(p); mark = "*"
+            cols.append(f"{v:7.4f}±{e:6.4f}{mark}")
         fails = int(f["timeseries/newton_failures"][()][-1]) if "newton_failures" in f["timeseries"] else -1
         print(f"{c:12s} {n:5d} " + " ".join(cols) + f" {s2_at(f,10):7.4f} {s2_at(f,20):7.4f} {s2_at(f,30):7.4f} {fails:5d}")
 PY

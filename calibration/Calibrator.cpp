@@ -280,9 +280,10 @@ CalibrationTable Calibrator::calibrate(const std::vector<RunSummary>& runs) {
             a.driveCovariance[6 * r + c] =
                 jf.fit.covariance(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c));
         log(fmt::format("alpha {:g}: joint drive fit: low (c0, c2, s2) = ({:.4f}, {:.4f}, {:.4f}), high = ({:.4f}, "
-                        "{:.4f}, {:.4f}), chi2/dof = {:.3g} ({} solves)",
+                        "{:.4f}, {:.4f}), chi2/dof = {:.3g} ({} of {} runs, {} pass(es), {} solves)",
                         a.alpha, a.low["c0"].value, a.low["c2"].value, a.low["s2"].value, a.high["c0"].value,
-                        a.high["c2"].value, a.high["s2"].value, jf.fit.reducedChi2(), jf.solves));
+                        a.high["c2"].value, a.high["s2"].value, jf.fit.reducedChi2(), jr.size() - jf.excluded.size(),
+                        jr.size(), jf.passes, jf.solves));
         for (std::size_t r : jf.excluded)
           warnings.push_back(fmt::format("{}: left out of the joint drive fit of alpha = {:g} (no steady state at its "
                                          "start)",

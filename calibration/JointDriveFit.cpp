@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <utility>
 
@@ -64,7 +65,7 @@ JointDriveFit::Result JointDriveFit::fit(const std::vector<Run>& runs, const Eig
     throw InputError(fmt::format("joint drive fit ({}): needs at least 2 runs, got {}", context, runs.size()));
   std::vector<RunModel> models;
   models.reserve(runs.size());
-  std::vector<double> x, y, sig;
+  std::vector<double> y, sig;
   std::vector<std::pair<std::size_t, std::size_t>> where;  // data row → (run, model row)
   for (std::size_t r = 0; r < runs.size(); ++r) {
     const Run& run = runs[r];
@@ -75,6 +76,7 @@ JointDriveFit::Result JointDriveFit::fit(const std::vector<Run>& runs, const Eig
     const std::size_t nb = p.theta_deg.size();
     solver::SolveConfig base = run.base;
     base.profile_bins = static_cast<int>(nb);
+    base.max_strain = std::min(base.max_strain, options.maxStrain);
     models.emplace_back(DriveFit(base), &p, run.S, nb);
     // the rows DriveFit::fit uses: finite bins with σ > 0, then S2 and η when given
     for (std::size_t i = 0; i < nb; ++i) {
@@ -99,45 +101,9 @@ JointDriveFit::Result JointDriveFit::fit(const std::vector<Run>& runs, const Eig
   auto cOf = [&](std::size_t r, const Eigen::VectorXd& q) -> Eigen::Vector3d {
     return (1.0 - models[r].S) * q.head<3>() + models[r].S * q.tail<3>();
   };
-  // runs whose model has no steady state at the start are left out (no Jacobian there)
-  Result out;
-  std::vector<bool> keep(runs.size(), true);
-  for (std::size_t r = 0; r < runs.size(); ++r) {
-    models[r].at(cOf(r, start));
-    if (models[r].penalised) {
-      keep[r] = false;
-      out.excluded.push_back(r);
-    }
-  }
-  if (runs.size() - out.excluded.size() < 2)
-    throw NumericalError(fmt::format("joint drive fit ({}): the model has a steady state at the start for only {} of {} "
-                                     "runs (need 2)",
-                                     context, runs.size() - out.excluded.size(), runs.size()));
-  {
-    std::vector<double> y2, s2;
-    std::vector<std::pair<std::size_t, std::size_t>> w2;
-    for (std::size_t k = 0; k < where.size(); ++k)
-      if (keep[where[k].first]) {
-        w2.push_back(where[k]);
-        y2.push_back(y[k]);
-        s2.push_back(sig[k]);
-      }
-    where = std::move(w2);
-    y = std::move(y2);
-    sig = std::move(s2);
-    x.clear();
-    for (std::size_t k = 0; k < where.size(); ++k) x.push_back(static_cast<double>(k));
-  }
-  auto model = [&](double xi, const Eigen::VectorXd& q) {
-    const auto [r, row] = where[static_cast<std::size_t>(xi)];
-    return models[r].at(cOf(r, q))[row];
-  };
-  auto gradient = [&](double xi, const Eigen::VectorXd& q, Eigen::Ref<Eigen::VectorXd> g) {
-    const auto [r, row] = where[static_cast<std::size_t>(xi)];
-    const Eigen::Vector3d& j = models[r].gradient(cOf(r, q))[row];
-    g.head(3) = (1.0 - models[r].S) * j;
-    g.tail(3) = models[r].S * j;
-  };
+  // Passes: runs whose model has no steady state at the pass's start are left out (no
+  // Jacobian there); after a pass, runs that have become steady at its result join and the
+  // fit is repeated from there, until the set stops growing.
   stats::NonlinearLeastSquares::Options o;
   o.context = "joint drive fit (" + context + ")";
   o.xName = "data row";
@@ -145,9 +111,54 @@ JointDriveFit::Result JointDriveFit::fit(const std::vector<Run>& runs, const Eig
   o.maxIterations = options.maxIterations;
   o.xtol = 1e-6;
   o.gtol = 1e-8;
-  stats::NonlinearLeastSquares nlls({"c0_low", "c2_low", "s2_low", "c0_high", "c2_high", "s2_high"}, model, gradient,
-                                    o);
-  out.fit = nlls.fit(x, y, sig, Eigen::VectorXd(start));
+  Result out;
+  Eigen::VectorXd at = start;
+  std::vector<bool> used(runs.size(), false);
+  for (int pass = 0;; ++pass) {
+    std::vector<bool> keep(runs.size());
+    std::size_t kept = 0;
+    for (std::size_t r = 0; r < runs.size(); ++r) {
+      models[r].at(cOf(r, at));
+      keep[r] = !models[r].penalised;
+      kept += keep[r];
+    }
+    if (kept < 2)
+      throw NumericalError(fmt::format("joint drive fit ({}): the model has a steady state at the start for only {} "
+                                       "of {} runs (need 2)",
+                                       context, kept, runs.size()));
+    if (pass > 0 && keep == used) break;  // no run joined: the last pass stands
+    bool grew = pass == 0;
+    for (std::size_t r = 0; r < runs.size(); ++r) grew = grew || (keep[r] && !used[r]);
+    if (!grew || pass == 4) break;
+    std::vector<double> xs, ys, ss;
+    std::vector<std::pair<std::size_t, std::size_t>> ws;
+    for (std::size_t k = 0; k < where.size(); ++k)
+      if (keep[where[k].first]) {
+        ws.push_back(where[k]);
+        ys.push_back(y[k]);
+        ss.push_back(sig[k]);
+        xs.push_back(static_cast<double>(xs.size()));
+      }
+    auto model = [&](double xi, const Eigen::VectorXd& q) {
+      const auto [r, row] = ws[static_cast<std::size_t>(xi)];
+      return models[r].at(cOf(r, q))[row];
+    };
+    auto gradient = [&](double xi, const Eigen::VectorXd& q, Eigen::Ref<Eigen::VectorXd> g) {
+      const auto [r, row] = ws[static_cast<std::size_t>(xi)];
+      const Eigen::Vector3d& jr = models[r].gradient(cOf(r, q))[row];
+      g.head(3) = (1.0 - models[r].S) * jr;
+      g.tail(3) = models[r].S * jr;
+    };
+    stats::NonlinearLeastSquares nlls({"c0_low", "c2_low", "s2_low", "c0_high", "c2_high", "s2_high"}, model,
+                                      gradient, o);
+    out.fit = nlls.fit(xs, ys, ss, at);
+    out.passes = pass + 1;
+    used = keep;
+    at = out.fit.values;
+  }
+  out.excluded.clear();
+  for (std::size_t r = 0; r < runs.size(); ++r)
+    if (!used[r]) out.excluded.push_back(r);
   for (const RunModel& m : models) out.solves += m.drive.solves();
   return out;
 }

@@ -20,9 +20,10 @@
 //
 // A trial θ where some run's model has no steady state gets a penalty (residuals ~1e6 σ)
 // and is rejected by the trust region, as in DriveFit. A run whose model has no steady
-// state at the start (measured: α = 3, μp = 0.4 tumbles) is left out of the fit and listed
-// in Result::excluded; fewer than two runs left is a NumericalError. Errors (InputError):
-// fewer than two runs, S outside [0, 1].
+// state at the start (measured: α = 3, μp = 0.4 tumbles) is left out of the fit; if it is
+// steady at the result, it joins and the fit is repeated from that result (at most four
+// passes). Runs still out are listed in Result::excluded; fewer than two runs steady is a
+// NumericalError. Errors (InputError): fewer than two runs, S outside [0, 1].
 #include <string>
 #include <vector>
 
@@ -44,10 +45,17 @@ class JointDriveFit {
   };
   struct Options {
     int maxIterations = 60;
+    // Steady solves of the fit give up after this much strain of time integration (the
+    // fallback when Newton fails; SolveConfig::max_strain, default 2e4): a trial step
+    // near the edge of tumbling otherwise spends minutes in one solve before its penalty
+    // (measured: the α = 3 fit from a jittered start). Such a step is then not steady and
+    // is rejected; the accepted states are steady by KINSOL's or CVODE's test as always.
+    double maxStrain = 2000.0;
   };
   struct Result {
     FitResult fit;  // c0_low, c2_low, s2_low, c0_high, c2_high, s2_high
     std::vector<std::size_t> excluded;  // indices of runs left out (no steady state at the start)
+    int passes = 0;                     // fits done (runs joining after a pass: a further one)
     int solves = 0;
   };
   // start: (c0, c2, s2)_low then _high (e.g. DriveSwitchFit's result).

@@ -13,7 +13,8 @@
 // with a constant R* is exactly conservative (docs/dem-shapes.md "Energy conservation").
 //
 // Solver: Newton on the unit sphere (2×2 system with the two radius-of-curvature tensors,
-// backtracking), warm-started from the previous step's normal (ContactWarmStart, stored in
+// backtracking; for two spheroids in the lab frame with closed forms, SpheroidCommonNormal.hpp,
+// for other shapes in grain i's body frame), warm-started from the previous step's normal (ContactWarmStart, stored in
 // grain i's body frame, so it survives periodic wraps and Lees–Edwards shifts). A new pair
 // starts from the "midway point" X and multiplier μ solving
 //     ∇F_I(X) + μ²∇F_J(X) = 0,   F_I(X) = F_J(X)
