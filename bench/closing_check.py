@@ -20,8 +20,9 @@ Exit status 1 if a screening point fails or there is no screening point, 2 on ba
 
 --samples K (robustness of the screening-regime verdicts to the calibration's own
 uncertainty): for every screening point, K draws of the six drive coefficients
-(c0, c2, s2 at low and high friction) from the normal distribution of the joint switch fit
-(/calibration/closures/drive_covariance; calibration/DriveSwitchFit.hpp), every other
+(c0, c2, s2 at low and high friction) from the normal distribution of their fit
+(/calibration/closures/drive_covariance: the joint drive fit, calibration/JointDriveFit.hpp,
+or with --joint-drive-fit false the switch fit, DriveSwitchFit.hpp), every other
 closure as tabulated; each draw is solved as the table's model is (`granlc solve`, the run's
 phi, the DEM's director as the start, tail-tol 1e-6, l-max 128) and judged by the same
 bounds. Prints per point the fraction of draws that pass, that are not steady, and the
@@ -89,7 +90,7 @@ def robustness(cal, rows, samples, seed, granlc):
     scratch = os.path.join(tempfile.mkdtemp(prefix="granlc-closing-"), "model.h5")
     names = ("c0_low", "c2_low", "s2_low", "c0_high", "c2_high", "s2_high")
     print(f"robustness of the screening verdicts: {samples} draws per point of (c0, c2, s2)_low,high from the "
-          f"switch fit's joint covariance (seed {seed})")
+          f"drive states' joint covariance (closures/drive_covariance) (seed {seed})")
     print(f"{'alpha':>5} {'mu_p':>7} {'pass':>6} {'unsteady':>8} {'dS2 median [5%, 95%]':>28} "
           f"{'d eta median [5%, 95%]':>28}")
     for g in rows:

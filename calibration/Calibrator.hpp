@@ -16,7 +16,7 @@
 //     (S(μp) < 1/2 with their α's μt, k) and separately on the "high-friction" runs
 //     (S ≥ 1/2); each needs ≥ 3 runs (InputError naming the set otherwise). Its C_D, ν are
 //     the cd/nu low/high values of every α.
-//  4b. Per aspect ratio (options.jointDrive): JointDriveFit of the two drive states to the
+//  4b. Per aspect ratio (options.jointDrive, off by default): JointDriveFit of the two drive states to the
 //     raw profiles and director constraints of all its runs at once, each run with its
 //     calibrated closures (φ, the tube D̃_r of step 4, switched), started from step 3; it
 //     replaces step 3's drive states and covariance. If its start has no steady state at
@@ -52,8 +52,11 @@ struct CalibratorOptions {
   // index); 0: the guess itself
   double startJitter = 0.0;
   int startSeed = 1;
-  // step 4b: the joint drive fit (calibration/JointDriveFit.hpp); false: step 3's states
-  bool jointDrive = true;
+  // step 4b: the joint drive fit (calibration/JointDriveFit.hpp); false: step 3's states.
+  // Off by default: on data/'s runs it passes the screening points from step 3's start but
+  // not from a jittered one, and its α = 3 model is bistable at the main command's point
+  // (docs/calibration.md "Joint drive fit").
+  bool jointDrive = false;
 };
 
 class Calibrator {

@@ -49,7 +49,8 @@ class CalibrateCommand final : public granlc::cli::Command {
     ps.add("joint-drive-fit", opt_.jointDrive,
            "fit the two drive states of each aspect ratio to all its runs' profiles and directors at once, every run "
            "with its calibrated closures (calibration/JointDriveFit.hpp), from the switch fit of the per-run "
-           "coefficients; false: that switch fit");
+           "coefficients; false: that switch fit. Measured on this project's runs: not robust to the drive fits' starts "
+           "either (docs/calibration.md); off by default");
     ps.add("start-jitter", opt_.startJitter, "1",
            "robustness studies: start every drive fit from its guess moved by up to this much per coefficient "
            "(uniform, seeded by start-seed; 0: the guess)",
