@@ -41,6 +41,23 @@ std::vector<std::pair<double, std::vector<std::size_t>>> byAlpha(const std::vect
   return g;
 }
 
+// The calibrated continuum model at a run's point (α, μp, its measured φ, started at its
+// director), with the table's closures there: the compare-model solve and, with the drive
+// and L replaced, the joint drive fit's model of the run.
+solver::SolveConfig modelAtRun(const RunSummary& r, const CalibrationTable& t, const CalibratorOptions& o, int lMax) {
+  solver::SolveConfig m;
+  m.shape = r.solverShape();
+  m.kernel = o.kernel;
+  m.alpha = r.alpha;
+  m.mu = r.mu;
+  m.phi = r.phi;
+  m.tail_tol = o.tailTol;
+  m.l_max = lMax;
+  m.initial_angle = std::clamp(r.eta_deg, -89.0, 89.0);
+  t.apply(m, true);
+  return m;
+}
+
 std::string list(const std::vector<double>& v) {
   std::string s;
   for (double x : v) s += (s.empty() ? "" : ", ") + fmt::format("{:g}", x);
@@ -250,18 +267,10 @@ CalibrationTable Calibrator::calibrate(const std::vector<RunSummary>& runs) {
         const RunSummary& r = runs[i];
         JointDriveFit::Run run;
         run.name = r.path;
-        solver::SolveConfig& m = run.base;
-        m.shape = r.solverShape();
-        m.kernel = options_.kernel;
-        m.alpha = r.alpha;
-        m.mu = r.mu;
-        m.phi = r.phi;
-        m.tail_tol = options_.tailTol;
-        m.l_max = options_.lMax;
-        m.initial_angle = std::clamp(r.eta_deg, -89.0, 89.0);
-        t.apply(m, true);  // closures at (α, μp): switched C_D, ν; the drive is the fit's
-        m.friction_switch = false;
-        m.L = driveL[i];
+        // closures at (α, μp): switched C_D, ν; the drive is the fit's
+        run.base = modelAtRun(r, t, options_, options_.lMax);
+        run.base.friction_switch = false;
+        run.base.L = driveL[i];
         run.profile = profiles[i];
         run.S = S[i];
         jr.push_back(std::move(run));
@@ -315,17 +324,8 @@ CalibrationTable Calibrator::calibrate(const std::vector<RunSummary>& runs) {
     din.S2 = r.S2;
     din.f_tilde = r.f_tilde;
     if (options_.compareModel) {
-      solver::SolveConfig m;
-      m.shape = r.solverShape();
-      m.kernel = options_.kernel;
-      m.alpha = r.alpha;
-      m.mu = r.mu;
-      m.phi = r.phi;
-      m.tail_tol = options_.tailTol;
-      m.l_max = std::max(options_.lMax, 24);
+      solver::SolveConfig m = modelAtRun(r, t, options_, std::max(options_.lMax, 24));
       m.bins = static_cast<int>(r.f_tilde.bins());
-      m.initial_angle = std::clamp(r.eta_deg, -89.0, 89.0);
-      t.apply(m, true);
       const auto sr = solver::SmoluchowskiSolver(m).solve();
       din.f_tilde_model = solver::PolarDistribution{solver::uniformPolarEdges(m.bins), sr.observables.f_tilde};
       t.runs.push_back({});

@@ -89,6 +89,13 @@ std::vector<double> DriveFit::modelProfile(const solver::DriveCoefficients& c) {
   return lastProfile();
 }
 
+std::vector<double> DriveFit::penaltyProfile(const Profile& p) {
+  const std::size_t nbins = p.theta_deg.size();
+  std::vector<double> pen(nbins + 2, 1e6);  // S2, η: 1e6
+  for (std::size_t i = 0; i < nbins; ++i) pen[i] = p.omega[i] + 1e6 * std::max(p.sigma[i], 1e-3);
+  return pen;
+}
+
 std::vector<double> DriveFit::lastProfile() const {
   std::vector<double> out = last_.observables.profile_omega;
   out.push_back(last_.observables.order.S2);
@@ -180,11 +187,7 @@ FitResult DriveFit::fit(const Profile& p, const solver::DriveCoefficients& start
     try {
       return modelProfile(c);
     } catch (const NumericalError&) {
-      std::vector<double> pen(nbins + 2);
-      for (std::size_t i = 0; i < nbins; ++i) pen[i] = p.omega[i] + 1e6 * std::max(p.sigma[i], 1e-3);
-      pen[nbins] = 1e6;      // S2
-      pen[nbins + 1] = 1e6;  // η
-      return pen;
+      return penaltyProfile(p);
     }
   };
   auto cached = [&](const Eigen::VectorXd& q) { return !profile.empty() && profileAt.size() == q.size() && profileAt == q; };

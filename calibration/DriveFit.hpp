@@ -83,6 +83,9 @@ class DriveFit {
   // is the last one solved; NumericalError if c has no steady state): one row per entry of
   // modelProfile's vector.
   std::vector<Eigen::Vector3d> modelJacobian(const solver::DriveCoefficients& c);
+  // The vector a trial step without a steady state gets (residuals ~1e6 σ, rejected by a
+  // trust region): profile bins ω̃_i + 1e6 max(σ_i, 1e-3), then S2 and η at 1e6.
+  static std::vector<double> penaltyProfile(const Profile& p);
   // The guess described above (U2 from the kernel at base.alpha, base.phi; D̃_r = base
   // constant value or the tube model at S2).
   solver::DriveCoefficients initialGuess(const Profile& p, const State& s) const;

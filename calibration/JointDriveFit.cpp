@@ -34,9 +34,7 @@ struct RunModel {
         values = drive.modelProfile(coeffs(c));
         penalised = false;
       } catch (const NumericalError&) {  // no steady state: a penalty the trust region rejects
-        values.assign(bins + 2, 1e6);
-        for (std::size_t i = 0; i < bins; ++i)
-          values[i] = profile->omega[i] + 1e6 * std::max(profile->sigma[i], 1e-3);
+        values = DriveFit::penaltyProfile(*profile);
         penalised = true;
       }
       valuesAt = c;
