@@ -21,8 +21,8 @@ Exit status 1 if a screening point fails or there is no screening point, 2 on ba
 --samples K (robustness of the screening-regime verdicts to the calibration's own
 uncertainty): for every screening point, K draws of the six drive coefficients
 (c0, c2, s2 at low and high friction) from the normal distribution of their fit
-(/calibration/closures/drive_covariance: the joint drive fit, calibration/JointDriveFit.hpp,
-or with --joint-drive-fit false the switch fit, DriveSwitchFit.hpp), every other
+(/calibration/closures/drive_covariance: that of the fit that gave the drive states,
+calibrate --drive-states; docs/calibration.md step 3b), every other
 closure as tabulated; each draw is solved as the table's model is (`granlc solve`, the run's
 phi, the DEM's director as the start, tail-tol 1e-6, l-max 128) and judged by the same
 bounds. Prints per point the fraction of draws that pass, that are not steady, and the

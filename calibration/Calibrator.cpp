@@ -103,6 +103,10 @@ void Calibrator::check(const std::vector<RunSummary>& runs) {
 
 CalibrationTable Calibrator::calibrate(const std::vector<RunSummary>& runs) {
   check(runs);
+  if (options_.driveStates != "anchored" && options_.driveStates != "switch" && options_.driveStates != "joint")
+    throw ParameterError("drive-states", "one of anchored, switch, joint", options_.driveStates);
+  if (!(options_.identifiedRatio > 0.0))
+    throw ParameterError("identified-ratio", "> 0", fmt::format("{}", options_.identifiedRatio));
   auto log = [&](const std::string& s) { if (progress_) progress_(s); };
   CalibrationTable t;
   t.shape = runs.front().shape;
@@ -177,6 +181,14 @@ CalibrationTable Calibrator::calibrate(const std::vector<RunSummary>& runs) {
 
   // 3. Two-state fit and the switch per aspect ratio.
   std::vector<double> S(n, 0.0);
+  std::vector<bool> identified(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    identified[i] = DriveSwitchFit::identified(drive[i], options_.identifiedRatio);
+    if (!identified[i])
+      log(fmt::format("{}: drive not identified by the run alone (|c| = {:.3g} within {:g} of its largest standard "
+                      "error)",
+                      runs[i].path, DriveSwitchFit::coefficients(drive[i]).norm(), options_.identifiedRatio));
+  }
   for (const auto& [alpha, idx] : byAlpha(runs)) {
     std::vector<double> mu, om, sig;
     bool haveSigma = true;
@@ -199,17 +211,32 @@ CalibrationTable Calibrator::calibrate(const std::vector<RunSummary>& runs) {
                     alpha, a.omega0.value, a.omegaInf.value, a.muT.value, a.muT.error, a.k.value, a.k.error));
     const solver::TwoStateSwitch sw{a.muT.value, a.k.value};
     for (auto i : idx) S[i] = sw.weight(runs[i].mu);
-    // The switch applied to the drive coefficients (calibration/DriveSwitchFit.hpp).
+    // The switch applied to the drive coefficients (calibration/DriveSwitchFit.hpp); with
+    // anchored drive states, of the identified runs only when at least two are.
+    std::vector<std::size_t> used;
+    if (options_.driveStates == "anchored") {
+      for (auto i : idx)
+        if (identified[i]) used.push_back(i);
+      if (used.size() == idx.size()) {
+        log(fmt::format("alpha {:g}: every run's drive is identified; the switch fit of its coefficients stands", alpha));
+      } else if (used.size() < 2) {
+        warnings.push_back(fmt::format("alpha = {:g}: only {} of {} runs have an identified drive; the anchored fit "
+                                       "starts from the switch fit of all runs' coefficients",
+                                       alpha, used.size(), idx.size()));
+        used = idx;
+      }
+    }
+    if (used.empty()) used = idx;
     std::vector<double> Si;
     std::vector<FitResult> di;
-    for (auto i : idx) {
+    for (auto i : used) {
       Si.push_back(S[i]);
       di.push_back(drive[i]);
     }
     const DriveSwitchFit::Result sf = DriveSwitchFit::fit(Si, di, fmt::format("alpha = {:g}", alpha));
     for (std::size_t r : sf.diagonalFallback)
-      warnings.push_back(runs[idx[r]].path + ": drive-fit covariance unusable; the switch fit uses its standard "
-                                             "errors only");
+      warnings.push_back(runs[used[r]].path + ": drive-fit covariance unusable; the switch fit uses its standard "
+                                              "errors only");
     for (const std::string c : {"c0", "c2", "s2"}) {
       a.low[c] = estimateOf(sf.fit, c + "_low");
       a.high[c] = estimateOf(sf.fit, c + "_high");
@@ -257,14 +284,21 @@ CalibrationTable Calibrator::calibrate(const std::vector<RunSummary>& runs) {
     a.high["nu"] = t.tubeHigh.nu;
   }
 
-  // 4b. The joint drive fit per aspect ratio (calibration/JointDriveFit.hpp), from the
-  // switch fit of step 3, with each run's calibrated closures (tube D̃_r of step 4).
-  if (options_.jointDrive) {
+  // 4b. The drive states per aspect ratio by JointDriveFit (calibration/JointDriveFit.hpp),
+  // from step 3, each model run with its calibrated closures (tube D̃_r of step 4).
+  if (options_.driveStates != "switch") {
+    const bool anchored = options_.driveStates == "anchored";
     for (auto& a : t.entries) {
       std::vector<JointDriveFit::Run> jr;
+      std::vector<JointDriveFit::Anchor> anchors;
       for (std::size_t i = 0; i < n; ++i) {
         if (!sameAlpha(runs[i].alpha, a.alpha)) continue;
         const RunSummary& r = runs[i];
+        const auto w = DriveSwitchFit::whitening(drive[i]);
+        if (anchored && identified[i] && w) {
+          anchors.push_back({r.path, DriveSwitchFit::coefficients(drive[i]), *w, S[i]});
+          continue;
+        }
         JointDriveFit::Run run;
         run.name = r.path;
         // closures at (α, μp): switched C_D, ν; the drive is the fit's
@@ -275,11 +309,14 @@ CalibrationTable Calibrator::calibrate(const std::vector<RunSummary>& runs) {
         run.S = S[i];
         jr.push_back(std::move(run));
       }
+      if (anchored && jr.empty()) continue;  // every run identified: step 3 stands
       Eigen::Matrix<double, 6, 1> start;
       start << a.low["c0"].value, a.low["c2"].value, a.low["s2"].value, a.high["c0"].value, a.high["c2"].value,
           a.high["s2"].value;
+      const std::string method = anchored ? "anchored drive fit" : "joint drive fit";
       try {
-        const JointDriveFit::Result jf = JointDriveFit::fit(jr, start, fmt::format("alpha = {:g}", a.alpha));
+        const JointDriveFit::Result jf =
+            JointDriveFit::fit(jr, anchors, start, fmt::format("alpha = {:g}", a.alpha), JointDriveFit::Options{});
         for (const std::string c : {"c0", "c2", "s2"}) {
           a.low[c] = estimateOf(jf.fit, c + "_low");
           a.high[c] = estimateOf(jf.fit, c + "_high");
@@ -288,20 +325,20 @@ CalibrationTable Calibrator::calibrate(const std::vector<RunSummary>& runs) {
           for (std::size_t c = 0; c < 6; ++c)
             a.driveCovariance[6 * r + c] =
                 jf.fit.covariance(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c));
-        log(fmt::format("alpha {:g}: joint drive fit: low (c0, c2, s2) = ({:.4f}, {:.4f}, {:.4f}), high = ({:.4f}, "
-                        "{:.4f}, {:.4f}), chi2/dof = {:.3g} ({} of {} runs, {} pass(es), {} solves)",
-                        a.alpha, a.low["c0"].value, a.low["c2"].value, a.low["s2"].value, a.high["c0"].value,
+        log(fmt::format("alpha {:g}: {}: low (c0, c2, s2) = ({:.4f}, {:.4f}, {:.4f}), high = ({:.4f}, {:.4f}, "
+                        "{:.4f}), chi2/dof = {:.3g} ({} of {} runs by their data, {} by their coefficients, {} "
+                        "pass(es), {} solves)",
+                        a.alpha, method, a.low["c0"].value, a.low["c2"].value, a.low["s2"].value, a.high["c0"].value,
                         a.high["c2"].value, a.high["s2"].value, jf.fit.reducedChi2(), jr.size() - jf.excluded.size(),
-                        jr.size(), jf.passes, jf.solves));
+                        jr.size(), anchors.size(), jf.passes, jf.solves));
         for (std::size_t r : jf.excluded)
-          warnings.push_back(fmt::format("{}: left out of the joint drive fit of alpha = {:g} (no steady state at its "
-                                         "start)",
-                                         jr[r].name, a.alpha));
-        if (!jf.fit.converged) warnings.push_back(fmt::format("alpha = {:g}: the joint drive fit did not converge", a.alpha));
+          warnings.push_back(fmt::format("{}: left out of the {} of alpha = {:g} (no steady state at its start)",
+                                         jr[r].name, method, a.alpha));
+        if (!jf.fit.converged) warnings.push_back(fmt::format("alpha = {:g}: the {} did not converge", a.alpha, method));
       } catch (const NumericalError& e) {
-        warnings.push_back(fmt::format("alpha = {:g}: joint drive fit not possible ({}); the table keeps the switch "
-                                       "fit of the per-run coefficients",
-                                       a.alpha, e.what()));
+        warnings.push_back(fmt::format("alpha = {:g}: {} not possible ({}); the table keeps the switch fit of the "
+                                       "{}per-run coefficients",
+                                       a.alpha, method, e.what(), anchored ? "identified " : ""));
       }
     }
   }
@@ -361,6 +398,7 @@ CalibrationTable Calibrator::calibrate(const std::vector<RunSummary>& runs) {
       v[c + "_err"] = drive[i].error(c);
     }
     v["drive_chi2_dof"] = drive[i].reducedChi2();
+    v["drive_identified"] = identified[i] ? 1.0 : 0.0;  // DriveSwitchFit::identified
     if (options_.profileOffset) {
       v["omega_offset"] = drive[i].value("offset");
       v["omega_offset_err"] = drive[i].error("offset");

@@ -10,17 +10,25 @@
 //     kernel of the options. L: an automatic solve at the initial guess (tail ≤
 //     options.tailTol, up to options.lMax), then fixed for the fit (options.L > 0 fixes it).
 //  3. Per aspect ratio: TwoStateFit of ω̃(μp) (with the runs' standard errors) gives
-//     μt, k; with S_i = S(μp_i) each drive coefficient q ∈ {c0, c2, s2} is fitted as
-//     q_i = (1 − S_i) q_low + S_i q_high (weighted by the drive-fit errors).
+//     μt, k; with S_i = S(μp_i) the drive coefficients follow
+//     c_i = (1 − S_i) c_low + S_i c_high, fitted by DriveSwitchFit (generalised least
+//     squares with each run's covariance) — with options.driveStates = "anchored" (the
+//     default) to the runs whose drive is identified (DriveSwitchFit::identified) only,
+//     when at least two are and some are not.
 //  4. Across aspect ratios: TubeModelFit of the measured D̃_r on the "low-friction" runs
 //     (S(μp) < 1/2 with their α's μt, k) and separately on the "high-friction" runs
 //     (S ≥ 1/2); each needs ≥ 3 runs (InputError naming the set otherwise). Its C_D, ν are
 //     the cd/nu low/high values of every α.
-//  4b. Per aspect ratio (options.jointDrive, off by default): JointDriveFit of the two drive states to the
-//     raw profiles and director constraints of all its runs at once, each run with its
-//     calibrated closures (φ, the tube D̃_r of step 4, switched), started from step 3; it
-//     replaces step 3's drive states and covariance. If its start has no steady state at
-//     some run, step 3's result is kept with a warning.
+//  4b. Per aspect ratio, JointDriveFit from step 3's states, every model run with its
+//     calibrated closures (φ, the tube D̃_r of step 4, switched); it replaces step 3's drive
+//     states and covariance:
+//     - "anchored" (default), at aspect ratios with unidentified runs: those runs by their
+//       profiles and director constraints, the identified ones by their coefficients
+//       (JointDriveFit anchors);
+//     - "joint": every run by its profile and director constraints;
+//     - "switch": no step 4b.
+//     If the fit is not possible (no steady state at its start), step 3's result is kept
+//     with a warning.
 //  5. φ table, run records and diagnostics per run (calibration/Diagnostics.hpp); with
 //     options.compareModel the calibrated continuum solution at each run's (α, μp, φ) is
 //     solved and its f̃(θ) compared with the run's by √JSD.
@@ -52,11 +60,14 @@ struct CalibratorOptions {
   // index); 0: the guess itself
   double startJitter = 0.0;
   int startSeed = 1;
-  // step 4b: the joint drive fit (calibration/JointDriveFit.hpp); false: step 3's states.
-  // Off by default: on data/'s runs it passes the screening points from step 3's start but
-  // not from a jittered one, and its α = 3 model is bistable at the main command's point
-  // (docs/calibration.md "Joint drive fit").
-  bool jointDrive = false;
+  // How the two drive states of an aspect ratio are fitted (steps 3 and 4b above):
+  // "anchored", "switch" or "joint". Measured on data/'s runs (docs/calibration.md): with
+  // "switch" and "joint" the α = 3 screening verdict depends on where the per-run fits
+  // start (jittered starts fail it); "anchored" ends at the same states from every start
+  // tried and passes.
+  std::string driveStates = "anchored";
+  // DriveSwitchFit::identified: |c| > identifiedRatio · √λ_max(C)
+  double identifiedRatio = 3.0;
 };
 
 class Calibrator {

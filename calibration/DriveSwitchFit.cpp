@@ -13,6 +13,45 @@
 
 namespace granlc::calibration {
 
+namespace {
+Eigen::Matrix3d covarianceOf(const FitResult& d) {
+  const std::vector<std::string> cn{"c0", "c2", "s2"};
+  Eigen::Matrix3d C = Eigen::Matrix3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  if (d.covariance.size() == 0) return C;
+  for (int j = 0; j < 3; ++j)
+    for (int k = 0; k < 3; ++k)
+      C(j, k) = d.covariance(static_cast<Eigen::Index>(d.index(cn[static_cast<std::size_t>(j)])),
+                             static_cast<Eigen::Index>(d.index(cn[static_cast<std::size_t>(k)])));
+  return C;
+}
+// eigenvalues (ascending) and vectors of the symmetrised covariance; empty when unusable
+std::optional<Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>> spectrum(const FitResult& d) {
+  const Eigen::Matrix3d C = covarianceOf(d);
+  if (!C.allFinite()) return std::nullopt;
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(0.5 * (C + C.transpose()));
+  if (es.info() != Eigen::Success) return std::nullopt;
+  const double lmax = es.eigenvalues().maxCoeff();
+  if (!(lmax > 0.0 && std::isfinite(lmax))) return std::nullopt;
+  return es;
+}
+}  // namespace
+
+Eigen::Vector3d DriveSwitchFit::coefficients(const FitResult& d) {
+  return {d.value("c0"), d.value("c2"), d.value("s2")};
+}
+
+std::optional<Eigen::Matrix3d> DriveSwitchFit::whitening(const FitResult& d) {
+  const auto es = spectrum(d);
+  if (!es) return std::nullopt;
+  const Eigen::Vector3d lam = es->eigenvalues().cwiseMax(1e-12 * es->eigenvalues().maxCoeff());
+  return Eigen::Matrix3d(lam.cwiseSqrt().cwiseInverse().asDiagonal() * es->eigenvectors().transpose());
+}
+
+bool DriveSwitchFit::identified(const FitResult& d, double ratio) {
+  const auto es = spectrum(d);
+  return es && coefficients(d).norm() > ratio * std::sqrt(es->eigenvalues().maxCoeff());
+}
+
 DriveSwitchFit::Result DriveSwitchFit::fit(const std::vector<double>& S, const std::vector<FitResult>& drives,
                                            const std::string& context) {
   if (S.size() != drives.size())
@@ -24,27 +63,14 @@ DriveSwitchFit::Result DriveSwitchFit::fit(const std::vector<double>& S, const s
   std::vector<double> x, y, e;
   for (std::size_t r = 0; r < drives.size(); ++r) {
     const FitResult& d = drives[r];
-    Eigen::Index at[3];
-    for (int j = 0; j < 3; ++j) at[j] = static_cast<Eigen::Index>(d.index(cn[static_cast<std::size_t>(j)]));
-    Eigen::Matrix3d C;
-    for (int j = 0; j < 3; ++j)
-      for (int k = 0; k < 3; ++k)
-        C(j, k) = d.covariance.size() ? d.covariance(at[j], at[k]) : std::numeric_limits<double>::quiet_NaN();
+    const Eigen::Vector3d c = coefficients(d);
     Eigen::Matrix3d W = Eigen::Matrix3d::Zero();
-    bool whitened = false;
-    if (C.allFinite()) {
-      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(0.5 * (C + C.transpose()));
-      const double lmax = es.info() == Eigen::Success ? es.eigenvalues().maxCoeff() : 0.0;
-      if (lmax > 0.0 && std::isfinite(lmax)) {
-        const Eigen::Vector3d lam = es.eigenvalues().cwiseMax(1e-12 * lmax);
-        W = lam.cwiseSqrt().cwiseInverse().asDiagonal() * es.eigenvectors().transpose();
-        whitened = true;
-      }
-    }
-    if (!whitened) {
+    if (const auto w = whitening(d)) {
+      W = *w;
+    } else {
       res.diagonalFallback.push_back(r);
       for (int j = 0; j < 3; ++j) {
-        const double err = d.errors(at[j]);
+        const double err = d.error(cn[static_cast<std::size_t>(j)]);
         if (!(std::isfinite(err) && err > 0.0))
           throw InputError(fmt::format("drive switch fit ({}): run {} has no usable error for {}", context, r,
                                        cn[static_cast<std::size_t>(j)]));
@@ -52,7 +78,6 @@ DriveSwitchFit::Result DriveSwitchFit::fit(const std::vector<double>& S, const s
       }
     }
     whiten.push_back(W);
-    const Eigen::Vector3d c(d.values(at[0]), d.values(at[1]), d.values(at[2]));
     const Eigen::Vector3d wc = W * c;
     for (int k = 0; k < 3; ++k) {
       x.push_back(static_cast<double>(3 * r + static_cast<std::size_t>(k)));

@@ -17,8 +17,11 @@
 // A covariance that is not finite or not positive (λ_max ≤ 0) falls back to the diagonal of
 // standard errors; those runs are listed in Result::diagonalFallback. Errors (InputError):
 // lengths differ, fewer than two runs, a fit without c0, c2, s2.
+#include <optional>
 #include <string>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "stats/FitResult.hpp"
 
@@ -32,6 +35,19 @@ class DriveSwitchFit {
     std::vector<std::size_t> diagonalFallback;
   };
   static Result fit(const std::vector<double>& S, const std::vector<FitResult>& drives, const std::string& context);
+
+  // The (c0, c2, s2) of a drive fit, and its whitening W (W C Wᵀ = 1 with the eigenvalues of
+  // C floored at 1e-12 λ_max); none when the covariance is not finite or λ_max ≤ 0.
+  // InputError: a fit without c0, c2, s2.
+  static Eigen::Vector3d coefficients(const FitResult& drive);
+  static std::optional<Eigen::Matrix3d> whitening(const FitResult& drive);
+  // Whether a run's own data determine its drive: |c| > ratio · √λ_max(C) (the largest
+  // standard error in any direction of coefficient space). Measured on this project's runs
+  // (docs/calibration.md): the α = 3 runs at μp ≤ 0.1 have |c| ≈ 0.004–0.03 against
+  // √λ_max ≈ 0.1–0.3 — their profiles are zero within errors and their S2, η fix only the
+  // direction of c, not its size — every other run |c|/√λ_max > 20. False when the
+  // covariance is unusable.
+  static bool identified(const FitResult& drive, double ratio);
 };
 
 }  // namespace granlc::calibration

@@ -57,10 +57,17 @@ struct RunModel {
 
 }  // namespace
 
-JointDriveFit::Result JointDriveFit::fit(const std::vector<Run>& runs, const Eigen::Matrix<double, 6, 1>& start,
-                                         const std::string& context, const Options& options) {
-  if (runs.size() < 2)
-    throw InputError(fmt::format("joint drive fit ({}): needs at least 2 runs, got {}", context, runs.size()));
+JointDriveFit::Result JointDriveFit::fit(const std::vector<Run>& runs, const std::vector<Anchor>& anchors,
+                                         const Eigen::Matrix<double, 6, 1>& start, const std::string& context,
+                                         const Options& options) {
+  if (runs.size() + anchors.size() < 2)
+    throw InputError(fmt::format("joint drive fit ({}): needs at least 2 runs, got {}", context,
+                                 runs.size() + anchors.size()));
+  for (const Anchor& a : anchors)
+    if (!(a.S >= 0.0 && a.S <= 1.0) || !a.c.allFinite() || !a.whiten.allFinite())
+      throw InputError(fmt::format("joint drive fit ({}): {}: switch weight S = {} outside [0, 1] or coefficients not "
+                                   "finite",
+                                   context, a.name, a.S));
   std::vector<RunModel> models;
   models.reserve(runs.size());
   std::vector<double> y, sig;
@@ -120,15 +127,25 @@ JointDriveFit::Result JointDriveFit::fit(const std::vector<Run>& runs, const Eig
       keep[r] = !models[r].penalised;
       kept += keep[r];
     }
-    if (kept < 2)
+    if (kept + anchors.size() < 2 || (kept == 0 && !runs.empty()))
       throw NumericalError(fmt::format("joint drive fit ({}): the model has a steady state at the start for only {} "
-                                       "of {} runs (need 2)",
-                                       context, kept, runs.size()));
+                                       "of {} runs (need {})",
+                                       context, kept, runs.size(), anchors.empty() ? 2 : 1));
     if (pass > 0 && keep == used) break;  // no run joined: the last pass stands
     bool grew = pass == 0;
     for (std::size_t r = 0; r < runs.size(); ++r) grew = grew || (keep[r] && !used[r]);
     if (!grew || pass == 4) break;
+    // rows: 3 per anchor (whitened coefficients, x < 3·anchors), then the kept runs' data
     std::vector<double> xs, ys, ss;
+    for (std::size_t a = 0; a < anchors.size(); ++a) {
+      const Eigen::Vector3d wc = anchors[a].whiten * anchors[a].c;
+      for (int k = 0; k < 3; ++k) {
+        xs.push_back(static_cast<double>(xs.size()));
+        ys.push_back(wc(k));
+        ss.push_back(1.0);
+      }
+    }
+    const std::size_t nAnchorRows = xs.size();
     std::vector<std::pair<std::size_t, std::size_t>> ws;
     for (std::size_t k = 0; k < where.size(); ++k)
       if (keep[where[k].first]) {
@@ -137,12 +154,30 @@ JointDriveFit::Result JointDriveFit::fit(const std::vector<Run>& runs, const Eig
         ss.push_back(sig[k]);
         xs.push_back(static_cast<double>(xs.size()));
       }
+    // ∂(W_a c(S_a))_k / ∂(c_low, c_high) of anchor row x = 3a + k
+    auto anchorRow = [&](std::size_t x, Eigen::Ref<Eigen::VectorXd> g) {
+      const Anchor& an = anchors[x / 3];
+      const auto k = static_cast<Eigen::Index>(x % 3);
+      g.head(3) = (1.0 - an.S) * an.whiten.row(k).transpose();
+      g.tail(3) = an.S * an.whiten.row(k).transpose();
+    };
     auto model = [&](double xi, const Eigen::VectorXd& q) {
-      const auto [r, row] = ws[static_cast<std::size_t>(xi)];
+      const auto x = static_cast<std::size_t>(xi);
+      if (x < nAnchorRows) {
+        Eigen::VectorXd g(6);
+        anchorRow(x, g);
+        return g.dot(q);
+      }
+      const auto [r, row] = ws[x - nAnchorRows];
       return models[r].at(cOf(r, q))[row];
     };
     auto gradient = [&](double xi, const Eigen::VectorXd& q, Eigen::Ref<Eigen::VectorXd> g) {
-      const auto [r, row] = ws[static_cast<std::size_t>(xi)];
+      const auto x = static_cast<std::size_t>(xi);
+      if (x < nAnchorRows) {
+        anchorRow(x, g);
+        return;
+      }
+      const auto [r, row] = ws[x - nAnchorRows];
       const Eigen::Vector3d& jr = models[r].gradient(cOf(r, q))[row];
       g.head(3) = (1.0 - models[r].S) * jr;
       g.tail(3) = models[r].S * jr;

@@ -24,6 +24,17 @@
 // steady at the result, it joins and the fit is repeated from that result (at most four
 // passes). Runs still out are listed in Result::excluded; fewer than two runs steady is a
 // NumericalError. Errors (InputError): fewer than two runs, S outside [0, 1].
+//
+// Anchors (the default `anchored` drive states of `granlc calibrate`, docs/calibration.md
+// step 4b): runs whose own drive fit determines their coefficients
+// (DriveSwitchFit::identified) may enter by those coefficients instead of their raw data —
+// the whitened residual W_a (c_a − c(S_a)) of DriveSwitchFit, three rows each, no solve —
+// and only the others (the screening runs, whose data fix the direction of c but not its
+// size) by their model residuals. Then no run that tumbles at the start can steer the fit,
+// and the start need not come from the unidentified per-run fits (measured on data/'s runs:
+// per-run fits from jittered starts, five seeds, give the same six coefficients to 1e-4 of
+// their errors; docs/calibration.md "The anchored drive states, measured").
+// Model runs plus anchors must be at least two.
 #include <string>
 #include <vector>
 
@@ -43,6 +54,13 @@ class JointDriveFit {
     DriveFit::Profile profile;  // ω̃(ϑ) with errors and (optionally) the director constraints
     double S = 0.0;             // switch weight S(μp) in [0, 1]
   };
+  // A run entering by its drive-fit coefficients c and whitening W (DriveSwitchFit::whitening).
+  struct Anchor {
+    std::string name;
+    Eigen::Vector3d c = Eigen::Vector3d::Zero();
+    Eigen::Matrix3d whiten = Eigen::Matrix3d::Identity();
+    double S = 0.0;
+  };
   struct Options {
     int maxIterations = 60;
     // Steady solves of the fit give up after this much strain of time integration (the
@@ -54,13 +72,17 @@ class JointDriveFit {
   };
   struct Result {
     FitResult fit;  // c0_low, c2_low, s2_low, c0_high, c2_high, s2_high
-    std::vector<std::size_t> excluded;  // indices of runs left out (no steady state at the start)
+    std::vector<std::size_t> excluded;  // indices of (model) runs left out (no steady state at the start)
     int passes = 0;                     // fits done (runs joining after a pass: a further one)
     int solves = 0;
   };
   // start: (c0, c2, s2)_low then _high (e.g. DriveSwitchFit's result).
+  static Result fit(const std::vector<Run>& runs, const std::vector<Anchor>& anchors,
+                    const Eigen::Matrix<double, 6, 1>& start, const std::string& context, const Options& options);
   static Result fit(const std::vector<Run>& runs, const Eigen::Matrix<double, 6, 1>& start,
-                    const std::string& context, const Options& options);
+                    const std::string& context, const Options& options) {
+    return fit(runs, {}, start, context, options);
+  }
   static Result fit(const std::vector<Run>& runs, const Eigen::Matrix<double, 6, 1>& start,
                     const std::string& context) {
     return fit(runs, start, context, Options{});

@@ -46,11 +46,17 @@ class CalibrateCommand final : public granlc::cli::Command {
            "drive fits add a free offset to the model's omega~(theta): they match its shape, not its mean (the "
            "mean-field steady state carries almost no net rotation where the DEM's grains flip individually); measured "
            "worse than without on this project's runs (docs/calibration.md)");
-    ps.add("joint-drive-fit", opt_.jointDrive,
-           "fit the two drive states of each aspect ratio to all its runs' profiles and directors at once, every run "
-           "with its calibrated closures (calibration/JointDriveFit.hpp), from the switch fit of the per-run "
-           "coefficients; false: that switch fit. Measured on this project's runs: not robust to the drive fits' starts "
-           "either (docs/calibration.md); off by default");
+    ps.add("drive-states", opt_.driveStates,
+           "how the two drive states (low and high friction) of each aspect ratio are fitted: anchored (runs whose "
+           "own drive fit determines their coefficients enter by those, the others - the screening runs - by their "
+           "profiles and directors through the calibrated model; calibration/JointDriveFit.hpp), switch (generalised "
+           "least squares of all runs' coefficients; calibration/DriveSwitchFit.hpp) or joint (every run by its "
+           "profile and director). Measured on this project's runs: only anchored gives the same states from every "
+           "start tried (docs/calibration.md)",
+           {"anchored", "switch", "joint"});
+    ps.add("identified-ratio", opt_.identifiedRatio, "1",
+           "drive states anchored: a run's drive is identified when |c| > this x its largest standard error",
+           granlc::Range::atLeast(0.1));
     ps.add("start-jitter", opt_.startJitter, "1",
            "robustness studies: start every drive fit from its guess moved by up to this much per coefficient "
            "(uniform, seeded by start-seed; 0: the guess)",

@@ -416,3 +416,25 @@ TEST_F(CalibrateCliTest, RejectsTooFewFrictionValues) {
   EXPECT_TRUE(contains(r.err, "at least 5")) << r.err;
   EXPECT_FALSE(fs::exists(dir_ / "cal.h5"));
 }
+
+// --drive-states: on synthetic runs whose drives are all identified by their own profiles,
+// the default (anchored) keeps the switch fit of the per-run coefficients, so it equals
+// --drive-states switch exactly; an unknown method is exit 2 naming the parameter.
+TEST_F(CalibrateCliTest, AnchoredDriveStatesEqualTheSwitchFitWhenEveryDriveIsIdentified) {
+  const auto files = makeSeries({0.0, 0.01, 0.05, 0.2, 1.0, 10.0});
+  const CliRun a = run("calibrate", join(files) + "--kernel none --L 24 --compare-model false --out a.h5");
+  ASSERT_EQ(a.code, 0) << a.err;
+  EXPECT_TRUE(contains(a.out, "every run's drive is identified")) << a.out;
+  ASSERT_EQ(run("calibrate", join(files) + "--kernel none --L 24 --compare-model false --drive-states switch "
+                                          "--out b.h5").code, 0);
+  const auto ta = CalibrationTable::read((dir_ / "a.h5").string());
+  const auto tb = CalibrationTable::read((dir_ / "b.h5").string());
+  for (const std::string c : {"c0", "c2", "s2"}) {
+    EXPECT_EQ(ta.entries.at(0).low.at(c).value, tb.entries.at(0).low.at(c).value) << c;
+    EXPECT_EQ(ta.entries.at(0).high.at(c).value, tb.entries.at(0).high.at(c).value) << c;
+  }
+  const CliRun bad = run("calibrate", join(files) + "--drive-states mixed --out c.h5");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_TRUE(contains(bad.err, "drive-states")) << bad.err;
+  EXPECT_FALSE(fs::exists(dir_ / "c.h5"));
+}

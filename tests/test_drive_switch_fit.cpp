@@ -140,3 +140,33 @@ TEST(DriveSwitchFit, FallsBackToErrorsAndRejectsUnusableInput) {
   wrong.names = {"a", "b", "c"};
   EXPECT_THROW(DriveSwitchFit::fit({0.0, 1.0}, {wrong, drives[7]}, "test"), granlc::InputError);
 }
+
+// The whitening of a drive fit makes its covariance the identity; identification compares
+// |c| with the largest standard error in coefficient space: the low-friction fits of this
+// file (|c| ≈ 0.005, loose directions σ = 0.2) are not identified, the high-friction ones
+// (|c| ≈ 0.68, σ ≤ 0.022) are; an unusable covariance is neither whitened nor identified.
+TEST(DriveSwitchFit, WhitensAndTellsIdentifiedDrivesFromUnidentifiedOnes) {
+  std::mt19937_64 rng(15);
+  const auto drives = replicate(rng);
+  for (std::size_t r = 0; r < drives.size(); ++r) {
+    const auto W = DriveSwitchFit::whitening(drives[r]);
+    ASSERT_TRUE(W.has_value()) << r;
+    const Eigen::Matrix3d I = *W * drives[r].covariance * W->transpose();
+    // the sharp low-friction eigenvalue (1e-12) is not floored (floor 1e-12 λ_max = 4e-14)
+    EXPECT_LT((I - Eigen::Matrix3d::Identity()).norm(), 1e-3) << r;
+    EXPECT_EQ(DriveSwitchFit::identified(drives[r], 3.0), kS[r] >= 0.1) << "run " << r << ", S = " << kS[r];
+  }
+  EXPECT_NEAR((DriveSwitchFit::coefficients(drives[7]) - kHigh).norm(), 0.0, 0.1);
+  // the threshold is the ratio: |c| / sqrt(lambda_max) of the S = 0.2 run is between 3 and its own value
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(drives[3].covariance);
+  const double ratio = DriveSwitchFit::coefficients(drives[3]).norm() / std::sqrt(es.eigenvalues().maxCoeff());
+  EXPECT_TRUE(DriveSwitchFit::identified(drives[3], 0.99 * ratio));
+  EXPECT_FALSE(DriveSwitchFit::identified(drives[3], 1.01 * ratio));
+  FitResult bad = drives[7];
+  bad.covariance(0, 0) = std::nan("");
+  EXPECT_FALSE(DriveSwitchFit::whitening(bad).has_value());
+  EXPECT_FALSE(DriveSwitchFit::identified(bad, 3.0));
+  bad.covariance = Eigen::Matrix3d::Zero();
+  EXPECT_FALSE(DriveSwitchFit::whitening(bad).has_value());
+  EXPECT_FALSE(DriveSwitchFit::identified(bad, 3.0));
+}

@@ -12,7 +12,10 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Cholesky>
+
 #include "calibration/DriveFit.hpp"
+#include "calibration/DriveSwitchFit.hpp"
 #include "calibration/JointDriveFit.hpp"
 #include "core/Error.hpp"
 
@@ -151,4 +154,112 @@ TEST(JointDriveFit, RejectsBadInput) {
   } catch (const granlc::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("synthetic run 2"), std::string::npos) << e.what();
   }
+}
+
+// ---- anchors: runs entering by their drive-fit coefficients ----------------------------
+// Runs 2 and 3 (S = 0.7, 0.98) enter as anchors — their coefficients c(S) plus correlated
+// Gaussian noise of a known covariance C, whitened by DriveSwitchFit::whitening — and runs
+// 0 and 1 (S = 0.02, 0.3) by their noisy profiles and directors through the model, as the
+// anchored drive states of `granlc calibrate` combine identified and screening runs.
+
+namespace {
+
+Eigen::Matrix3d anchorCovariance(int run) {
+  Eigen::Matrix3d C;
+  C << 4e-4, 1e-4, 0.0, 1e-4, 3e-4, -5e-5, 0.0, -5e-5, 2e-4;
+  return (run == 2 ? 1.0 : 1.5) * C;
+}
+
+std::vector<JointDriveFit::Anchor> noisyAnchors(std::mt19937_64& rng) {
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::vector<JointDriveFit::Anchor> out;
+  for (int r = 2; r < 4; ++r) {
+    const Eigen::Matrix3d C = anchorCovariance(r);
+    const Eigen::Matrix3d L = C.llt().matrixL();
+    const DriveCoefficients c = coefficients(r);
+    granlc::stats::FitResult f;
+    f.names = {"c0", "c2", "s2"};
+    f.values = Eigen::Vector3d(c.c0, c.c2, c.s2) + L * Eigen::Vector3d(g(rng), g(rng), g(rng));
+    f.covariance = C;
+    f.errors = C.diagonal().cwiseSqrt();
+    const auto W = granlc::calibration::DriveSwitchFit::whitening(f);
+    out.push_back({"anchor " + std::to_string(r), granlc::calibration::DriveSwitchFit::coefficients(f), *W, kS[r]});
+  }
+  return out;
+}
+
+std::vector<JointDriveFit::Run> firstTwo(std::vector<JointDriveFit::Run> runs) {
+  runs.resize(2);
+  return runs;
+}
+
+}  // namespace
+
+TEST(JointDriveFit, AnchorsAndModelRunsRecoverBothStatesFromAnyStart) {
+  const auto clean = cleanRuns();
+  std::mt19937_64 rng(777);
+  const auto runs = firstTwo(noisyRuns(clean, rng));
+  const auto anchors = noisyAnchors(rng);
+  const auto t = truth();
+  Eigen::Matrix<double, 6, 1> a = t, b = t;
+  a += Eigen::Matrix<double, 6, 1>::Constant(0.03);
+  b -= Eigen::Matrix<double, 6, 1>::Constant(0.03);
+  b(2) += 0.06;
+  const JointDriveFit::Result ra = JointDriveFit::fit(runs, anchors, a, "anchored", JointDriveFit::Options{});
+  const JointDriveFit::Result rb = JointDriveFit::fit(runs, anchors, b, "anchored", JointDriveFit::Options{});
+  ASSERT_TRUE(ra.fit.converged);
+  ASSERT_TRUE(rb.fit.converged);
+  EXPECT_TRUE(ra.excluded.empty());
+  EXPECT_EQ(ra.fit.dof, 2 * (kBins + 2) + 2 * 3 - 6);
+  for (Eigen::Index j = 0; j < 6; ++j) {
+    std::printf("%s: %.5f +- %.5f (other start %.5f), truth %.5f\n", ra.fit.names[static_cast<std::size_t>(j)].c_str(),
+                ra.fit.values(j), ra.fit.errors(j), rb.fit.values(j), t(j));
+    EXPECT_LT(std::abs(ra.fit.values(j) - t(j)), 3.0 * ra.fit.errors(j));
+    EXPECT_LT(std::abs(ra.fit.values(j) - rb.fit.values(j)), 1e-3 * ra.fit.errors(j)) << "depends on the start";
+  }
+  // the anchors carry information: without them the two model runs alone fit worse
+  const JointDriveFit::Result alone = JointDriveFit::fit(runs, t, "two runs", JointDriveFit::Options{});
+  EXPECT_GT(alone.fit.errors(5), ra.fit.errors(5));
+}
+
+TEST(JointDriveFit, AnchoredNinetyFivePercentIntervalsCoverTheTruth) {
+  const auto clean = cleanRuns();
+  constexpr int kReplicates = 60;
+  std::mt19937_64 rng(2024);
+  const auto t = truth();
+  int covered = 0, intervals = 0;
+  for (int rep = 0; rep < kReplicates; ++rep) {
+    const auto runs = firstTwo(noisyRuns(clean, rng));
+    const auto anchors = noisyAnchors(rng);
+    const JointDriveFit::Result res = JointDriveFit::fit(runs, anchors, t, "coverage", JointDriveFit::Options{});
+    ASSERT_TRUE(res.fit.converged) << "replicate " << rep;
+    for (Eigen::Index j = 0; j < 6; ++j) {
+      const auto [lo, hi] = res.fit.confidenceInterval(static_cast<std::size_t>(j), 0.95);
+      covered += lo <= t(j) && t(j) <= hi;
+      ++intervals;
+    }
+  }
+  const double frac = static_cast<double>(covered) / intervals;
+  std::printf("anchored: 95%% intervals cover the truth in %.1f%% of %d\n", 100.0 * frac, intervals);
+  EXPECT_GE(frac, 0.90);
+  EXPECT_LE(frac, 0.99);
+}
+
+TEST(JointDriveFit, RejectsBadAnchors) {
+  const auto clean = cleanRuns();
+  std::mt19937_64 rng(5);
+  auto runs = firstTwo(noisyRuns(clean, rng));
+  auto anchors = noisyAnchors(rng);
+  anchors[1].S = -0.1;
+  try {
+    JointDriveFit::fit(runs, anchors, truth(), "test", JointDriveFit::Options{});
+    FAIL() << "S = -0.1 accepted";
+  } catch (const granlc::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("anchor 3"), std::string::npos) << e.what();
+  }
+  // one anchor alone is too little; one anchor and one run are enough
+  EXPECT_THROW(JointDriveFit::fit({}, {anchors[0]}, truth(), "test", JointDriveFit::Options{}), granlc::InputError);
+  anchors[1].S = kS[3];
+  runs.resize(1);
+  EXPECT_NO_THROW(JointDriveFit::fit(runs, {anchors[0]}, truth(), "test", JointDriveFit::Options{}));
 }
