@@ -51,8 +51,8 @@ class CalibrateCommand final : public granlc::cli::Command {
            "own drive fit determines their coefficients enter by those, the others - the screening runs - by their "
            "profiles and directors through the calibrated model; calibration/JointDriveFit.hpp), switch (generalised "
            "least squares of all runs' coefficients; calibration/DriveSwitchFit.hpp) or joint (every run by its "
-           "profile and director). Measured on this project's runs: only anchored gives the same states from every "
-           "start tried (docs/calibration.md)",
+           "profile and director). Measured on this project's runs: with switch and joint the alpha = 3 screening "
+           "states change with the per-run fits' starts, with anchored they do not (docs/calibration.md)",
            {"anchored", "switch", "joint"});
     ps.add("identified-ratio", opt_.identifiedRatio, "1",
            "drive states anchored: a run's drive is identified when |c| > this x its largest standard error",

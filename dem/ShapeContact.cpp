@@ -466,6 +466,24 @@ void separatedAtMidway(const State& s, ShapeContactResult& out) {
   out.warm.valid = true;
 }
 
+// The cold start of both paths after coldMidway: separated at X → true (out filled);
+// otherwise the common normal by solveFrom(n) (n in i's body frame) from the midway normal,
+// else from the centre line; `outcome` keeps the earlier failure when neither can start.
+template <class SolveFrom>
+bool coldStart(PairFrame& P, const ShapeContactOptions& opt, double L, ShapeContactResult& out, Outcome& outcome,
+               SolveFrom solveFrom) {
+  State s;
+  Vec3 e;
+  const Outcome midway = coldMidway(P, opt, L, s, e, out);
+  if (midway == Outcome::Converged && s.fA > 0.0) {
+    separatedAtMidway(s, out);
+    return true;
+  }
+  if (midway == Outcome::Converged) outcome = solveFrom(s.gA);
+  if (outcome != Outcome::Converged && midway != Outcome::NonFinite) outcome = solveFrom(e);
+  return false;
+}
+
 // Apart along a warm normal (nBody, i's body frame): the separating-axis proof.
 void separatedAlongAxis(double phi, const Vec3& nBody, ShapeContactResult& out) {
   out.status = ShapeContactStatus::Separated;
@@ -542,24 +560,12 @@ ShapeContactResult ShapeContact::detectCandidate(const Superellipsoid& shapeI, c
     outcome = solveCommon(P, c, opt_.maxIterations, opt_.tolerance, L, out.iterations, true);
     if (outcome != Outcome::Converged) out.coldRestart = true;
   }
-  if (outcome != Outcome::Converged) {
-    State s;
-    Vec3 e;
-    const Outcome midway = coldMidway(P, opt_, L, s, e, out);
-    if (midway == Outcome::Converged && s.fA > 0.0) {
-      separatedAtMidway(s, out);
-      return out;
-    }
-    // overlapping: the common normal from the midway normal, else from the centre line
-    if (midway == Outcome::Converged) {
-      c.n = s.gA;
-      outcome = solveCommon(P, c, opt_.maxIterations, opt_.tolerance, L, out.iterations);
-    }
-    if (outcome != Outcome::Converged && midway != Outcome::NonFinite) {
-      c.n = e;
-      outcome = solveCommon(P, c, opt_.maxIterations, opt_.tolerance, L, out.iterations);
-    }
-  }
+  if (outcome != Outcome::Converged &&
+      coldStart(P, opt_, L, out, outcome, [&](const Vec3& nBody) {
+        c.n = nBody;
+        return solveCommon(P, c, opt_.maxIterations, opt_.tolerance, L, out.iterations);
+      }))
+    return out;
   if (outcome != Outcome::Converged) {
     fillFailure(outcome, out);
     return out;
@@ -596,21 +602,11 @@ ShapeContactResult ShapeContact::detectSpheroids(const Superellipsoid& shapeI, c
   }
   if (outcome != Outcome::Converged) {
     PairFrame P{shapeI, shapeJ, RI.transpose() * RJ, RI.transpose() * d};
-    State s;
-    Vec3 e;
-    const Outcome midway = coldMidway(P, opt_, std::min(shapeI.a(), shapeJ.a()), s, e, out);
-    if (midway == Outcome::Converged && s.fA > 0.0) {
-      separatedAtMidway(s, out);
+    if (coldStart(P, opt_, std::min(shapeI.a(), shapeJ.a()), out, outcome, [&](const Vec3& nBody) {
+          c.n = RI * nBody;
+          return S.solve(c, opt_.maxIterations, tolLength, out.iterations);
+        }))
       return out;
-    }
-    if (midway == Outcome::Converged) {
-      c.n = RI * s.gA;
-      outcome = S.solve(c, opt_.maxIterations, tolLength, out.iterations);
-    }
-    if (outcome != Outcome::Converged && midway != Outcome::NonFinite) {
-      c.n = RI * e;
-      outcome = S.solve(c, opt_.maxIterations, tolLength, out.iterations);
-    }
   }
   if (outcome != Outcome::Converged) {
     fillFailure(outcome, out);
