@@ -183,7 +183,8 @@ CalibrationTable Calibrator::calibrate(const std::vector<RunSummary>& runs) {
   std::vector<double> S(n, 0.0);
   std::vector<bool> identified(n);
   for (std::size_t i = 0; i < n; ++i) {
-    identified[i] = DriveSwitchFit::identified(drive[i], options_.identifiedRatio);
+    // a fit that did not converge anchors nothing: its covariance is not that of a minimum
+    identified[i] = drive[i].converged && DriveSwitchFit::identified(drive[i], options_.identifiedRatio);
     if (!identified[i])
       log(fmt::format("{}: drive not identified by the run alone (|c| = {:.3g} within {:g} of its largest standard "
                       "error)",

@@ -40,6 +40,8 @@ RotationStatisticsResult RotationStatistics::compute(const SnapshotSeries& s, st
   res.frame_omega_tilde.resize(frames);
   res.frame_omega_tilde_axis.resize(frames);
   std::vector<double> sum(nb * frames, 0.0), cnt(nb * frames, 0.0);  // per bin and frame
+  std::vector<char> visited(nb * s.grains, 0);                       // grain i was in bin b
+  std::vector<std::size_t> grainsIn(nb, 0);                          // distinct grains per bin
   for (std::size_t f = 0; f < frames; ++f) {
     double wz = 0.0, wzAxis = 0.0;
     for (std::size_t i = 0; i < s.grains; ++i) {
@@ -59,6 +61,10 @@ RotationStatisticsResult RotationStatistics::compute(const SnapshotSeries& s, st
       const auto b = std::min(nb - 1, static_cast<std::size_t>((theta + 90.0) / width));
       sum[b * frames + f] += -2.0 * axisZ;
       cnt[b * frames + f] += 1.0;
+      if (!visited[b * s.grains + i]) {
+        visited[b * s.grains + i] = 1;
+        ++grainsIn[b];
+      }
     }
     res.frame_omega_tilde[f] = -2.0 * wz / static_cast<double>(s.grains);
     res.frame_omega_tilde_axis[f] = -2.0 * wzAxis / static_cast<double>(s.grains);
@@ -91,9 +97,21 @@ RotationStatisticsResult RotationStatistics::compute(const SnapshotSeries& s, st
     res.omega_tilde_profile[b] = m;
     if (sn < 2.0) continue;
     const double nbar = sn / static_cast<double>(frames);
-    for (std::size_t f = 0; f < frames; ++f) z[f] = (sum[b * frames + f] - m * cnt[b * frames + f]) / nbar;
+    std::size_t occupied = 0;
+    for (std::size_t f = 0; f < frames; ++f) {
+      z[f] = (sum[b * frames + f] - m * cnt[b * frames + f]) / nbar;
+      occupied += cnt[b * frames + f] > 0;
+    }
     if (frames >= 2) {
-      res.omega_tilde_profile_err[b] = stats::BlockAverage::error(z);
+      // samples in too few frames or from too few grains (one grain passing through, or a
+      // rattler without contacts whose ω stays constant): no estimate of the scatter
+      if (occupied < RotationStatistics::kMinFramesForError || grainsIn[b] < RotationStatistics::kMinGrainsForError)
+        continue;
+      // never below the uncorrelated (level-0) error: for a bin visited in bursts (a grain
+      // staying a few consecutive frames) the blocks that hold a whole burst have means near
+      // zero, and the blocking error falls far below it (RotationStatistics.hpp)
+      const auto ba = stats::BlockAverage::compute(z);
+      res.omega_tilde_profile_err[b] = ba.levelError.empty() ? ba.error : std::max(ba.error, ba.levelError.front());
     } else {
       // One frame: the samples of the bin are the only replicates.
       double ss = 0.0;

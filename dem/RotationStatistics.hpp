@@ -13,7 +13,16 @@
 // its error is that of a ratio estimator, from the block-averaged standard error of the
 // per-frame series z_k = (Σ_k x − m n_k) / n̄ (n_k samples of the bin in frame k, n̄ their
 // mean over frames) — the delta method, which handles frames where the bin is empty.
-// A bin with no sample has value and error NaN; with one sample its error is NaN.
+// A bin with no sample has value and error NaN; with one sample its error is NaN, and so it
+// is when a multi-frame window has the bin's samples in fewer than kMinFramesForError frames
+// or from fewer than kMinGrainsForError distinct grains: the ratio estimator's error is then
+// zero or nearly so whatever the scatter (measured in an α = 5, μp = 0.1 run: bins of 10 and
+// 11 samples of one rattler each — no contacts, so the same ω in every frame — with errors
+// 1e-16; the drive fit weighting them by 1/σ² diverged to χ²/dof 5e28). The error is never
+// below the uncorrelated (level-0) error of z: in a sparsely visited bin the samples come in
+// bursts (a grain staying a few consecutive frames), the blocks that contain a whole burst
+// have means near zero, and the blocking error drops below the uncorrelated one (measured: a
+// tail bin of 21 samples from 5 grains in an α = 5 run, sd 0.84: blocking 0.038, level 0 0.19).
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -33,6 +42,8 @@ struct RotationStatisticsResult {
 
 class RotationStatistics {
  public:
+  static constexpr std::size_t kMinFramesForError = 10;
+  static constexpr std::size_t kMinGrainsForError = 5;
   // Frames [first, last); bins ≥ 1. InputError for an empty range, missing angular
   // velocities, zero orientations or non-finite values.
   static RotationStatisticsResult compute(const SnapshotSeries& s, std::size_t first, std::size_t last,

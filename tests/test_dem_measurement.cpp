@@ -332,6 +332,83 @@ TEST(OrientationalAutocorrelation, TooShortWindowIsReportedNotThrown) {
   EXPECT_THROW(OrientationalAutocorrelation::compute(s, bad), granlc::ParameterError);
 }
 
+// A bin whose samples all fall in a few frames, or come from a few grains, gets a NaN error,
+// not the ratio estimator's (near) zero; with samples from enough grains over enough frames
+// it gets a finite error, and its value is the pooled mean either way.
+TEST(RotationStatistics, BinsWithSamplesInTooFewFramesHaveNoError) {
+  auto s = makeSeries(100, 50, 0.01);
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> g(0.0, 1.0);
+  const Eigen::Vector3d along(1.0, 0.0, 0.0);  // ϑ = 0: the middle bin
+  const double c = std::cos(70.0 * kPi / 180.0), sn = std::sin(70.0 * kPi / 180.0);
+  const Eigen::Vector3d rare(c, sn, 0.0);  // ϑ = 70°: bin 13 of 15
+  std::size_t rareGrains = 4;
+  auto fill = [&](std::size_t rareFrames) {
+    double sum = 0.0;
+    int n = 0;
+    for (std::size_t k = 0; k < s.frames(); ++k)
+      for (std::size_t i = 0; i < s.grains; ++i) {
+        const bool r = k < rareFrames && i < rareGrains;  // grains at 70° in the first frames
+        setU(s, k, i, r ? rare : along);
+        const double wz = 0.1 * g(rng);
+        setW(s, k, i, Eigen::Vector3d(0.0, 0.0, wz));
+        if (r) {
+          sum += -2.0 * static_cast<double>(static_cast<float>(wz));
+          ++n;
+        }
+      }
+    return sum / n;
+  };
+  const double mean1 = fill(1);
+  auto r = RotationStatistics::compute(s);
+  EXPECT_EQ(r.count[13], 4);
+  EXPECT_NEAR(r.omega_tilde_profile[13], mean1, 1e-6);
+  EXPECT_TRUE(std::isnan(r.omega_tilde_profile_err[13])) << r.omega_tilde_profile_err[13];
+  EXPECT_TRUE(std::isfinite(r.omega_tilde_profile_err[7]));
+  fill(RotationStatistics::kMinFramesForError - 1);
+  EXPECT_TRUE(std::isnan(RotationStatistics::compute(s).omega_tilde_profile_err[13]));
+  fill(40);
+  r = RotationStatistics::compute(s);
+  EXPECT_EQ(r.count[13], 160);
+  // four grains (< kMinGrainsForError): still no error, however many frames
+  EXPECT_TRUE(std::isnan(r.omega_tilde_profile_err[13])) << r.omega_tilde_profile_err[13];
+  rareGrains = RotationStatistics::kMinGrainsForError;
+  fill(40);
+  r = RotationStatistics::compute(s);
+  EXPECT_EQ(r.count[13], static_cast<std::int64_t>(40 * rareGrains));
+  EXPECT_GT(r.omega_tilde_profile_err[13], 0.005);  // sd 0.2 / sqrt(200) = 0.014
+  EXPECT_LT(r.omega_tilde_profile_err[13], 0.05);
+}
+
+// A bin visited in bursts whose samples scatter within each burst but average out over it —
+// six grains, each for four consecutive frames, rattling between ω_z = 0.3 ± 0.5 — has an
+// error no smaller than the uncorrelated sd/√n of its 24 samples. Blocking alone, from the
+// level where every block holds whole bursts, gives nearly zero here (block means vanish).
+TEST(RotationStatistics, BurstyBinErrorIsNotBelowTheUncorrelatedError) {
+  auto s = makeSeries(128, 20, 0.01);
+  const Eigen::Vector3d along(1.0, 0.0, 0.0);
+  const Eigen::Vector3d rare(std::cos(70.0 * kPi / 180.0), std::sin(70.0 * kPi / 180.0), 0.0);
+  std::vector<double> x;
+  for (std::size_t k = 0; k < s.frames(); ++k)
+    for (std::size_t i = 0; i < s.grains; ++i) {
+      const bool r = i < 6 && k >= 20 * i + 4 && k < 20 * i + 8;  // grain i: frames 20i+4 .. 20i+7
+      setU(s, k, i, r ? rare : along);
+      const double wz = r ? 0.3 + (k % 2 ? 0.5 : -0.5) : 0.0;
+      setW(s, k, i, Eigen::Vector3d(0.0, 0.0, wz));
+      if (r) x.push_back(-2.0 * static_cast<double>(static_cast<float>(wz)));
+    }
+  const auto r = RotationStatistics::compute(s);
+  ASSERT_EQ(r.count[13], 24);
+  const double n = static_cast<double>(x.size());
+  double m = 0.0, ss = 0.0;
+  for (double v : x) m += v / n;
+  for (double v : x) ss += (v - m) * (v - m);
+  const double naive = std::sqrt(ss / (n - 1.0) / n);
+  std::printf("bursty bin: error %.4f, uncorrelated sd/sqrt(n) %.4f\n", r.omega_tilde_profile_err[13], naive);
+  EXPECT_GT(r.omega_tilde_profile_err[13], 0.8 * naive);
+  EXPECT_LT(r.omega_tilde_profile_err[13], 3.0 * naive);
+}
+
 TEST(RotationStatistics, JefferyLikeProfileAndMeanRotation) {
   // ω = u × (M u) + s0 u_z u: the axis rotates with (u × u̇)_z = (1 − u_z²)(c0 + c2 cos 2ϑ)
   // (DESIGN.md §3.3), the spin s0 u_z about the axis adds s0 u_z² to ω_z only.
