@@ -105,6 +105,8 @@ CalibrationTable Calibrator::calibrate(const std::vector<RunSummary>& runs) {
   check(runs);
   if (options_.driveStates != "anchored" && options_.driveStates != "switch" && options_.driveStates != "joint")
     throw ParameterError("drive-states", "one of anchored, switch, joint", options_.driveStates);
+  if (!(options_.fitMaxStrain > 0.0))
+    throw ParameterError("fit-max-strain", "> 0", fmt::format("{}", options_.fitMaxStrain));
   if (!(options_.identifiedRatio > 0.0))
     throw ParameterError("identified-ratio", "> 0", fmt::format("{}", options_.identifiedRatio));
   auto log = [&](const std::string& s) { if (progress_) progress_(s); };
@@ -129,6 +131,7 @@ CalibrationTable Calibrator::calibrate(const std::vector<RunSummary>& runs) {
     base.tail_tol = options_.tailTol;
     base.l_max = options_.lMax;
     base.initial_angle = std::clamp(r.eta_deg, -89.0, 89.0);
+    base.max_strain = options_.fitMaxStrain;
     DriveFit::Profile p{r.profile_theta_deg, r.profile_omega, r.profile_err};
     if (options_.fitDirector) {  // S2 and η as two further residuals (DriveFit::Profile)
       p.S2 = r.S2;
@@ -315,9 +318,11 @@ CalibrationTable Calibrator::calibrate(const std::vector<RunSummary>& runs) {
       start << a.low["c0"].value, a.low["c2"].value, a.low["s2"].value, a.high["c0"].value, a.high["c2"].value,
           a.high["s2"].value;
       const std::string method = anchored ? "anchored drive fit" : "joint drive fit";
+      JointDriveFit::Options jointOptions;
+      jointOptions.maxStrain = options_.fitMaxStrain;
       try {
         const JointDriveFit::Result jf =
-            JointDriveFit::fit(jr, anchors, start, fmt::format("alpha = {:g}", a.alpha), JointDriveFit::Options{});
+            JointDriveFit::fit(jr, anchors, start, fmt::format("alpha = {:g}", a.alpha), jointOptions);
         for (const std::string c : {"c0", "c2", "s2"}) {
           a.low[c] = estimateOf(jf.fit, c + "_low");
           a.high[c] = estimateOf(jf.fit, c + "_high");

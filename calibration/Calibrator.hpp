@@ -68,6 +68,11 @@ struct CalibratorOptions {
   std::string driveStates = "anchored";
   // DriveSwitchFit::identified: |c| > identifiedRatio · √λ_max(C)
   double identifiedRatio = 3.0;
+  // Steady solves of the per-run and joint drive fits give up after this much strain of
+  // time integration (the fallback when Newton fails; SolveConfig::max_strain is 2e4): a
+  // trial step near the edge of tumbling otherwise integrates for minutes before its
+  // penalty (measured: an α = 5, μp = 0.4 per-run fit still running after 22 min).
+  double fitMaxStrain = 2000.0;
 };
 
 class Calibrator {

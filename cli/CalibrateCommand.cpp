@@ -57,6 +57,10 @@ class CalibrateCommand final : public granlc::cli::Command {
     ps.add("identified-ratio", opt_.identifiedRatio, "1",
            "drive states anchored: a run's drive is identified when |c| > this x its largest standard error",
            granlc::Range::atLeast(0.1));
+    ps.add("fit-max-strain", opt_.fitMaxStrain, "strain",
+           "steady solves of the drive fits give up after this much strain of time integration (the fallback when "
+           "Newton fails; a trial step near tumbling is then rejected quickly)",
+           granlc::Range::positive());
     ps.add("start-jitter", opt_.startJitter, "1",
            "robustness studies: start every drive fit from its guess moved by up to this much per coefficient "
            "(uniform, seeded by start-seed; 0: the guess)",
