@@ -52,6 +52,11 @@ bool DriveSwitchFit::identified(const FitResult& d, double ratio) {
   return es && coefficients(d).norm() > ratio * std::sqrt(es->eigenvalues().maxCoeff());
 }
 
+void DriveSwitchFit::switchedRow(double S, const Eigen::Matrix3d& W, Eigen::Index k, Eigen::Ref<Eigen::VectorXd> g) {
+  g.head(3) = (1.0 - S) * W.row(k).transpose();
+  g.tail(3) = S * W.row(k).transpose();
+}
+
 DriveSwitchFit::Result DriveSwitchFit::fit(const std::vector<double>& S, const std::vector<FitResult>& drives,
                                            const std::string& context) {
   if (S.size() != drives.size())
@@ -88,11 +93,7 @@ DriveSwitchFit::Result DriveSwitchFit::fit(const std::vector<double>& S, const s
   // ∂(W_r c(S_r))_k / ∂(c_low, c_high) for the point x = 3r + k.
   auto rowOf = [&](double xi, Eigen::Ref<Eigen::VectorXd> g) {
     const auto r = static_cast<std::size_t>(xi) / 3;
-    const auto k = static_cast<Eigen::Index>(static_cast<std::size_t>(xi) % 3);
-    for (Eigen::Index m = 0; m < 3; ++m) {
-      g(m) = (1.0 - S[r]) * whiten[r](k, m);
-      g(3 + m) = S[r] * whiten[r](k, m);
-    }
+    switchedRow(S[r], whiten[r], static_cast<Eigen::Index>(static_cast<std::size_t>(xi) % 3), g);
   };
   stats::NonlinearLeastSquares::Options o;
   o.context = "two-state switch of the drive coefficients at " + context;

@@ -48,6 +48,9 @@ class DriveSwitchFit {
   // direction of c, not its size — every other run |c|/√λ_max > 20. False when the
   // covariance is unusable.
   static bool identified(const FitResult& drive, double ratio);
+  // Row k of ∂(W c(S))/∂(c_low, c_high) with c(S) = (1 − S) c_low + S c_high: the whitened
+  // residual row of a run in this fit and of an anchor in JointDriveFit (g has size 6).
+  static void switchedRow(double S, const Eigen::Matrix3d& W, Eigen::Index k, Eigen::Ref<Eigen::VectorXd> g);
 };
 
 }  // namespace granlc::calibration

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <utility>
 
+#include "calibration/DriveSwitchFit.hpp"
 #include "core/Error.hpp"
 #include "stats/NonlinearLeastSquares.hpp"
 
@@ -157,9 +158,7 @@ JointDriveFit::Result JointDriveFit::fit(const std::vector<Run>& runs, const std
     // ∂(W_a c(S_a))_k / ∂(c_low, c_high) of anchor row x = 3a + k
     auto anchorRow = [&](std::size_t x, Eigen::Ref<Eigen::VectorXd> g) {
       const Anchor& an = anchors[x / 3];
-      const auto k = static_cast<Eigen::Index>(x % 3);
-      g.head(3) = (1.0 - an.S) * an.whiten.row(k).transpose();
-      g.tail(3) = an.S * an.whiten.row(k).transpose();
+      DriveSwitchFit::switchedRow(an.S, an.whiten, static_cast<Eigen::Index>(x % 3), g);
     };
     auto model = [&](double xi, const Eigen::VectorXd& q) {
       const auto x = static_cast<std::size_t>(xi);
