@@ -44,6 +44,7 @@ class AnalyzeCommand final : public granlc::cli::Command {
   }
   std::string defaultOutput() const override { return "granlc-analyze.h5"; }
   void describe(granlc::ParameterSet& ps) override { cfg_.describe(ps, true); }
+  std::vector<std::string> inputs() const override { return {run_}; }
   void positionals(CLI::App& sub) override {
     sub.add_option("run", run_, "a granlc dem run file (.h5)")->required();
   }

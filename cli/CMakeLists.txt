@@ -12,7 +12,7 @@ target_link_libraries(granlc_cli_driver
 # with GRANLC_REGISTER_COMMAND). Keep the commands here, not in a library, so that the
 # linker never drops their registrars.
 file(GLOB GRANLC_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/plot/*.cpp)
+     ${CMAKE_CURRENT_SOURCE_DIR}/plot/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/sweep/*.cpp)
 add_executable(granlc ${GRANLC_CLI_SOURCES})
 
 # The figure scripts (scripts/plot/*.py) are embedded into the executable, so that `granlc plot`,

@@ -69,6 +69,7 @@ class CalibrateCommand final : public granlc::cli::Command {
     ps.add("compare-model", opt_.compareModel,
            "solve the calibrated model at every run and report sqrt JSD of f~(theta) against it");
   }
+  std::vector<std::string> inputs() const override { return runs_; }
   void positionals(CLI::App& sub) override {
     sub.add_option("runs", runs_, "granlc dem run files (.h5), at least five friction values per aspect ratio")
         ->required();

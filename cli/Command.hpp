@@ -60,6 +60,13 @@ struct RunContext : CommandContext {
   io::H5Output& out;         // the result file at outPath (temporary until the run succeeds)
 };
 
+// A file a run writes, with the parameter that names it in messages ("out", "checkpoint").
+struct OutputFile {
+  std::string what;
+  std::string path;
+  bool mayBeInput = false;  // it may replace an input (a checkpoint the run resumed from)
+};
+
 class Command {
  public:
   virtual ~Command() = default;
@@ -73,6 +80,13 @@ class Command {
   // is the command's own output path (ctx.outPath: an image, a page, or nothing), and the
   // front end calls runWithoutResultFile() instead of run().
   virtual bool writesResultFile() const { return true; }
+  // Every file the run writes (asked after the options are parsed, before the run). The
+  // front end checks each against the output-path policy (io/OutputPath.hpp: no special
+  // files or links, a writable directory, never one of inputs()) and holds an exclusive
+  // lock on each for the whole run, so a second run writing the same file is refused.
+  virtual std::vector<OutputFile> outputs(const std::string& outPath) const { return {{"out", outPath}}; }
+  // Every file the run reads: no output may be one of them (same device and inode).
+  virtual std::vector<std::string> inputs() const { return {}; }
   virtual void run(RunContext& ctx) = 0;
   virtual void runWithoutResultFile(CommandContext& /*ctx*/) {
     throw std::logic_error("command '" + name() + "' writes no result file but has no runWithoutResultFile()");

@@ -82,7 +82,8 @@ class CompareExperimentCommand final : public granlc::cli::Command {
   std::string defaultOutput() const override { return image_.path(); }
   void describe(granlc::ParameterSet& ps) override {
     ps.add("hist", hist_, "CSV of the measured in-plane histogram: angle_deg, density (required)");
-    ps.add("alpha", alpha_, "1", "aspect ratio of the grains (required, >= 1)", granlc::Range::atLeast(0.0));
+    ps.add("alpha", alpha_, "1", "aspect ratio of the grains (required, in [1, 100])",
+           granlc::Range::closed(0.0, granlc::solver::kMaxAspectRatio));
     ps.add("phi", phi_, "1", "measured packing fraction (required, in (0, 1))", granlc::Range::closed(0.0, 1.0));
     ps.add("shape", shape_, "grain shape of the theory (rod: Onsager kernel; spheroid: Berne-Pechukas)",
            {"rod", "spheroid"});
@@ -92,6 +93,10 @@ class CompareExperimentCommand final : public granlc::cli::Command {
   }
   void positionals(CLI::App& sub) override { image_.bind(sub); }
   bool writesResultFile() const override { return false; }
+  std::vector<granlc::cli::OutputFile> outputs(const std::string& out) const override {
+    return {{"out", out}, {"out", ImageOutput::csvPath(out)}};
+  }
+  std::vector<std::string> inputs() const override { return {hist_}; }
   void run(granlc::cli::RunContext& ctx) override { runWithoutResultFile(ctx); }
   void runWithoutResultFile(granlc::cli::CommandContext& ctx) override;
 

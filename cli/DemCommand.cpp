@@ -82,9 +82,19 @@ class DemCommand final : public granlc::cli::Command {
   }
   std::string defaultOutput() const override { return "granlc-dem.h5"; }
   void describe(granlc::ParameterSet& params) override { config_.describe(params); }
+  // The checkpoint and the dump are outputs like --out: checked and locked before the run.
+  std::vector<granlc::cli::OutputFile> outputs(const std::string& out) const override {
+    std::vector<granlc::cli::OutputFile> o{{"out", out}, {"checkpoint", checkpointPath(out), true}};
+    if (!config_.dump.empty()) o.push_back({"dump", config_.dump});
+    return o;
+  }
+  std::vector<std::string> inputs() const override { return {config_.resume, config_.read_data}; }
   void run(granlc::cli::RunContext& ctx) override;
 
  private:
+  std::string checkpointPath(const std::string& out) const {
+    return config_.checkpoint.empty() ? out + ".checkpoint.h5" : config_.checkpoint;
+  }
   granlc::dem::DemConfig config_;
 };
 
@@ -93,7 +103,7 @@ void DemCommand::run(granlc::cli::RunContext& ctx) {
   namespace fs = std::filesystem;
   config_.validate();
   omp_set_num_threads(config_.threads);
-  const std::string ckPath = config_.checkpoint.empty() ? ctx.out.path() + ".checkpoint.h5" : config_.checkpoint;
+  const std::string ckPath = checkpointPath(ctx.out.path());
   auto say = [&](const std::string& line) {
     if (!ctx.quiet) ctx.log << line << std::endl;
   };
@@ -138,10 +148,25 @@ void DemCommand::run(granlc::cli::RunContext& ctx) {
   control.checkpointInterval = config_.checkpoint_interval;
   control.stopAfterSteps = config_.stop_after_steps;
 
-  const DemSimulation::Outcome outcome = sim->run(control);
+  DemSimulation::Outcome outcome = DemSimulation::Outcome::Finished;
+  try {
+    outcome = sim->run(control);
+  } catch (const granlc::NumericalError& e) {
+    progress.finish();
+    std::error_code ec;
+    throw granlc::NumericalError(std::string(e.what()) +
+                                 (fs::is_regular_file(ckPath, ec)
+                                      ? "; the last good checkpoint " + ckPath + " is kept"
+                                      : std::string("; no checkpoint was written before")));
+  }
   progress.finish();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   const std::int64_t sessionSteps = sim->steps() - stepsBefore;
+  if (outcome == DemSimulation::Outcome::StepLimit)
+    throw granlc::NumericalError(fmt::format(
+        "the run reached max-steps = {} at strain {:.4f} (stage {}); checkpoint written to {}; continue with: "
+        "granlc dem --resume {} --max-steps N (N larger) and the same options",
+        config_.max_steps, sim->strain(), stageName(sim->stage()), ckPath, ckPath));
   if (outcome == DemSimulation::Outcome::Stopped) {
     throw granlc::cli::Interrupted(fmt::format(
         "{} after {} steps (step {}, strain {:.4f}); checkpoint written to {}; continue with: granlc dem --resume {} "
@@ -184,8 +209,10 @@ void DemCommand::run(granlc::cli::RunContext& ctx) {
   say(fmt::format("granlc dem: {} steps in {:.1f} s ({:.0f} steps/s), strain {:.3f}, phi {:.4f}, {} neighbour builds",
                   sessionSteps, wall, static_cast<double>(sessionSteps) / wall, sim->strain(), sim->packingFraction(),
                   sim->engine().builds()));
+  // The run is complete: its checkpoint, and the one it resumed from, are no longer needed.
   std::error_code ec;
-  if (ckPath != config_.resume) fs::remove(ckPath, ec);
+  fs::remove(ckPath, ec);
+  if (!config_.resume.empty()) fs::remove(config_.resume, ec);
 }
 
 }  // namespace

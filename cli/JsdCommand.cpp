@@ -92,6 +92,7 @@ class JsdCommand : public Command {
                "have different grids (0 = the smaller bin count)",
                Range::closed(0.0, 100000.0));
   }
+  std::vector<std::string> inputs() const override { return files_; }
   void positionals(CLI::App& sub) override {
     sub.add_option("inputs", files_,
                    "two polar distributions: granlc HDF5 results (/distribution/theta_deg, "

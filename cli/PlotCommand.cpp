@@ -52,6 +52,10 @@ class PlotCommand final : public granlc::cli::Command {
     image_.bind(sub);
   }
   bool writesResultFile() const override { return false; }
+  std::vector<granlc::cli::OutputFile> outputs(const std::string& out) const override {
+    return {{"out", out}, {"out", ImageOutput::csvPath(out)}};
+  }
+  std::vector<std::string> inputs() const override { return files_; }
   void run(granlc::cli::RunContext& ctx) override { runWithoutResultFile(ctx); }
   void runWithoutResultFile(granlc::cli::CommandContext& ctx) override;
 

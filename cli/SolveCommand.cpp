@@ -54,6 +54,7 @@ class SolveCommand final : public granlc::cli::Command {
   std::string defaultOutput() const override { return "granlc-solve.h5"; }
   void describe(granlc::ParameterSet& params) override { config_.describe(params); }
   void positionals(CLI::App& sub) override { app_ = &sub; }
+  std::vector<std::string> inputs() const override { return {config_.calibration}; }
   void run(granlc::cli::RunContext& ctx) override;
 
  private:

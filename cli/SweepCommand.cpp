@@ -6,8 +6,13 @@
 // crash or kill of one run cannot corrupt the sweep, and `granlc dem` writes its file
 // atomically). Under mpirun (OMPI_COMM_WORLD_SIZE / PMI_SIZE set) MPI is initialised and
 // rank r runs the points i with i mod K = r; without it one process runs them all in turn.
-// Finished points (a complete run file, calibration/SweepPlan.hpp) are skipped, so a killed
-// sweep continues where it stopped (an unfinished point is run again from its start).
+// Before any run every point's configuration (the grid keys, then --dem-args, which may not
+// set a grid key) is checked, and each existing file in --dir is judged
+// (cli/sweep/PointConfig.hpp): a finished run of the same configuration is skipped, an
+// unfinished point with a checkpoint of the same configuration resumes from it, and a run
+// or checkpoint of another configuration is refused (exit 2, nothing run or replaced).
+// SIGINT/SIGTERM are passed on to the running point, which writes its checkpoint; the sweep
+// then stops with status 130, and the same command continues it.
 // After a barrier rank 0 reads every run and, with calibrate = true and at least five μp
 // values per α, writes the calibration table (calibration/CalibrationTable.hpp) into --out;
 // otherwise --out holds the sweep record only (/sweep). Other ranks write no --out file
@@ -23,8 +28,11 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
+#include <csignal>
 #include <cstdint>
 #include <cstdlib>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <ostream>
@@ -35,6 +43,7 @@
 #include "calibration/SweepPlan.hpp"
 #include "cli/Command.hpp"
 #include "cli/driver/ProgressLine.hpp"
+#include "cli/sweep/PointConfig.hpp"
 #include "core/Error.hpp"
 #include "core/ParameterSet.hpp"
 #include "io/H5Output.hpp"
@@ -82,21 +91,6 @@ struct SweepConfig {
   }
 };
 
-std::vector<std::string> splitArgs(const std::string& s) {
-  std::vector<std::string> v;
-  std::string cur;
-  for (char c : s) {
-    if (c == ' ' || c == '\t') {
-      if (!cur.empty()) v.push_back(cur);
-      cur.clear();
-    } else {
-      cur += c;
-    }
-  }
-  if (!cur.empty()) v.push_back(cur);
-  return v;
-}
-
 std::string selfExe() {
   std::error_code ec;
   const auto p = fs::read_symlink("/proc/self/exe", ec);
@@ -104,7 +98,33 @@ std::string selfExe() {
   return p.string();
 }
 
-// Runs argv, returns the exit status (or 128 + signal).
+volatile std::sig_atomic_t gSweepSignal = 0;
+extern "C" void granlcSweepStop(int sig) { gSweepSignal = sig; }
+
+// SIGINT/SIGTERM during the sweep: remembered, forwarded to the running `granlc dem` (which
+// writes its checkpoint and exits 130), then the sweep stops (cli::Interrupted).
+class SweepSignals {
+ public:
+  SweepSignals() {
+    gSweepSignal = 0;
+    struct sigaction sa {};
+    sa.sa_handler = granlcSweepStop;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, &oldInt_);
+    sigaction(SIGTERM, &sa, &oldTerm_);
+  }
+  ~SweepSignals() {
+    sigaction(SIGINT, &oldInt_, nullptr);
+    sigaction(SIGTERM, &oldTerm_, nullptr);
+  }
+  SweepSignals(const SweepSignals&) = delete;
+  SweepSignals& operator=(const SweepSignals&) = delete;
+
+ private:
+  struct sigaction oldInt_ {}, oldTerm_ {};
+};
+
+// Runs argv, returns the exit status (or 128 + signal); a signal to the sweep is passed on.
 int spawnAndWait(const std::vector<std::string>& args) {
   std::vector<char*> argv;
   for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
@@ -113,7 +133,17 @@ int spawnAndWait(const std::vector<std::string>& args) {
   if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0)
     throw granlc::InputError("sweep: cannot start " + args[0]);
   int status = 0;
-  while (waitpid(pid, &status, 0) < 0) {
+  bool forwarded = false;
+  while (true) {
+    const pid_t r = waitpid(pid, &status, WNOHANG);
+    if (r == pid) break;
+    if (r < 0 && errno != EINTR) throw std::runtime_error("sweep: waitpid failed");
+    if (gSweepSignal != 0 && !forwarded) {
+      ::kill(pid, gSweepSignal);
+      forwarded = true;
+    }
+    const timespec pause{0, 20'000'000};
+    nanosleep(&pause, nullptr);
   }
   if (WIFEXITED(status)) return WEXITSTATUS(status);
   return 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
@@ -150,14 +180,23 @@ class SweepCommand final : public granlc::cli::Command {
 
  private:
   void sweep(granlc::cli::CommandContext& ctx, granlc::io::H5Output* out);
-  std::vector<std::string> demCommand(const granlc::calibration::SweepPoint& p) const;
+  struct Task {
+    granlc::calibration::SweepPoint point;
+    granlc::cli::sweep::PointConfig config;
+    enum class Action { Run, Resume, Skip } action;
+    std::string checkpoint;  // <file>.checkpoint.h5
+  };
+  granlc::cli::sweep::PointConfig pointConfig(const granlc::calibration::SweepPoint& p) const;
+  std::vector<Task> tasksOf(const std::vector<granlc::calibration::SweepPoint>& points,
+                         std::vector<std::string>& warnings) const;
+  std::vector<std::string> demCommand(const Task& t) const;
   void writeSlurm(granlc::cli::CommandContext& ctx, const granlc::calibration::SweepPlan& plan) const;
   SweepConfig cfg_;
   granlc::ParameterSet* params_ = nullptr;
 };
 
-std::vector<std::string> SweepCommand::demCommand(const granlc::calibration::SweepPoint& p) const {
-  std::vector<std::string> a{selfExe(), "dem", "--shape", cfg_.shape};
+granlc::cli::sweep::PointConfig SweepCommand::pointConfig(const granlc::calibration::SweepPoint& p) const {
+  std::vector<std::string> a{"--shape", cfg_.shape};
   if (cfg_.shape != "sphere") {
     a.push_back("--alpha");
     a.push_back(fmt::format("{}", p.alpha));
@@ -172,9 +211,52 @@ std::vector<std::string> SweepCommand::demCommand(const granlc::calibration::Swe
     a.push_back(k);
     a.push_back(v);
   }
-  for (const auto& x : splitArgs(cfg_.dem_args)) a.push_back(x);
+  return granlc::cli::sweep::PointConfig(std::move(a), cfg_.dem_args);
+}
+
+// What to do with each point of this rank, decided before any run: skip a finished run of
+// the same configuration, resume from a checkpoint of the same configuration, else run it.
+// A finished run or a checkpoint of another configuration is refused (nothing is replaced).
+std::vector<SweepCommand::Task> SweepCommand::tasksOf(const std::vector<granlc::calibration::SweepPoint>& points,
+                                                   std::vector<std::string>& warnings) const {
+  using granlc::cli::sweep::summarize;
+  std::vector<Task> tasks;
+  std::vector<std::string> conflicts;
+  for (const auto& p : points) {
+    Task t{p, pointConfig(p), Task::Action::Run, p.file + ".checkpoint.h5"};
+    std::error_code ec;
+    if (granlc::calibration::SweepPlan::finished(p.file)) {
+      const auto diff = t.config.differencesFromRun(p.file);
+      if (diff.empty()) t.action = Task::Action::Skip;
+      else conflicts.push_back(p.file + " (" + summarize(diff) + ")");
+    } else if (fs::exists(t.checkpoint, ec)) {
+      try {
+        const auto diff = t.config.differencesFromCheckpoint(t.checkpoint);
+        if (diff.empty()) t.action = Task::Action::Resume;
+        else conflicts.push_back(t.checkpoint + " (" + summarize(diff) + ")");
+      } catch (const granlc::InputError& e) {
+        warnings.push_back(std::string("unusable checkpoint ignored, the point runs from its start: ") + e.what());
+      }
+    }
+    tasks.push_back(std::move(t));
+  }
+  if (!conflicts.empty())
+    throw granlc::InputError(fmt::format(
+        "dir: {} file(s) in {} are of another configuration than this sweep asks for: {}; remove them or choose "
+        "another --dir (nothing was run)",
+        conflicts.size(), cfg_.dir, summarize(conflicts, 2)));
+  return tasks;
+}
+
+std::vector<std::string> SweepCommand::demCommand(const Task& t) const {
+  std::vector<std::string> a{selfExe(), "dem"};
+  a.insert(a.end(), t.config.args().begin(), t.config.args().end());
+  if (t.action == Task::Action::Resume) {
+    a.push_back("--resume");
+    a.push_back(t.checkpoint);
+  }
   a.push_back("--out");
-  a.push_back(p.file);
+  a.push_back(t.point.file);
   a.push_back("--quiet");
   return a;
 }
@@ -225,6 +307,7 @@ void SweepCommand::sweep(granlc::cli::CommandContext& ctx, granlc::io::H5Output*
   if (cfg_.point >= static_cast<int>(plan.points().size()))
     throw granlc::ParameterError("point", fmt::format("in [-1, {}]", plan.points().size() - 1),
                                  std::to_string(cfg_.point));
+  for (const auto& p : plan.points()) pointConfig(p);  // dem-args and every point valid before anything runs
   if (!cfg_.slurm.empty()) {
     writeSlurm(ctx, plan);
     return;
@@ -249,32 +332,48 @@ void SweepCommand::sweep(granlc::cli::CommandContext& ctx, granlc::io::H5Output*
   std::vector<SweepPoint> mine;
   if (cfg_.point >= 0) mine = {plan.points()[static_cast<std::size_t>(cfg_.point)]};
   else mine = plan.pointsOfRank(rank, size);
-  long ran = 0, skipped = 0, failed = 0;
+  std::vector<std::string> planWarnings;
+  const std::vector<Task> tasks = tasksOf(mine, planWarnings);
+  long ran = 0, skipped = 0, failed = 0, refused = 0;
   std::string failures;
   // On a terminal the progress line replaces the per-point log lines (rank 0 only).
   granlc::cli::ProgressLine progress(ctx.progressStream, ctx.progress && rank == 0);
   const bool logPoints = !ctx.quiet && !progress.enabled();
   double runSeconds = 0.0;
   std::size_t handled = 0;
-  for (const auto& p : mine) {
-    if (SweepPlan::finished(p.file)) {
+  const SweepSignals signals;
+  for (const Task& t : tasks) {
+    const SweepPoint& p = t.point;
+    if (t.action == Task::Action::Skip) {
       ++skipped;
       ++handled;
       if (logPoints) ctx.log << fmt::format("[rank {}] point {}: {} finished, skipped\n", rank, p.index, p.file);
       continue;
     }
-    if (logPoints) ctx.log << fmt::format("[rank {}] point {}: alpha {:g}, mu {:g} -> {}\n", rank, p.index, p.alpha, p.mu, p.file) << std::flush;
+    if (logPoints)
+      ctx.log << fmt::format("[rank {}] point {}: alpha {:g}, mu {:g} -> {}{}\n", rank, p.index, p.alpha, p.mu, p.file,
+                             t.action == Task::Action::Resume ? " (resumed from " + t.checkpoint + ")" : "")
+              << std::flush;
     const double perPoint = ran + failed > 0 ? runSeconds / static_cast<double>(ran + failed) : -1.0;
     progress.update("sweep: point", handled, mine.size(), fmt::format("(now alpha {:g}, mu {:g})", p.alpha, p.mu),
                     perPoint >= 0.0 ? perPoint * static_cast<double>(mine.size() - handled) : -1.0);
     const double t0 = progress.elapsedSeconds();
-    const int st = spawnAndWait(demCommand(p));
+    const int st = spawnAndWait(demCommand(t));
     runSeconds += progress.elapsedSeconds() - t0;
     ++handled;
+    if (gSweepSignal != 0 || st == 130) {
+      progress.finish();
+      if (mpi) MPI_Abort(MPI_COMM_WORLD, 130);
+      throw granlc::cli::Interrupted(fmt::format(
+          "sweep stopped at point {} ({}); its checkpoint {} is kept; run the same sweep command again to continue "
+          "(finished points are skipped, this one resumes)",
+          p.index, p.file, t.checkpoint));
+    }
     if (st == 0 && SweepPlan::finished(p.file)) {
       ++ran;
     } else {
       ++failed;
+      if (st == 2) ++refused;
       failures += fmt::format("{} (exit {}); ", p.file, st);
     }
   }
@@ -322,10 +421,15 @@ void SweepCommand::sweep(granlc::cli::CommandContext& ctx, granlc::io::H5Output*
   ctx.log << fmt::format("sweep: {} points on {} rank(s): {} run, {} skipped (finished earlier), {} failed\n",
                          plan.points().size(), size, totals[0], totals[1], totals[2]);
   nlohmann::json warnings = nlohmann::json::array();
+  for (const auto& w : planWarnings) warnings.push_back(w);
   if (mpi) MPI_Finalize();
   if (totals[2] > 0) {
-    throw granlc::NumericalError(fmt::format("sweep: {} point(s) failed{}", totals[2],
-                                             failures.empty() ? std::string() : ": " + failures));
+    // A point refused by granlc dem (exit 2) is an input error of the sweep; any other
+    // failure a numerical one.
+    const std::string what = fmt::format("sweep: {} point(s) failed{}", totals[2],
+                                         failures.empty() ? std::string() : ": " + failures);
+    if (refused == failed) throw granlc::InputError(what);
+    throw granlc::NumericalError(what);
   }
   if (cfg_.calibrate && cfg_.point < 0) {
     std::vector<RunSummary> runs;

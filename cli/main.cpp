@@ -4,5 +4,10 @@
 #include <iostream>
 
 #include "cli/driver/Driver.hpp"
+#include "io/OutputPath.hpp"
 
-int main(int argc, char** argv) { return granlc::cli::runGranlc(argc, argv, std::cout, std::cerr); }
+int main(int argc, char** argv) {
+  // A signal that kills the process first removes its temporary result files.
+  granlc::io::installSignalCleanup();
+  return granlc::cli::runGranlc(argc, argv, std::cout, std::cerr);
+}

@@ -82,16 +82,53 @@ std::string joined(const std::vector<std::string>& items, const char* sep = ", "
   return out;
 }
 
-// Strictly a finite double: the whole (trimmed) string must be consumed by strtod.
+// A decimal number as people write it: optional sign, digits with an optional point, an
+// optional exponent ("-1.5e-3"). No hexadecimal ("0x10"), no "inf"/"nan", no digit-less
+// mantissa ("e5", "."), nothing after the number.
+bool isDecimal(const std::string& t) {
+  std::size_t i = 0;
+  const auto digits = [&] {
+    const std::size_t from = i;
+    while (i < t.size() && std::isdigit(static_cast<unsigned char>(t[i]))) ++i;
+    return i - from;
+  };
+  if (i < t.size() && (t[i] == '+' || t[i] == '-')) ++i;
+  std::size_t mantissa = digits();
+  if (i < t.size() && t[i] == '.') {
+    ++i;
+    mantissa += digits();
+  }
+  if (mantissa == 0) return false;
+  if (i < t.size() && (t[i] == 'e' || t[i] == 'E')) {
+    ++i;
+    if (i < t.size() && (t[i] == '+' || t[i] == '-')) ++i;
+    if (digits() == 0) return false;
+  }
+  return i == t.size();
+}
+
+// Strictly a finite decimal double that is 0 or of normal magnitude (>= DBL_MIN: a
+// denormal such as 1e-320 has lost its precision and only feeds endless runs).
 bool parseDouble(const std::string& text, double& v) {
   const std::string t = trim(text);
-  if (t.empty()) return false;
+  if (!isDecimal(t)) return false;
   errno = 0;
   char* end = nullptr;
   const double d = std::strtod(t.c_str(), &end);
   if (end != t.c_str() + t.size() || !std::isfinite(d)) return false;
+  if (d != 0.0 && std::abs(d) < std::numeric_limits<double>::min()) return false;
   v = d;
   return true;
+}
+
+// Why a text is not a number parseDouble accepts, for the message: "" or a remark.
+std::string numberRemark(const std::string& text) {
+  const std::string t = trim(text);
+  if (!isDecimal(t)) return t.find_first_of("xX") != std::string::npos ? " (decimal only)" : "";
+  const double d = std::strtod(t.c_str(), nullptr);
+  if (std::isinf(d)) return " (beyond the double range)";
+  if (d != 0.0 && std::abs(d) < std::numeric_limits<double>::min()) return " (0 or at least 2.2e-308 in magnitude)";
+  return "";
 }
 
 bool parseInt(const std::string& text, int& v) {
@@ -165,13 +202,13 @@ std::string allowedInt(const Parameter& p) {
 
 std::string allowedNumber(const Parameter& p) {
   const bool unbounded = std::isinf(p.range.lo) && std::isinf(p.range.hi);
-  return unbounded ? std::string("a finite number") : "a number " + p.range.describe();
+  return unbounded ? std::string("a finite decimal number") : "a decimal number " + p.range.describe();
 }
 
 std::string allowedList(const Parameter& p) {
   const bool unbounded = std::isinf(p.range.lo) && std::isinf(p.range.hi);
-  return unbounded ? std::string("a comma-separated list of finite numbers")
-                   : "a comma-separated list of numbers, each " + p.range.describe();
+  return unbounded ? std::string("a comma-separated list of finite decimal numbers")
+                   : "a comma-separated list of decimal numbers, each " + p.range.describe();
 }
 
 std::string allowedChoices(const Parameter& p) { return "one of " + joined(p.choices); }
@@ -246,7 +283,7 @@ void Parameter::setFromString(const std::string& text) const {
                  [&](double* d) {
                    double v = 0.0;
                    if (!parseDouble(text, v))
-                     throw ParameterError(key, allowedNumber(*this), shown(text));
+                     throw ParameterError(key, allowedNumber(*this) + numberRemark(text), shown(text));
                    checkDouble(*this, v, text);
                    *d = v;
                  },
@@ -259,7 +296,7 @@ void Parameter::setFromString(const std::string& text) const {
                    for (const std::string& item : splitList(text)) {
                      double x = 0.0;
                      if (!parseDouble(item, x))
-                       throw ParameterError(key, allowedList(*this), shown(text));
+                       throw ParameterError(key, allowedList(*this) + numberRemark(item), shown(text));
                      v.push_back(x);
                    }
                    checkList(*this, v, shown(text));

@@ -30,12 +30,112 @@ void writeVec3(io::H5Output& out, const std::string& name, const std::vector<Vec
   out.write(name, flatten(v), {v.size(), 3});
 }
 
+// FNV-1a (64 bit) over the bytes of every value, in a fixed order.
+class Digest {
+ public:
+  void bytes(const void* data, std::size_t n) {
+    const auto* b = static_cast<const unsigned char*>(data);
+    for (std::size_t i = 0; i < n; ++i) h_ = (h_ ^ b[i]) * 0x100000001b3ULL;
+  }
+  template <class T>
+  void value(const T& v) {
+    bytes(&v, sizeof v);
+  }
+  void text(const std::string& s) {
+    value(s.size());
+    bytes(s.data(), s.size());
+  }
+  template <class T>
+  void array(const std::vector<T>& v) {
+    value(v.size());
+    bytes(v.data(), v.size() * sizeof(T));
+  }
+  void vecs(const std::vector<Vec3>& v) {
+    value(v.size());
+    for (const Vec3& x : v) bytes(x.data(), 3 * sizeof(double));
+  }
+  std::string hex() const { return fmt::format("{:016x}", h_); }
+
+ private:
+  std::uint64_t h_ = 0xcbf29ce484222325ULL;
+};
+
+void digestParticles(Digest& h, const Particles& p) {
+  h.array(p.id);
+  h.vecs(p.x);
+  h.vecs(p.v);
+  h.vecs(p.omega);
+  h.value(p.q.size());
+  for (const Quat& q : p.q) h.bytes(q.coeffs().data(), 4 * sizeof(double));
+  h.vecs(p.semiAxes);
+  h.array(p.radius);
+  h.array(p.mass);
+  h.vecs(p.inertia);
+  h.vecs(p.force);
+  h.vecs(p.torque);
+}
+
+void digestContacts(Digest& h, const std::vector<ContactHistory::Entry>& contacts) {
+  h.value(contacts.size());
+  for (const auto& e : contacts) {
+    h.value(e.idI);
+    h.value(e.idJ);
+    h.bytes(e.state.spring.data(), 3 * sizeof(double));
+    h.value(static_cast<unsigned char>(e.active));
+    h.value(static_cast<unsigned char>(e.warm.valid));
+    if (e.warm.valid) {
+      h.value(e.warmOwner);
+      h.bytes(e.warm.normalInBodyI.data(), 3 * sizeof(double));
+    }
+  }
+}
+
+}  // namespace
+
+// Everything a resume reads, in a fixed order: a checkpoint whose stored checksum differs
+// from this was changed or damaged after granlc wrote it.
+std::string Checkpoint::checksum(const CheckpointData& d) {
+  Digest h;
+  h.value(d.config.size());
+  for (const auto& [k, v] : d.config) {
+    h.text(k);
+    h.text(v);
+  }
+  digestParticles(h, d.particles);
+  h.bytes(d.lengths.data(), 3 * sizeof(double));
+  for (const double x : {d.offset, d.shift, d.shearRate}) h.value(x);
+  h.vecs(d.neighbor.x);
+  h.bytes(d.neighbor.lengths.data(), 3 * sizeof(double));
+  for (const double x : {d.neighbor.offset, d.neighbor.shift, d.neighbor.shearRate}) h.value(x);
+  h.value(d.neighbor.version);
+  digestContacts(h, d.contacts);
+  for (const auto& [k, v] : d.scalars) {
+    h.text(k);
+    h.value(v);
+  }
+  for (const auto& [k, v] : d.counters) {
+    h.text(k);
+    h.value(v);
+  }
+  h.text(d.rng);
+  h.value(d.series.size());
+  for (std::size_t c = 0; c < TimeSeries::kColumns; ++c) h.array(d.series.at(c));
+  h.value(d.snapshots.grains);
+  h.array(d.snapshots.strain);
+  h.array(d.snapshots.orientation);
+  h.array(d.snapshots.omega);
+  return h.hex();
+}
+
+namespace {
+
 }  // namespace
 
 void Checkpoint::write(const std::string& path, const CheckpointData& d) {
-  io::H5Output out(path);
+  io::H5Output out(path, "checkpoint");
   out.attribute("/checkpoint", "format", std::string(kFormat));
   out.attribute("/checkpoint", "format_version", kFormatVersion);
+  out.attribute("/checkpoint", "checksum", checksum(d));
   out.attribute("/checkpoint", "granlc_version", std::string(kVersion));
   for (const auto& [k, v] : d.config) out.attribute("/checkpoint/config", k, v);
 
@@ -206,6 +306,9 @@ CheckpointData Checkpoint::read(const std::string& path) {
     throw InputError(path + ": checkpoint snapshot arrays have the wrong size");
   s.orientation.assign(o.begin(), o.end());
   s.omega.assign(w.begin(), w.end());
+  if (!in.hasAttribute("/checkpoint", "checksum") || in.attributeString("/checkpoint", "checksum") != checksum(d))
+    throw InputError(path + ": checkpoint checksum mismatch: the file was changed or damaged after granlc wrote it "
+                            "and cannot be resumed (start the run again or use an earlier checkpoint)");
   return d;
 }
 

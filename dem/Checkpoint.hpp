@@ -4,8 +4,8 @@
 // (temporary file renamed into place), read back with io::H5Input.
 //
 // File layout (HDF5):
-//   /checkpoint            attributes format = "granlc-dem-checkpoint", format_version,
-//                          granlc_version; group /checkpoint/config: one string attribute
+//   /checkpoint            attributes format = "granlc-dem-checkpoint", format_version (2),
+//                          granlc_version, checksum (Checkpoint::checksum of the contents); group /checkpoint/config: one string attribute
 //                          per DemConfig key (the value as text) — a resume with a different
 //                          configuration (other than the run-control keys) is refused
 //   /particles/*           id, x, v, omega, q (w, x, y, z), semi_axes, radius, mass,
@@ -48,12 +48,15 @@ struct CheckpointData {
 class Checkpoint {
  public:
   static constexpr const char* kFormat = "granlc-dem-checkpoint";
-  static constexpr std::int64_t kFormatVersion = 1;
+  static constexpr std::int64_t kFormatVersion = 2;
 
   static void write(const std::string& path, const CheckpointData& data);
-  // InputError naming the file if it is unreadable, not a granlc dem checkpoint, or of
-  // another format version.
+  // InputError naming the file if it is unreadable, not a granlc dem checkpoint, of
+  // another format version, or its checksum does not match its contents.
   static CheckpointData read(const std::string& path);
+  // FNV-1a 64 (hex) of everything a resume reads, in a fixed order; stored as the
+  // /checkpoint attribute "checksum" and compared by read().
+  static std::string checksum(const CheckpointData& data);
 };
 
 }  // namespace granlc::dem

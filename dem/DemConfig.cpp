@@ -1,6 +1,7 @@
 #include "dem/DemConfig.hpp"
 
 #include <cmath>
+#include <limits>
 #include <set>
 
 #include <fmt/format.h>
@@ -27,7 +28,7 @@ void DemConfig::describe(ParameterSet& ps) {
          Range::open(0.0, 1e-3));
   ps.add("newton-max-iterations", newton_max_iterations, "1", "contact-detection Newton iterations per stage (midway start, common normal) before a failure",
          Range::closed(5, 1000));
-  ps.add("grains", grains, "1", "number of grains N", Range::atLeast(2));
+  ps.add("grains", grains, "1", "number of grains N", Range::closed(2, kMaxGrains));
   ps.add("polydispersity", polydispersity, "1",
          "volume-equivalent diameters uniform in [1-d, 1+d] x nominal (number-mean 1); -1: automatic (0.2, "
          "superellipsoids/rods 0)",
@@ -35,10 +36,12 @@ void DemConfig::describe(ParameterSet& ps) {
   ps.add("read-data", read_data, "start from this LAMMPS data file (atom style sphere) instead of inserting grains");
   ps.add("mode", mode, "stress: constant normal stress P_yy = pressure; volume: constant packing fraction phi",
          {"stress", "volume"});
-  ps.add("pressure", pressure, "P", "imposed normal stress (1 defines the unit)", Range::positive());
+  ps.add("pressure", pressure, "P", "imposed normal stress (1 defines the unit)", Range::closed(1e-12, 1e12));
   ps.add("phi", phi, "1", "mode volume: packing fraction", Range::open(0.0, 1.0));
-  ps.add("inertial-number", inertial_number, "1", "inertial number I = gamma-dot d sqrt(rho/P)", Range::positive());
-  ps.add("shear-rate", shear_rate, "1/time", "shear rate (0: from inertial-number)", Range::nonnegative());
+  ps.add("inertial-number", inertial_number, "1", "inertial number I = gamma-dot d sqrt(rho/P)",
+         Range{0.0, 1.0, true, false});
+  ps.add("shear-rate", shear_rate, "1/time",
+         "shear rate (0: from inertial-number; its inertial number must be <= 1)", Range::nonnegative());
   ps.add("diameter-convention", diameter_convention,
          "d of the inertial number: volume (volume-equivalent, d = 1) or authors (d = 2(2a+c)/3)",
          {"volume", "authors"});
@@ -50,8 +53,9 @@ void DemConfig::describe(ParameterSet& ps) {
   ps.add("compress-tol", compress_tol, "1", "mode stress: compression ends at |P/pressure - 1| below this",
          Range::open(0.0, 1.0));
   ps.add("compress-time-max", compress_time_max, "time", "longest compression", Range::positive());
-  ps.add("barostat-gain", barostat_gain, "1/time", "(1/L) dL/dt = gain (P - pressure)/pressure", Range::positive());
-  ps.add("barostat-max-rate", barostat_max_rate, "1/time", "limit of |(1/L) dL/dt|", Range::positive());
+  ps.add("barostat-gain", barostat_gain, "1/time", "(1/L) dL/dt = gain (P - pressure)/pressure",
+         Range{0.0, 1e6, true, false});
+  ps.add("barostat-max-rate", barostat_max_rate, "1/time", "limit of |(1/L) dL/dt|", Range{0.0, 10.0, true, false});
   ps.add("strain-end", strain_end, "strain", "total shear strain", Range::positive());
   ps.add("strain-stats", strain_stats, "strain", "statistics (snapshots) from this strain on", Range::nonnegative());
   ps.add("snapshots", snapshots, "1", "snapshots in [strain-stats, strain-end)", Range::atLeast(0));
@@ -62,7 +66,7 @@ void DemConfig::describe(ParameterSet& ps) {
   ps.add("restitution", restitution, "1", "normal coefficient of restitution e", Range{0.0, 1.0, true, false});
   ps.add("poisson", poisson, "1", "Poisson ratio", Range::open(-1.0, 0.5));
   ps.add("kappa", kappa, "1", "contact-stiffness number kappa = (E/P)^(2/3) (>= 2000 unless force-kappa)",
-         Range::positive());
+         Range{0.0, 1e12, true, false});
   ps.add("force-kappa", force_kappa, "accept kappa < 2000");
   ps.add("tensile", tensile, "normal force: keep (tensile part kept, as LAMMPS) or clamp (>= 0); e is returned either way",
          {"keep", "clamp"});
@@ -85,6 +89,10 @@ void DemConfig::describe(ParameterSet& ps) {
   ps.add("resume", resume, "continue the run stored in this checkpoint (same configuration)");
   ps.add("stop-after-steps", stop_after_steps, "1",
          "> 0: write the checkpoint and stop after this many steps of this session", Range::atLeast(0));
+  ps.add("max-steps", max_steps, "1",
+         "cost limit: a run whose shear needs more steps is refused before it starts, and a run that reaches it "
+         "stops with exit 3 (checkpoint kept; resume with a larger value)",
+         Range::closed(1, std::numeric_limits<int>::max()));
   measurement.describe(ps, false);
 }
 
@@ -108,12 +116,30 @@ void DemConfig::validate() const {
     throw ParameterError("polydispersity", "-1 (automatic) or in [0, 1)", fmt::format("{}", polydispersity));
   if (!read_data.empty() && shape != "sphere")
     throw ParameterError("shape", "sphere with read-data", shape);
+  // What the stored series may cost in memory (README.md "Contract"): at most kMaxSamples
+  // time-series rows and kMaxSnapshotValues grain-frames of snapshots.
+  if (sample_strain > strain_end)
+    throw ParameterError("sample-strain", fmt::format("<= strain-end = {}", strain_end), fmt::format("{}", sample_strain));
+  if (strain_end / sample_strain > kMaxSamples)
+    throw ParameterError("sample-strain",
+                         fmt::format(">= strain-end / {:g} = {:.3g} (at most {:g} time-series rows)", kMaxSamples,
+                                     strain_end / kMaxSamples, kMaxSamples),
+                         fmt::format("{}", sample_strain));
+  if (static_cast<double>(snapshots) * grains > kMaxSnapshotValues)
+    throw ParameterError("snapshots",
+                         fmt::format("<= {:.0f} for {} grains (at most {:g} grain-frames of snapshots)",
+                                     std::floor(kMaxSnapshotValues / grains), grains, kMaxSnapshotValues),
+                         std::to_string(snapshots));
+}
+
+bool DemConfig::isSessionKey(const std::string& key) {
+  static const std::set<std::string> keys = {"resume", "checkpoint", "checkpoint-interval", "stop-after-steps", "max-steps",
+                                             "threads", "dump", "dump-every", "candidate-margin"};
+  return keys.count(key) != 0;
 }
 
 bool DemConfig::isRunControlKey(const std::string& key) {
-  static const std::set<std::string> keys = {"resume", "checkpoint", "checkpoint-interval", "stop-after-steps",
-                                             "threads", "dump", "dump-every", "candidate-margin"};
-  if (keys.count(key) != 0) return true;
+  if (isSessionKey(key)) return true;
   static const std::set<std::string> analysis = [] {
     MeasurementConfig m;
     ParameterSet ps("dem");

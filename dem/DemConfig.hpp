@@ -77,6 +77,11 @@ struct DemConfig {
   double checkpoint_interval = 600.0;  // wall seconds between periodic checkpoints (0: none)
   std::string resume;                  // continue from this checkpoint
   int stop_after_steps = 0;            // > 0: checkpoint and stop after this many steps
+  int max_steps = 100000000;           // cost limit (README.md "Contract")
+
+  static constexpr int kMaxGrains = 1000000;
+  static constexpr double kMaxSamples = 1e6;          // time-series rows
+  static constexpr double kMaxSnapshotValues = 2e8;   // snapshots x grains
                                        // of this session (batch slots, tests)
   // The steady-state measurement at the end (dem/DemMeasurement.hpp; its window range is
   // [strain-stats, strain-end) unless window = detect).
@@ -88,6 +93,10 @@ struct DemConfig {
   // Keys that may differ between a checkpoint and the run that resumes it (run control and
   // the measurement options, which do not change the trajectory).
   static bool isRunControlKey(const std::string& key);
+  // The run-control keys that change neither the trajectory nor the measurement (resume,
+  // checkpoint, checkpoint-interval, stop-after-steps, max-steps, threads, dump, dump-every,
+  // candidate-margin): a finished run is the same run whatever they were.
+  static bool isSessionKey(const std::string& key);
   double youngsModulus() const;
   bool shaped() const { return shape != "sphere"; }
   double effectivePolydispersity() const;

@@ -1,6 +1,7 @@
 #include "dem/DemEngine.hpp"
 
 #include "dem/MomentumControl.hpp"
+#include "dem/StateCheck.hpp"
 
 namespace granlc::dem {
 
@@ -35,6 +36,7 @@ void DemEngine::step() {
   const double dt = options_.dt;
   verlet_.firstHalf(p_, box_, dt);
   if (list_.needsRebuild(p_, box_)) {
+    checkState();
     list_.build(p_, box_);
     ++builds_;
   }
@@ -42,6 +44,8 @@ void DemEngine::step() {
   verlet_.secondHalf(p_, dt);
   if (options_.momentumRemoval) MomentumControl::removeDrift(p_, box_);
 }
+
+void DemEngine::checkState() const { StateCheck::require(p_, box_, options_.dt, options_.skin); }
 
 Mat3 DemEngine::pressureTensor() const {
   return (MomentumControl::kineticTensor(p_, box_) + contactStatistics().virial) / box_.volume();

@@ -47,6 +47,9 @@ class DemEngine {
   // first step; not after a restore, which brings the forces with it).
   void initialize();
   void step();
+  // NumericalError when the state is not finite or a grain moved more than half the skin in
+  // one step (dem/StateCheck.hpp); step() runs it at every neighbour-list rebuild.
+  void checkState() const;
 
   Particles& particles() { return p_; }
   const Particles& particles() const { return p_; }

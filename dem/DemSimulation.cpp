@@ -87,6 +87,34 @@ void DemSimulation::requireRoomForNeighbourCutoff(const Particles& p) const {
                        std::to_string(config_.grains));
 }
 
+// A given dt must stay below half the smaller of the Rayleigh and Hertz times of the smallest
+// grain (the bound of dt-fraction): above it the contacts are not resolved and the state
+// blows up within a few steps.
+void DemSimulation::requireStableTimeStep(const Particles& p, const Vec3& L, double rmin) const {
+  const double vref = std::max(shearRate_ * L.y(), std::sqrt(config_.pressure));
+  const double density = p.shaped() ? p.mass[0] / p.shape[0].volume()
+                                    : p.mass[0] / (4.0 / 3.0 * std::numbers::pi * std::pow(p.radius[0], 3));
+  const double limit = TimeStep::automatic(0.5, rmin, density, config_.youngsModulus(), config_.poisson, vref);
+  if (!(config_.dt <= limit))
+    throw ParameterError("dt",
+                         fmt::format("0 (automatic) or <= {:.4g} (half the smaller of the Rayleigh and Hertz times "
+                                     "of the smallest grain)",
+                                     limit),
+                         fmt::format("{}", config_.dt));
+}
+
+// The cost limit (README.md "Contract"): the shear alone must fit into max-steps.
+void DemSimulation::requireAffordable(double dt) const {
+  const double shear = config_.shear_steps > 0 ? static_cast<double>(config_.shear_steps)
+                                               : std::ceil(config_.strain_end / (shearRate_ * dt));
+  if (!(shear <= static_cast<double>(config_.max_steps)))
+    throw ParameterError("max-steps",
+                         fmt::format(">= {:.4g} for this run (strain-end {} at shear rate {:.4g} and dt {:.4g} needs "
+                                     "that many shear steps; raise max-steps to accept the cost)",
+                                     shear, config_.strain_end, shearRate_, dt),
+                         std::to_string(config_.max_steps));
+}
+
 DemSimulation::DemSimulation(const DemConfig& config) : config_(config), rng_(static_cast<std::uint64_t>(config.seed)) {
   config_.validate();
   Particles p;
@@ -134,6 +162,11 @@ DemSimulation::DemSimulation(const DemConfig& config) : config_(config), rng_(st
   }
   shearRate_ = config_.shear_rate > 0.0 ? config_.shear_rate
                                         : config_.inertial_number / (diameter_ * std::sqrt(1.0 / config_.pressure));
+  if (config_.shear_rate > 0.0 && shearRate_ * diameter_ / std::sqrt(config_.pressure) > 1.0)
+    throw ParameterError("shear-rate",
+                         fmt::format("<= {:.4g} (an inertial number gamma-dot d sqrt(rho/P) <= 1)",
+                                     std::sqrt(config_.pressure) / diameter_),
+                         fmt::format("{}", config_.shear_rate));
   const double rmin = smallestRadius(p);
   double dt = config_.dt;
   if (dt == 0.0) {
@@ -141,7 +174,10 @@ DemSimulation::DemSimulation(const DemConfig& config) : config_(config), rng_(st
     const double density = p.shaped() ? p.mass[0] / p.shape[0].volume()
                                       : p.mass[0] / (4.0 / 3.0 * std::numbers::pi * std::pow(p.radius[0], 3));
     dt = TimeStep::automatic(config_.dt_fraction, rmin, density, config_.youngsModulus(), config_.poisson, vref);
+  } else {
+    requireStableTimeStep(p, L, rmin);
   }
+  requireAffordable(dt);
   engine_ = std::make_unique<DemEngine>(std::move(p), box, contactParams(config_), engineOptions(config_, dt));
   setupCommon();
   engine_->initialize();
@@ -216,6 +252,12 @@ DemSimulation::DemSimulation(const DemConfig& config, const CheckpointData& ck) 
   if (rs.fail()) throw InputError("resume: the checkpoint's random-number state is unreadable");
   series_ = ck.series;
   snapshots_ = ck.snapshots;
+  requireAffordable(dt());
+  try {
+    engine_->checkState();
+  } catch (const NumericalError& e) {
+    throw InputError(std::string("resume: the checkpoint's state is unusable: ") + e.what());
+  }
   if (!config_.dump.empty()) dump_ = std::make_unique<LammpsDumpWriter>(config_.dump, true);
 }
 
@@ -307,6 +349,7 @@ void DemSimulation::advance() {
 
 void DemSimulation::sample() {
   const DemEngine& e = *engine_;
+  e.checkState();
   const Particles& p = e.particles();
   const LeesEdwardsBox& box = e.box();
   const Mat3 P = e.pressureTensor();
@@ -367,7 +410,15 @@ DemSimulation::Outcome DemSimulation::run(const DemRunControl& control) {
     return Outcome::Stopped;
   };
   while (stage_ != DemStage::Done) {
-    advance();
+    if (step_ >= config_.max_steps) {
+      if (!control.checkpointPath.empty()) writeCheckpoint(control.checkpointPath);
+      return Outcome::StepLimit;
+    }
+    try {
+      advance();
+    } catch (const NumericalError& e) {
+      throw NumericalError(fmt::format("step {} (strain {:.4g}): {}", step_, strain_, e.what()));
+    }
     ++session;
     if (stage_ == DemStage::Done) break;
     if ((session & 63) == 0) {

@@ -65,7 +65,8 @@ class DemSimulation {
   DemSimulation(const DemConfig& config, const CheckpointData& checkpoint);
   ~DemSimulation();
 
-  enum class Outcome { Finished, Stopped };
+  // Stopped: control asked to stop; StepLimit: max-steps reached (checkpoint written).
+  enum class Outcome { Finished, Stopped, StepLimit };
   // Runs until the end of the protocol or until control asks to stop (a checkpoint is
   // then written to control.checkpointPath).
   Outcome run(const DemRunControl& control);
@@ -74,7 +75,10 @@ class DemSimulation {
   bool finished() const { return stage_ == DemStage::Done; }
 
   CheckpointData checkpointData() const;
-  void writeCheckpoint(const std::string& path) const { Checkpoint::write(path, checkpointData()); }
+  void writeCheckpoint(const std::string& path) const {
+    engine_->checkState();  // a checkpoint never holds a blown-up state
+    Checkpoint::write(path, checkpointData());
+  }
   // /grains, /timeseries, /snapshots and /run (dt, shear rate, steps, …).
   void writeResults(io::H5Output& out) const;
 
@@ -98,6 +102,8 @@ class DemSimulation {
  private:
   void setupCommon();
   void requireRoomForNeighbourCutoff(const Particles& p) const;
+  void requireStableTimeStep(const Particles& p, const Vec3& L, double rmin) const;
+  void requireAffordable(double dt) const;
   void beginShear();
   void sample();
   void snapshot();

@@ -23,7 +23,16 @@ void LeesEdwardsBox::advance(double dt) {
 }
 
 void LeesEdwardsBox::wrap(Vec3& x, Vec3& v) const {
-  // y first (it moves x), then x and z.
+  // y first (it moves x), then x and z. A coordinate many box heights away (a blown-up
+  // state) is brought back in one step, never by an endless loop; a non-finite one is left
+  // for the engine's state check (dem/StateCheck.hpp) to report.
+  if (!std::isfinite(x.y())) return;
+  if (std::abs(x.y()) > 8.0 * L_.y()) {
+    const double n = std::floor(x.y() / L_.y());
+    x.y() -= n * L_.y();
+    x.x() -= n * offset_;
+    v.x() -= n * velocityJump();
+  }
   while (x.y() >= L_.y()) {
     x.y() -= L_.y();
     x.x() -= offset_;

@@ -19,6 +19,7 @@
 #include "io/H5Error.hpp"
 #include "io/H5Handle.hpp"
 #include "io/H5Path.hpp"
+#include "io/OutputPath.hpp"
 
 namespace granlc::io {
 
@@ -74,6 +75,7 @@ H5Handle simpleSpace(std::size_t count, const std::vector<std::size_t>& dims,
 }  // namespace
 
 struct H5Output::Impl {
+  std::string role;  // the parameter naming the file in messages ("out", "checkpoint")
   std::string tmp;
   H5Handle file;
   bool committed = false;
@@ -182,17 +184,14 @@ struct H5Output::Impl {
   }
 };
 
-H5Output::H5Output(std::string path) : impl_(std::make_unique<Impl>()), path_(std::move(path)) {
+H5Output::H5Output(std::string path, const std::string& what)
+    : impl_(std::make_unique<Impl>()), path_(std::move(path)) {
   silenceHdf5Errors();
-  if (path_.empty()) throw InputError("output file name is empty");
-  std::error_code ec;
-  if (fs::is_directory(path_, ec))
-    throw InputError("cannot create output file '" + path_ + "': it is a directory");
-  const fs::path parent = fs::path(path_).parent_path();
-  if (!parent.empty() && !fs::is_directory(parent, ec))
-    throw InputError("cannot create output file '" + path_ + "': directory '" + parent.string() +
-                     "' does not exist");
-  impl_->tmp = path_ + ".tmp." + std::to_string(static_cast<long>(::getpid()));
+  checkOutput(path_, what);
+  removeStaleTemporaries(path_);
+  impl_->role = what;
+  impl_->tmp = temporaryName(path_);
+  registerTemporary(impl_->tmp);
 
   H5Handle fapl(checkId(H5Pcreate(H5P_FILE_ACCESS), "H5Pcreate(file access)"));
   // Do not fail on file systems without locking support (NFS, some containers).
@@ -206,7 +205,9 @@ H5Output::H5Output(std::string path) : impl_(std::make_unique<Impl>()), path_(st
   const hid_t f = H5Fcreate(impl_->tmp.c_str(), H5F_ACC_TRUNC, fcpl.get(), fapl.get());
   if (f < 0) {
     const std::string reason = shortReason(hdf5ErrorDetail());
+    std::error_code ec;
     fs::remove(impl_->tmp, ec);
+    unregisterTemporary(impl_->tmp);
     throw InputError("cannot create output file '" + path_ + "'" +
                      (reason.empty() ? std::string() : ": " + reason));
   }
@@ -219,6 +220,7 @@ H5Output::~H5Output() {
   if (!impl_->committed && !impl_->tmp.empty()) {
     std::error_code ec;
     fs::remove(impl_->tmp, ec);
+    unregisterTemporary(impl_->tmp);
   }
 }
 
@@ -307,10 +309,13 @@ void H5Output::commit() {
   impl_->requireOpen("commit()");
   checkStatus(H5Fflush(impl_->file.get(), H5F_SCOPE_GLOBAL), "H5Fflush('" + impl_->tmp + "')");
   checkStatus(impl_->file.reset(), "H5Fclose('" + impl_->tmp + "')");
+  // Again just before the rename: a special file may have appeared at path_ meanwhile.
+  checkOutput(path_, impl_->role);
   std::error_code ec;
   fs::rename(impl_->tmp, path_, ec);
   if (ec)
     throw InputError("cannot rename '" + impl_->tmp + "' to '" + path_ + "': " + ec.message());
+  unregisterTemporary(impl_->tmp);
   impl_->committed = true;
 }
 

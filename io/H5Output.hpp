@@ -3,7 +3,9 @@
 //
 // The file is created under a temporary name (`<path>.tmp.<pid>`) and renamed to `path`
 // only by commit(); if the object is destroyed without commit() (an exception, a failed
-// run) the temporary file is removed, so no half-written result is ever left behind.
+// run) the temporary file is removed, so no half-written result is ever left behind. The
+// path obeys the output-path policy of io/OutputPath.hpp (no special files, no links; the
+// temporary is removed on SIGINT/SIGTERM, and stale ones of dead processes are cleared).
 // Every HDF5 call's status is checked; failures throw:
 // granlc::InputError for "cannot create/rename file" (user-fixable), std::runtime_error otherwise.
 //
@@ -25,7 +27,9 @@ namespace granlc::io {
 
 class H5Output {
  public:
-  explicit H5Output(std::string path);  // creates the temporary file
+  // Creates the temporary file after io::checkOutput(path, what) (io/OutputPath.hpp); `what`
+  // names the file in messages ("out", "checkpoint").
+  explicit H5Output(std::string path, const std::string& what = "out");
   ~H5Output();                          // removes the temporary file unless committed
   H5Output(const H5Output&) = delete;
   H5Output& operator=(const H5Output&) = delete;

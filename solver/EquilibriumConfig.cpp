@@ -8,6 +8,7 @@
 
 #include "core/Error.hpp"
 #include "core/ParameterSet.hpp"
+#include "solver/ExcludedVolumeKernel.hpp"
 
 namespace granlc::solver {
 
@@ -16,11 +17,12 @@ void EquilibriumConfig::describe(ParameterSet& ps) {
   ps.add("kernel", kernel,
          "excluded-volume kernel (auto: spheroid-bp for spheroids, rod-onsager for rods)",
          {"auto", "none", "spheroid-bp", "rod-onsager", "gaussian-overlap"});
-  ps.add("alpha", alpha, "1", "aspect ratio", Range::atLeast(1.0));
+  ps.add("alpha", alpha, "1", "aspect ratio", Range::closed(1.0, kMaxAspectRatio));
   ps.add("phi", phi, "1", "packing fraction", Range::open(0.0, 1.0));
   ps.add("u", u, "1",
          "steric strengths U2, U4, U6, ... used directly instead of shape/kernel/alpha/phi "
-         "(empty: computed as U_l = -F(phi) B_l)");
+         "(empty: computed as U_l = -F(phi) B_l)",
+         Range::closed(-kMaxStericStrength, kMaxStericStrength));
   ps.add("lmax", lmax, "1", "highest Legendre degree of the gaussian-overlap kernel", Range::atLeast(2)).even_only = true;
   ps.add("bins", bins, "1", "polar-angle bins on [0, 90] deg for f_bar and f_tilde", Range::atLeast(1));
 }
@@ -33,12 +35,15 @@ KernelKind EquilibriumConfig::resolvedKernel() const {
 void EquilibriumConfig::validate() const {
   if (shape != "spheroid" && shape != "rod") throw ParameterError("shape", "one of spheroid, rod", shape);
   const KernelKind k = resolvedKernel();  // throws for an unknown name
-  if (!(alpha >= 1.0) || !std::isfinite(alpha)) throw ParameterError("alpha", ">= 1", fmt::format("{}", alpha));
+  if (!(alpha >= 1.0 && alpha <= kMaxAspectRatio))
+    throw ParameterError("alpha", fmt::format("in [1, {}]", kMaxAspectRatio), fmt::format("{}", alpha));
   if (!(phi > 0.0 && phi < 1.0)) throw ParameterError("phi", "in (0, 1)", fmt::format("{}", phi));
   if (lmax < 2 || lmax % 2 != 0) throw ParameterError("lmax", "an even integer >= 2", std::to_string(lmax));
   if (bins < 1) throw ParameterError("bins", ">= 1", std::to_string(bins));
   for (const double v : u)
-    if (!std::isfinite(v)) throw ParameterError("u", "a list of finite numbers", fmt::format("{}", fmt::join(u, ",")));
+    if (!(std::abs(v) <= kMaxStericStrength))
+      throw ParameterError("u", fmt::format("a list of numbers, each in [-{0}, {0}]", kMaxStericStrength),
+                           fmt::format("{}", fmt::join(u, ",")));
   if (!directStrengths()) {
     if (shape == "spheroid" && k == KernelKind::RodOnsager)
       throw ParameterError("kernel", "spheroid-bp, gaussian-overlap, none or auto for shape = spheroid", kernel);

@@ -7,6 +7,14 @@
 
 namespace granlc::solver {
 
+// The largest aspect ratio the continuum commands accept (solve, equilibrium,
+// compare-experiment): far beyond the paper's 1.2-9, and below the values at which the
+// steric strengths overflow (U_l ~ alpha^2 phi) and the solver's tolerances underflow.
+inline constexpr double kMaxAspectRatio = 100.0;
+// The largest |U_l| given directly (equilibrium --u): the Maier-Saupe peak of width
+// ~ |U|^(-1/2) is still resolved by the quadrature; far beyond it the node count overflows.
+inline constexpr double kMaxStericStrength = 1e4;
+
 enum class KernelKind {
   None,                   // dilute limit: V̄ ≡ 0
   SpheroidBernePechukas,  // paper default for spheroids: B2, B4 (O(β⁴) truncation)

@@ -26,7 +26,7 @@ struct JefferyConfig {
   static constexpr int kMaxQuadNodes = 4096;
 
   void describe(ParameterSet& ps) {
-    ps.add("alpha", alpha, "1", "aspect ratio of the spheroids", Range::atLeast(1.0));
+    ps.add("alpha", alpha, "1", "aspect ratio of the spheroids", Range::closed(1.0, 1e4));
     ps.add("quad-nodes", quad_nodes, "1",
            "quadrature nodes per direction over the isotropic initial orientations "
            "(0 = automatic, max(48, 16 alpha))",

@@ -5,13 +5,14 @@
 
 #include "core/Error.hpp"
 #include "core/ParameterSet.hpp"
+#include "solver/ExcludedVolumeKernel.hpp"
 #include "solver/TwoStateSwitch.hpp"
 
 namespace granlc::solver {
 
 void SolveConfig::describe(ParameterSet& ps) {
   ps.add("shape", shape, "grain shape", {"spheroid", "rod"});
-  ps.add("alpha", alpha, "1", "aspect ratio", Range::atLeast(1.0));
+  ps.add("alpha", alpha, "1", "aspect ratio", Range::closed(1.0, kMaxAspectRatio));
   ps.add("phi", phi, "1", "packing fraction", Range::open(0.0, 1.0));
   ps.add("kernel", kernel, "excluded-volume kernel (auto: spheroid-bp for spheroids, rod-onsager for rods)",
          {"auto", "none", "spheroid-bp", "rod-onsager", "gaussian-overlap"});

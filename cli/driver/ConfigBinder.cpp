@@ -2,6 +2,7 @@
 
 #include <cerrno>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <variant>
@@ -84,6 +85,13 @@ std::string valueText(const Parameter& p, const toml::node& node) {
 }  // namespace
 
 void ConfigBinder::applyFile(const std::string& file) const {
+  // Only a regular file: a directory would read as an empty file, and a FIFO without a
+  // writer would block forever.
+  std::error_code ec;
+  const auto status = std::filesystem::status(file, ec);
+  if (!ec && std::filesystem::exists(status) && !std::filesystem::is_regular_file(status))
+    throw InputError("cannot read config file '" + file + "': " +
+                     (std::filesystem::is_directory(status) ? "it is a directory" : "it is not a regular file"));
   std::ifstream in(file, std::ios::binary);
   if (!in) {
     const int e = errno;

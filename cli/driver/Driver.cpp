@@ -23,6 +23,7 @@
 #include "core/Version.hpp"
 #include "io/H5Output.hpp"
 #include "io/JsonSummary.hpp"
+#include "io/OutputPath.hpp"
 
 namespace granlc::cli {
 
@@ -159,6 +160,16 @@ void printWarnings(const nlohmann::json& summary, const std::string& prefix, std
     err << prefix << ": warning: " << (w.is_string() ? w.get<std::string>() : w.dump()) << '\n';
 }
 
+// Every output of the run checked (io/OutputPath.hpp) and locked before anything runs.
+std::vector<io::OutputLock::Ptr> claimOutputs(const Command& cmd, const std::string& outFile) {
+  const std::vector<std::string> inputs = cmd.inputs();
+  const std::vector<OutputFile> outputs = cmd.outputs(outFile);
+  for (const OutputFile& o : outputs) io::checkOutput(o.path, o.what, o.mayBeInput ? std::vector<std::string>{} : inputs);
+  std::vector<io::OutputLock::Ptr> locks;
+  for (const OutputFile& o : outputs) locks.push_back(std::make_unique<io::OutputLock>(o.path, o.what));
+  return locks;
+}
+
 int execute(CommandEntry& e, std::ostream& out, std::ostream& err) {
   applyConfiguration(e);
   if (e.printConfig) {
@@ -174,6 +185,7 @@ int execute(CommandEntry& e, std::ostream& out, std::ostream& err) {
   const bool progress = !e.quiet && &err == &std::cerr && stderrIsTerminal();
   CommandContext base{summary, log, e.quiet, e.outFile, &err, progress};
   const bool resultFile = e.command->writesResultFile();
+  const std::vector<io::OutputLock::Ptr> locks = claimOutputs(*e.command, e.outFile);
   if (resultFile) {
     // Destroyed (temporary file removed) before the caller reports an exception.
     io::H5Output h5(e.outFile);

@@ -1,0 +1,577 @@
+// A bounded fuzz of the numeric flags of every granlc subcommand, through the built binary
+// only (GRANLC_BINARY, run as a subprocess: tests/support/Subprocess.hpp).
+//
+// For each subcommand a cheap valid base invocation is run once (it must succeed); the
+// numeric parameters (float, int, list) are discovered from `granlc <cmd> --print-config`
+// at test time, so a new parameter is fuzzed without editing this file. Every key gets the
+// base invocation plus `--key V` for V in a fixed set of hostile spellings (NaN, ±inf,
+// ±0, subnormals, ±1e308, overflow, hex, surrounding spaces, empty, "1e", "+", "--",
+// "1,2"; ints also 2^31, -2^31-1, 1.5; lists also "1,nan", ","). Each run gets its own
+// fresh directory and output path. The contract checked (README "Exit status"):
+//   * the run ends (safety timeout 120 s) and takes at most 20 s: the cost limits
+//     (dem --max-steps), not the timeout, bound it;
+//   * the exit status is 0, 2 or 3 (never 4, 130, another code, or a signal);
+//   * after a non-zero exit there is no file at --out, no `<out>.tmp.*` and (drawing
+//     commands) no CSV beside the image;
+//   * exit 2: stderr is exactly one line starting `granlc <cmd>: error:`;
+//   * exit 0: --out exists and (HDF5 commands) starts with the HDF5 signature.
+// All violations are collected and reported at the end in one readable list.
+//   FaultFuzz.EveryNumericFlagOfEveryCommand   the full fuzz (>= 2000 runs, several minutes)
+//   FaultFuzzSample.OneValueClassPerCommand    a few values per command (fast edit-test loop)
+// Environment: GRANLC_FUZZ_ONLY=solve,dem restricts the commands; GRANLC_FUZZ_KEEP=1 keeps
+// the fixture directory; GRANLC_FUZZ_LOG=FILE also writes the violation list to FILE.
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "tests/support/Subprocess.hpp"
+
+#ifndef GRANLC_BINARY
+#define GRANLC_BINARY "/work/main/build/granlc"
+#endif
+#ifndef GRANLC_SOURCE_DIR
+#define GRANLC_SOURCE_DIR "/work/main"
+#endif
+
+namespace {
+
+namespace fs = std::filesystem;
+using granlc::testsupport::ProcessResult;
+using granlc::testsupport::RunOptions;
+using granlc::testsupport::commandLine;
+using granlc::testsupport::runProcess;
+
+constexpr double kSafetyTimeout = 120.0;  // seconds: the run is killed after this
+constexpr double kSlowRun = 20.0;         // seconds: a run longer than this is a violation
+
+// ---- the binary (it may be rebuilt while the tests run) ------------------------------
+
+struct BinaryId {
+  bool exists = false;
+  dev_t dev = 0;
+  ino_t ino = 0;
+  off_t size = 0;
+  long long mtimeNs = 0;
+  bool operator==(const BinaryId& o) const {
+    return exists == o.exists && dev == o.dev && ino == o.ino && size == o.size && mtimeNs == o.mtimeNs;
+  }
+};
+
+BinaryId binaryId() {
+  BinaryId id;
+  struct stat st {};
+  if (::stat(GRANLC_BINARY, &st) != 0 || !S_ISREG(st.st_mode) || ::access(GRANLC_BINARY, X_OK) != 0) return id;
+  id.exists = true;
+  id.dev = st.st_dev;
+  id.ino = st.st_ino;
+  id.size = st.st_size;
+  id.mtimeNs = static_cast<long long>(st.st_mtim.tv_sec) * 1000000000LL + st.st_mtim.tv_nsec;
+  return id;
+}
+
+// Waits until the binary exists and has not changed for `stableSeconds` (a link in
+// progress); false after `maxSeconds`.
+bool waitForBinary(double maxSeconds = 1800, double stableSeconds = 3) {
+  const auto t0 = std::chrono::steady_clock::now();
+  BinaryId last = binaryId();
+  auto stableSince = std::chrono::steady_clock::now();
+  while (true) {
+    const BinaryId now = binaryId();
+    if (!(now == last)) {
+      last = now;
+      stableSince = std::chrono::steady_clock::now();
+    }
+    const double stable = std::chrono::duration<double>(std::chrono::steady_clock::now() - stableSince).count();
+    const long long ageNs =
+        std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+            .count() -
+        now.mtimeNs;
+    if (now.exists && (stable >= stableSeconds || ageNs > static_cast<long long>(stableSeconds * 1e9))) return true;
+    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > maxSeconds) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  }
+}
+
+int g_rebuildRetries = 0;
+
+// Runs `granlc args...`; retried when the binary was missing, busy or replaced meanwhile.
+ProcessResult granlc(const std::vector<std::string>& args, const RunOptions& opt) {
+  std::vector<std::string> argv{GRANLC_BINARY};
+  argv.insert(argv.end(), args.begin(), args.end());
+  ProcessResult r;
+  for (int attempt = 0; attempt < 6; ++attempt) {
+    if (!waitForBinary()) break;
+    const BinaryId before = binaryId();
+    r = runProcess(argv, opt);
+    const bool spawnProblem = r.spawnErrno == ETXTBSY || r.spawnErrno == ENOENT || r.spawnErrno == ENOEXEC ||
+                              r.spawnErrno == EACCES;
+    if (!spawnProblem && binaryId() == before) return r;
+    ++g_rebuildRetries;
+    std::fprintf(stderr, "[fault-fuzz] binary busy or replaced (%s); waiting and retrying\n", r.describe().c_str());
+    std::this_thread::sleep_for(std::chrono::seconds(5));
+  }
+  return r;
+}
+
+RunOptions options(const fs::path& cwd, double timeout = kSafetyTimeout) {
+  RunOptions o;
+  o.cwd = cwd;
+  o.timeoutSeconds = timeout;
+  o.singleCpu = true;  // one core for the fuzz: the machine is shared
+  o.env = {"OMP_NUM_THREADS=1", "OMP_WAIT_POLICY=passive"};
+  return o;
+}
+
+std::string firstLine(const std::string& s) {
+  const auto nl = s.find('\n');
+  return nl == std::string::npos ? s : s.substr(0, nl);
+}
+
+std::vector<std::string> splitLines(const std::string& s) {
+  std::vector<std::string> v;
+  std::stringstream ss(s);
+  for (std::string l; std::getline(ss, l);) v.push_back(l);
+  return v;
+}
+
+bool hasHdf5Signature(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  char sig[8] = {};
+  in.read(sig, 8);
+  return in.gcount() == 8 && std::string(sig, 8) == std::string("\x89HDF\r\n\x1a\n", 8);
+}
+
+fs::path makeTempDir(const std::string& stem) {
+  std::string tmpl = (fs::temp_directory_path() / (stem + "-XXXXXX")).string();
+  if (::mkdtemp(tmpl.data()) == nullptr) throw std::runtime_error("mkdtemp");
+  return tmpl;
+}
+
+// ---- parameters from --print-config ----------------------------------------------------
+
+enum class Kind { Float, Int, List };
+
+struct Param {
+  std::string key;
+  Kind kind;
+  std::string value;  // the default as printed
+};
+
+std::string trim(const std::string& s) {
+  const auto a = s.find_first_not_of(" \t\r");
+  if (a == std::string::npos) return {};
+  const auto b = s.find_last_not_of(" \t\r");
+  return s.substr(a, b - a + 1);
+}
+
+// The numeric `key = value` lines of a --print-config output (strings and bools skipped).
+std::vector<Param> numericParams(const std::string& toml) {
+  std::vector<Param> params;
+  for (const std::string& raw : splitLines(toml)) {
+    const std::string line = trim(raw);
+    if (line.empty() || line[0] == '#') continue;
+    const auto eq = line.find(" = ");
+    if (eq == std::string::npos) continue;
+    const std::string key = trim(line.substr(0, eq)), value = trim(line.substr(eq + 3));
+    if (value.empty() || value[0] == '"' || value == "true" || value == "false") continue;
+    Kind kind;
+    if (value[0] == '[') {
+      kind = Kind::List;
+    } else if (value.find_first_of(".eEni") != std::string::npos) {  // 1.0, 1e-08, nan, inf
+      kind = Kind::Float;
+    } else if (value.find_first_not_of("+-0123456789") == std::string::npos) {
+      kind = Kind::Int;
+    } else {
+      continue;
+    }
+    params.push_back({key, kind, value});
+  }
+  return params;
+}
+
+// The hostile values of one kind.
+std::vector<std::string> fuzzValues(Kind kind) {
+  std::vector<std::string> v = {"nan",  "NaN",     "inf",    "-inf",   "0",      "-0",      "0.0",     "1e-320",
+                                "-1e-320", "4.9e-324", "1e308", "-1e308", "1e400", "0x10",   "0x1p3",   " 1",
+                                "1 ",   "",        "1e",     "+",      "--",     "1,2",     "-1",      "1e-300",
+                                "9e15"};
+  if (kind == Kind::Int) {
+    for (const char* x : {"2147483648", "-2147483649", "1.5", "2147483647", "9223372036854775808"}) v.push_back(x);
+  }
+  if (kind == Kind::List) {
+    for (const char* x : {"1,nan", ",", "1,,2", "[1,2]", "1e400,1"}) v.push_back(x);
+  }
+  return v;
+}
+
+// ---- fixtures and base invocations -------------------------------------------------------
+
+struct CommandSpec {
+  std::string name;
+  std::vector<std::string> args;  // positionals and flags of the cheap valid base run (no --out)
+  std::string outName;            // output file name inside the run's directory
+  bool hdf5 = true;               // --out is an HDF5 file (else an image / HTML page)
+  bool csvBeside = false;         // a CSV is written beside --out (drawing commands)
+};
+
+// Writes an axial von Mises in-plane histogram (angle_deg, density), 5° bins.
+void writeHistogram(const fs::path& p) {
+  std::ofstream f(p);
+  f << "angle_deg,density\n";
+  for (int i = 0; i < 36; ++i) {
+    const double t = -87.5 + 5.0 * i;
+    f << t << "," << std::exp(4.0 * std::cos(2.0 * (t - 15.0) * M_PI / 180.0)) << "\n";
+  }
+}
+
+class Fixtures {
+ public:
+  static Fixtures& get() {
+    static Fixtures f;
+    return f;
+  }
+  bool ok() const { return error_.empty(); }
+  const std::string& error() const { return error_; }
+  const fs::path& dir() const { return dir_; }
+  bool demHasMaxSteps() const { return demMaxSteps_; }
+  double setupSeconds() const { return setupSeconds_; }
+
+  // The base invocations, in the order fuzzed.
+  std::vector<CommandSpec> commands() const {
+    const std::string d = dir_.string();
+    std::vector<std::string> dem = {"--shape", "sphere",  "--grains",      "100",   "--strain-end",
+                                    "0.1",     "--strain-stats", "0",      "--snapshots", "5",
+                                    "--compress-tol", "0.05", "--quiet"};
+    if (demMaxSteps_) dem.insert(dem.end(), {"--max-steps", "20000"});
+    std::string demArgs = "--compress-tol 0.05";
+    if (demMaxSteps_) demArgs += " --max-steps 20000";
+    std::vector<std::string> calibrate;
+    for (const char* mu : {"0", "0.001", "0.01", "0.1", "1", "10"})
+      calibrate.push_back(d + "/fx/dem_a2_mu" + mu + ".h5");
+    calibrate.insert(calibrate.end(), {"--kernel", "none", "--L", "12", "--compare-model", "false", "--quiet"});
+    return {
+        {"solve", {"--drive", "none", "--diffusivity", "constant", "--dr", "0.1", "--L", "48", "--quiet"}, "out.h5"},
+        {"equilibrium", {"--quiet"}, "out.h5"},
+        {"jeffery", {"--quiet"}, "out.h5"},
+        {"jsd", {d + "/solveA.h5", d + "/solveB.h5", "--quiet"}, "out.h5"},
+        {"dem", dem, "out.h5"},
+        {"analyze", {d + "/dem.h5", "--quiet"}, "out.h5"},
+        {"calibrate", calibrate, "out.h5"},
+        {"sweep",
+         {"--alphas", "1", "--mus", "0.1", "--grains", "100", "--strain-end", "0.1", "--strain-stats", "0",
+          "--snapshots", "3", "--calibrate", "false", "--dir", "runs", "--dem-args", demArgs, "--quiet"},
+         "out.h5"},
+        {"plot", {d + "/solveA.h5", "--kind", "distribution", "--dpi", "30", "--quiet"}, "out.png", false, true},
+        {"compare-experiment",
+         {"--hist", d + "/hist.csv", "--alpha", "5", "--phi", "0.6", "--dpi", "30", "--quiet"}, "out.png", false, true},
+        {"report", {d + "/report", "--dpi", "30", "--quiet"}, "out.html", false, false},
+    };
+  }
+
+  ~Fixtures() {
+    const char* keep = std::getenv("GRANLC_FUZZ_KEEP");
+    std::error_code ec;
+    if (!dir_.empty() && !(keep && *keep && std::string(keep) != "0")) fs::remove_all(dir_, ec);
+  }
+
+ private:
+  Fixtures() {
+    const auto t0 = std::chrono::steady_clock::now();
+    if (!waitForBinary()) {
+      error_ = "no binary at " GRANLC_BINARY;
+      return;
+    }
+    dir_ = makeTempDir("granlc-fault-fuzz");
+    fs::create_directories(dir_ / "report");
+    writeHistogram(dir_ / "hist.csv");
+    const std::string d = dir_.string();
+    const std::vector<std::vector<std::string>> steps = {
+        {"solve", "--drive", "none", "--diffusivity", "constant", "--dr", "0.1", "--L", "48", "--quiet", "--out",
+         d + "/solveA.h5"},
+        {"solve", "--drive", "none", "--diffusivity", "constant", "--dr", "0.1", "--L", "48", "--alpha", "3", "--quiet",
+         "--out", d + "/solveB.h5"},
+        {"solve", "--drive", "none", "--diffusivity", "constant", "--dr", "0.1", "--L", "48", "--quiet", "--out",
+         d + "/report/solve.h5"},
+        {"dem", "--shape", "sphere", "--grains", "150", "--strain-end", "3", "--strain-stats", "1", "--snapshots",
+         "100", "--mu", "0.1", "--quiet", "--out", d + "/dem.h5"},
+    };
+    for (const auto& s : steps) {
+      const ProcessResult r = granlc(s, options(dir_));
+      if (r.exitCode != 0) {
+        error_ = "fixture `granlc " + commandLine(s) + "`: " + r.describe() + ": " + r.err;
+        return;
+      }
+    }
+    const ProcessResult py = runProcess(
+        {"/usr/bin/python3", GRANLC_SOURCE_DIR "/tests/fixtures/make_fixtures.py", d + "/fx"}, options(dir_));
+    if (py.exitCode != 0) {
+      error_ = "make_fixtures.py: " + py.describe() + ": " + py.err;
+      return;
+    }
+    const ProcessResult pc = granlc({"dem", "--print-config"}, options(dir_));
+    demMaxSteps_ = pc.out.find("\nmax-steps = ") != std::string::npos;
+    setupSeconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+
+  fs::path dir_;
+  std::string error_;
+  bool demMaxSteps_ = false;
+  double setupSeconds_ = 0;
+};
+
+// ---- one fuzz run and its checks -------------------------------------------------------
+
+struct Violation {
+  std::string command, key, value, cause, line, outcome, stderrLine;
+  double seconds = 0;
+};
+
+class Fuzzer {
+ public:
+  explicit Fuzzer(const fs::path& root) : root_(root) {}
+
+  // Runs the base invocation of `spec` with `extra` flags appended (a flag already in the
+  // base is replaced), checks the contract, records violations; returns the result.
+  ProcessResult run(const CommandSpec& spec, const std::string& key, const std::string& value,
+                    double timeout = kSafetyTimeout) {
+    const fs::path dir = root_ / ("r" + std::to_string(++runs_));
+    fs::create_directories(dir);
+    std::vector<std::string> args{spec.name};
+    for (std::size_t i = 0; i < spec.args.size(); ++i) {
+      if (!key.empty() && spec.args[i] == "--" + key && i + 1 < spec.args.size()) {
+        ++i;  // replaced by the fuzzed value
+        continue;
+      }
+      args.push_back(spec.args[i]);
+    }
+    if (!key.empty()) {
+      args.push_back("--" + key);
+      args.push_back(value);
+    }
+    const fs::path out = dir / spec.outName;
+    args.push_back("--out");
+    args.push_back(out.string());
+    const ProcessResult r = granlc(args, options(dir, timeout));
+    ++perCommand_[spec.name];
+
+    std::vector<std::string> causes;
+    if (r.timedOut) {
+      causes.push_back("timeout after " + std::to_string(static_cast<int>(timeout)) + " s (SIGKILL)");
+    } else if (r.signal != 0) {
+      causes.push_back("killed by signal " + std::to_string(r.signal) + " (" + ::strsignal(r.signal) + ")");
+    } else if (r.exitCode != 0 && r.exitCode != 2 && r.exitCode != 3) {
+      causes.push_back("exit " + std::to_string(r.exitCode));
+    }
+    if (!r.timedOut && r.seconds > kSlowRun) causes.push_back("slow: over " + std::to_string(static_cast<int>(kSlowRun)) + " s");
+    if (r.exitCode != 0) {
+      if (fs::exists(out)) causes.push_back("--out file left after a failure");
+      if (spec.csvBeside && fs::exists(fs::path(out).replace_extension(".csv")))
+        causes.push_back("CSV left beside --out after a failure");
+      for (const auto& e : fs::directory_iterator(dir))
+        if (e.path().filename().string().rfind(spec.outName + ".tmp.", 0) == 0) {
+          causes.push_back("temporary " + e.path().filename().string() + " left after a failure");
+          break;
+        }
+    }
+    if (r.exitCode == 2) {
+      const auto errLines = splitLines(r.err);
+      const std::string prefix = "granlc " + spec.name + ": error:";
+      if (errLines.size() != 1)
+        causes.push_back("exit 2 with " + std::to_string(errLines.size()) + " stderr lines (not one)");
+      if (errLines.empty() || errLines[0].rfind(prefix, 0) != 0)
+        causes.push_back("exit 2 stderr does not start with '" + prefix + "'");
+    }
+    if (r.exitCode == 0) {
+      if (!fs::exists(out))
+        causes.push_back("exit 0 without the --out file");
+      else if (spec.hdf5 && !hasHdf5Signature(out))
+        causes.push_back("exit 0 but --out is not an HDF5 file");
+    }
+    for (const auto& c : causes) {
+      Violation v;
+      v.command = spec.name;
+      v.key = key;
+      v.value = value;
+      v.cause = c;
+      v.line = commandLine(std::vector<std::string>{GRANLC_BINARY}) + " " + commandLine(args);
+      v.outcome = r.describe();
+      v.seconds = r.seconds;
+      v.stderrLine = firstLine(r.err);
+      violations_.push_back(v);
+    }
+    ++outcomes_[spec.name + " " + r.describe()];
+    std::error_code ec;
+    fs::remove_all(dir, ec);
+    return r;
+  }
+
+  int runs() const { return runs_; }
+  const std::vector<Violation>& violations() const { return violations_; }
+  const std::map<std::string, int>& perCommand() const { return perCommand_; }
+  const std::map<std::string, int>& outcomes() const { return outcomes_; }
+
+  // The violations, grouped by command and cause, each with every command line.
+  std::string report() const {
+    std::map<std::string, std::vector<const Violation*>> groups;
+    for (const auto& v : violations_) groups[v.command + ": " + v.cause].push_back(&v);
+    std::ostringstream s;
+    s << violations_.size() << " violation(s) in " << runs_ << " runs, " << groups.size() << " group(s):\n";
+    for (const auto& [name, vs] : groups) {
+      s << "\n== " << name << " (" << vs.size() << ")\n";
+      for (const Violation* v : vs) {
+        char sec[32];
+        std::snprintf(sec, sizeof sec, "%.1f s", v->seconds);
+        s << "  [--" << v->key << " '" << v->value << "'] " << v->outcome << ", " << sec << ": " << v->stderrLine
+          << "\n      " << v->line << "\n";
+      }
+    }
+    return s.str();
+  }
+
+ private:
+  fs::path root_;
+  int runs_ = 0;
+  std::vector<Violation> violations_;
+  std::map<std::string, int> perCommand_;
+  std::map<std::string, int> outcomes_;
+};
+
+std::set<std::string> selectedCommands() {
+  std::set<std::string> s;
+  const char* only = std::getenv("GRANLC_FUZZ_ONLY");
+  if (!only || !*only) return s;
+  std::stringstream ss(only);
+  for (std::string c; std::getline(ss, c, ',');)
+    if (!c.empty()) s.insert(c);
+  return s;
+}
+
+void writeLog(const std::string& text) {
+  const char* log = std::getenv("GRANLC_FUZZ_LOG");
+  if (log && *log) {
+    std::ofstream f(log);
+    f << text;
+  }
+}
+
+// The numeric parameters of `spec` (from its --print-config with the base arguments).
+std::vector<Param> paramsOf(const CommandSpec& spec, const fs::path& cwd, std::string& error) {
+  std::vector<std::string> args{spec.name};
+  args.insert(args.end(), spec.args.begin(), spec.args.end());
+  args.push_back("--print-config");
+  const ProcessResult r = granlc(args, options(cwd, 60));
+  if (r.exitCode != 0) {
+    error = "`granlc " + commandLine(args) + "`: " + r.describe() + ": " + firstLine(r.err);
+    return {};
+  }
+  return numericParams(r.out);
+}
+
+// Runs the base invocation of every selected command (each must succeed), then the
+// (key, value) runs that `pick(spec, params)` chooses from its numeric keys.
+using Picks = std::vector<std::pair<std::string, std::string>>;
+template <class Pick>
+void fuzzAll(Fuzzer& fz, const Pick& pick, std::vector<std::string>& problems) {
+  Fixtures& fx = Fixtures::get();
+  const auto only = selectedCommands();
+  for (const CommandSpec& spec : fx.commands()) {
+    if (!only.empty() && !only.count(spec.name)) continue;
+    const auto t0 = std::chrono::steady_clock::now();
+    std::string err;
+    const std::vector<Param> params = paramsOf(spec, fx.dir(), err);
+    if (!err.empty()) {
+      problems.push_back(err);
+      continue;
+    }
+    const int before = fz.runs();
+    const ProcessResult base = fz.run(spec, "", "");
+    if (base.exitCode != 0) {
+      problems.push_back("base invocation of " + spec.name + " failed: " + base.describe() + ": " + firstLine(base.err));
+      continue;
+    }
+    for (const auto& [key, value] : pick(spec, params)) fz.run(spec, key, value);
+    std::printf("[fault-fuzz] %-18s %2zu numeric keys, %4d runs (base %.2f s), %.1f s\n", spec.name.c_str(),
+                params.size(), fz.runs() - before, base.seconds,
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    std::fflush(stdout);
+  }
+}
+
+// Every value of every key.
+Picks allValues(const CommandSpec&, const std::vector<Param>& params) {
+  Picks p;
+  for (const Param& q : params)
+    for (const std::string& v : fuzzValues(q.kind)) p.emplace_back(q.key, v);
+  return p;
+}
+
+// The first key of each kind, one value of each class: NaN, overflow, malformed, huge;
+// ints an overflow and a fraction; lists a NaN item.
+Picks sampleValues(const CommandSpec&, const std::vector<Param>& params) {
+  Picks p;
+  std::set<Kind> seen;
+  for (const Param& q : params) {
+    if (!seen.insert(q.kind).second) continue;
+    std::vector<std::string> vs = {"nan", "1e400", "1e", "1e308"};
+    if (q.kind == Kind::Int) vs = {"2147483648", "1.5", "nan", "1e"};
+    if (q.kind == Kind::List) vs = {"1,nan", ",", "1e400"};
+    for (const auto& v : vs) p.emplace_back(q.key, v);
+  }
+  return p;
+}
+
+}  // namespace
+
+TEST(FaultFuzz, EveryNumericFlagOfEveryCommand) {
+  Fixtures& fx = Fixtures::get();
+  ASSERT_TRUE(fx.ok()) << fx.error();
+  if (!fx.demHasMaxSteps()) std::printf("[fault-fuzz] note: dem has no max-steps parameter yet; running without it\n");
+  const auto t0 = std::chrono::steady_clock::now();
+  const fs::path root = makeTempDir("granlc-fault-fuzz-runs");
+  Fuzzer fz(root);
+  std::vector<std::string> problems;
+  fuzzAll(fz, allValues, problems);
+  std::error_code ec;
+  fs::remove_all(root, ec);
+  const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("[fault-fuzz] %d runs in %.0f s (fixtures %.0f s), %zu violations, %d rebuild retries\n", fz.runs(), sec,
+              fx.setupSeconds(), fz.violations().size(), g_rebuildRetries);
+  for (const auto& [k, n] : fz.outcomes()) std::printf("[fault-fuzz]   %-40s %d\n", k.c_str(), n);
+  const std::string rep = fz.report();
+  writeLog(rep);
+  for (const auto& p : problems) ADD_FAILURE() << p;
+  if (selectedCommands().empty()) {
+    EXPECT_GE(fz.runs(), 2000);
+  }
+  EXPECT_TRUE(fz.violations().empty()) << rep;
+}
+
+TEST(FaultFuzzSample, OneValueClassPerCommand) {
+  Fixtures& fx = Fixtures::get();
+  ASSERT_TRUE(fx.ok()) << fx.error();
+  const auto t0 = std::chrono::steady_clock::now();
+  const fs::path root = makeTempDir("granlc-fault-fuzz-sample");
+  Fuzzer fz(root);
+  std::vector<std::string> problems;
+  fuzzAll(fz, sampleValues, problems);
+  std::error_code ec;
+  fs::remove_all(root, ec);
+  const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("[fault-fuzz-sample] %d runs in %.1f s (fixtures %.1f s)\n", fz.runs(), sec, fx.setupSeconds());
+  for (const auto& p : problems) ADD_FAILURE() << p;
+  EXPECT_TRUE(fz.violations().empty()) << fz.report();
+}
