@@ -175,6 +175,10 @@ class SweepCommand final : public granlc::cli::Command {
   // Under mpirun only rank 0 writes --out (the rank is known from the launcher's
   // environment before MPI_Init; run() checks it against MPI_Comm_rank).
   bool writesResultFile() const override { return launcherRank() == 0; }
+  std::vector<granlc::cli::OutputFile> outputs(const std::string& out) const override {
+    if (launcherRank() != 0) return {};  // rank 0 writes (and holds) --out
+    return {{"out", out}};
+  }
   void run(granlc::cli::RunContext& ctx) override { sweep(ctx, &ctx.out); }
   void runWithoutResultFile(granlc::cli::CommandContext& ctx) override { sweep(ctx, nullptr); }
 

@@ -103,7 +103,8 @@ OutputLock::OutputLock(const std::string& path, const std::string& what) : lockP
   for (int attempt = 0; attempt < 5; ++attempt) {
     const int fd = ::open(lockPath_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
     if (fd < 0)
-      throw InputError(what + ": cannot create the lock file '" + lockPath_ + "': " + std::strerror(errno));
+      throw InputError(what + ": cannot write '" + path + "': cannot create its lock file '" + lockPath_ +
+                       "': " + std::strerror(errno));
     if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
       const int err = errno;
       if (err != EWOULDBLOCK) {  // no locking on this file system: go on unlocked

@@ -56,6 +56,8 @@ using granlc::testsupport::commandLine;
 using granlc::testsupport::runProcess;
 
 constexpr double kSafetyTimeout = 120.0;  // seconds: the run is killed after this
+constexpr double kLaterTimeout = 30.0;    // after kHangBudget hangs (keeps the test bounded)
+constexpr int kHangBudget = 2;
 constexpr double kSlowRun = 20.0;         // seconds: a run longer than this is a violation
 
 // ---- the binary (it may be rebuilt while the tests run) ------------------------------
@@ -346,8 +348,10 @@ class Fuzzer {
 
   // Runs the base invocation of `spec` with `extra` flags appended (a flag already in the
   // base is replaced), checks the contract, records violations; returns the result.
-  ProcessResult run(const CommandSpec& spec, const std::string& key, const std::string& value,
-                    double timeout = kSafetyTimeout) {
+  ProcessResult run(const CommandSpec& spec, const std::string& key, const std::string& value) {
+    // The safety timeout; after kHangBudget hangs a shorter one (still > kSlowRun, so a
+    // hang is still reported) keeps the whole test within ctest's limit.
+    const double timeout = hangs_ < kHangBudget ? kSafetyTimeout : kLaterTimeout;
     const fs::path dir = root_ / ("r" + std::to_string(++runs_));
     fs::create_directories(dir);
     std::vector<std::string> args{spec.name};
@@ -369,15 +373,20 @@ class Fuzzer {
     ++perCommand_[spec.name];
 
     std::vector<std::string> causes;
+    // dem's stop-after-steps N > 0 is documented to stop like SIGTERM: exit 130 with a
+    // checkpoint (docs/dem-command.md); that is its purpose, not a fault.
+    const bool stopAfterSteps = spec.name == "dem" && key == "stop-after-steps" && r.exitCode == 130;
     if (r.timedOut) {
+      ++hangs_;
       causes.push_back("timeout after " + std::to_string(static_cast<int>(timeout)) + " s (SIGKILL)");
     } else if (r.signal != 0) {
       causes.push_back("killed by signal " + std::to_string(r.signal) + " (" + ::strsignal(r.signal) + ")");
-    } else if (r.exitCode != 0 && r.exitCode != 2 && r.exitCode != 3) {
+    } else if (r.exitCode != 0 && r.exitCode != 2 && r.exitCode != 3 && !stopAfterSteps) {
       causes.push_back("exit " + std::to_string(r.exitCode));
     }
-    if (!r.timedOut && r.seconds > kSlowRun) causes.push_back("slow: over " + std::to_string(static_cast<int>(kSlowRun)) + " s");
-    if (r.exitCode != 0) {
+    if (!r.timedOut && r.seconds > kSlowRun)
+      causes.push_back("slow: over " + std::to_string(static_cast<int>(kSlowRun)) + " s");
+    if (r.exitCode > 0) {  // (a killed process cannot clean up: not checked)
       if (fs::exists(out)) causes.push_back("--out file left after a failure");
       if (spec.csvBeside && fs::exists(fs::path(out).replace_extension(".csv")))
         causes.push_back("CSV left beside --out after a failure");
@@ -386,6 +395,19 @@ class Fuzzer {
           causes.push_back("temporary " + e.path().filename().string() + " left after a failure");
           break;
         }
+    }
+    if (r.exitCode >= 0) {  // nothing else is left in the run's directory
+      std::set<std::string> allowed{spec.outName};
+      if (spec.csvBeside && r.exitCode == 0) allowed.insert(fs::path(spec.outName).replace_extension(".csv").string());
+      // dem keeps its checkpoint when it stops (exit 130) or reaches max-steps (exit 3).
+      if (spec.name == "dem" && (r.exitCode == 3 || r.exitCode == 130)) allowed.insert(spec.outName + ".checkpoint.h5");
+      if (spec.name == "sweep") allowed.insert("runs");  // the sweep's own run directory (--dir)
+      std::string stray;
+      for (const auto& e : fs::directory_iterator(dir)) {
+        const std::string name = e.path().filename().string();
+        if (!allowed.count(name) && name.rfind(spec.outName + ".tmp.", 0) != 0) stray += (stray.empty() ? "" : ", ") + name;
+      }
+      if (!stray.empty()) causes.push_back("leaves other files after exit " + std::to_string(r.exitCode) + ": " + stray);
     }
     if (r.exitCode == 2) {
       const auto errLines = splitLines(r.err);
@@ -411,9 +433,15 @@ class Fuzzer {
       v.outcome = r.describe();
       v.seconds = r.seconds;
       v.stderrLine = firstLine(r.err);
+      std::printf("[fault-fuzz] VIOLATION %s: %s (%s, %.1f s): %s\n    %s\n", v.command.c_str(), c.c_str(),
+                  v.outcome.c_str(), v.seconds, v.stderrLine.substr(0, 300).c_str(), v.line.c_str());
+      std::fflush(stdout);
       violations_.push_back(v);
     }
-    ++outcomes_[spec.name + " " + r.describe()];
+    ++outcomes_[spec.name + " " + (stopAfterSteps ? "exit 130 (stop-after-steps)" : r.describe())];
+    slowest_.push_back({r.seconds, commandLine(args)});
+    std::sort(slowest_.begin(), slowest_.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+    if (slowest_.size() > 8) slowest_.pop_back();
     std::error_code ec;
     fs::remove_all(dir, ec);
     return r;
@@ -423,6 +451,7 @@ class Fuzzer {
   const std::vector<Violation>& violations() const { return violations_; }
   const std::map<std::string, int>& perCommand() const { return perCommand_; }
   const std::map<std::string, int>& outcomes() const { return outcomes_; }
+  const std::vector<std::pair<double, std::string>>& slowest() const { return slowest_; }
 
   // The violations, grouped by command and cause, each with every command line.
   std::string report() const {
@@ -448,6 +477,8 @@ class Fuzzer {
   std::vector<Violation> violations_;
   std::map<std::string, int> perCommand_;
   std::map<std::string, int> outcomes_;
+  std::vector<std::pair<double, std::string>> slowest_;
+  int hangs_ = 0;
 };
 
 std::set<std::string> selectedCommands() {
@@ -519,17 +550,22 @@ Picks allValues(const CommandSpec&, const std::vector<Param>& params) {
   return p;
 }
 
-// The first key of each kind, one value of each class: NaN, overflow, malformed, huge;
-// ints an overflow and a fraction; lists a NaN item.
+// The first and the last key of each kind, one value of each class: NaN, overflow,
+// malformed, huge; ints an overflow and a fraction; lists a NaN item and an empty item.
 Picks sampleValues(const CommandSpec&, const std::vector<Param>& params) {
   Picks p;
-  std::set<Kind> seen;
-  for (const Param& q : params) {
-    if (!seen.insert(q.kind).second) continue;
+  for (const Kind kind : {Kind::Float, Kind::Int, Kind::List}) {
+    std::vector<const Param*> ofKind;
+    for (const Param& q : params)
+      if (q.kind == kind) ofKind.push_back(&q);
+    if (ofKind.empty()) continue;
+    std::vector<const Param*> keys{ofKind.front()};
+    if (ofKind.size() > 1) keys.push_back(ofKind.back());
     std::vector<std::string> vs = {"nan", "1e400", "1e", "1e308"};
-    if (q.kind == Kind::Int) vs = {"2147483648", "1.5", "nan", "1e"};
-    if (q.kind == Kind::List) vs = {"1,nan", ",", "1e400"};
-    for (const auto& v : vs) p.emplace_back(q.key, v);
+    if (kind == Kind::Int) vs = {"2147483648", "1.5", "nan"};
+    if (kind == Kind::List) vs = {"1,nan", ","};
+    for (const Param* q : keys)
+      for (const auto& v : vs) p.emplace_back(q->key, v);
   }
   return p;
 }
@@ -550,7 +586,9 @@ TEST(FaultFuzz, EveryNumericFlagOfEveryCommand) {
   const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::printf("[fault-fuzz] %d runs in %.0f s (fixtures %.0f s), %zu violations, %d rebuild retries\n", fz.runs(), sec,
               fx.setupSeconds(), fz.violations().size(), g_rebuildRetries);
-  for (const auto& [k, n] : fz.outcomes()) std::printf("[fault-fuzz]   %-40s %d\n", k.c_str(), n);
+  for (const auto& [k, n] : fz.outcomes()) std::printf("[fault-fuzz]   %-45s %d\n", k.c_str(), n);
+  std::printf("[fault-fuzz] slowest runs:\n");
+  for (const auto& [t, line] : fz.slowest()) std::printf("[fault-fuzz]   %6.1f s  %s\n", t, line.c_str());
   const std::string rep = fz.report();
   writeLog(rep);
   for (const auto& p : problems) ADD_FAILURE() << p;

@@ -151,7 +151,7 @@ TEST_F(SolveCliTest, BadInputExitsTwoWithOneLineAndNoFiles) {
   const std::vector<BadInput> cases = {
       {"--phi 1.2", {"phi", "(0, 1)", "1.2"}, ""},
       {"--phi 0", {"phi", "(0, 1)"}, ""},
-      {"--alpha 0.5", {"alpha", ">= 1", "0.5"}, ""},
+      {"--alpha 0.5", {"alpha", "in [1, 100]", "0.5"}, ""},
       {"--L 7", {"L", "even", "7"}, ""},
       {"--L 1", {"L", "1"}, ""},
       {"--dr 0 --diffusivity constant", {"dr", "> 0"}, ""},

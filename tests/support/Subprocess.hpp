@@ -162,7 +162,11 @@ class ChildProcess {
     }
     if (pid == 0) {
       ::setpgid(0, 0);
-      ::signal(SIGPIPE, SIG_DFL);
+      // Default dispositions and an empty mask (ignored signals survive execve).
+      for (const int sig : {SIGPIPE, SIGINT, SIGTERM, SIGQUIT, SIGHUP, SIGCHLD}) ::signal(sig, SIG_DFL);
+      sigset_t none;
+      sigemptyset(&none);
+      ::sigprocmask(SIG_SETMASK, &none, nullptr);
       auto fail = [&](int e) {
         const ssize_t w = ::write(errPipe[1], &e, sizeof e);
         (void)w;
