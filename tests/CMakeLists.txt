@@ -2,6 +2,44 @@ include(GoogleTest)
 # Every tests/test_*.cpp is one GoogleTest executable; its tests are discovered by ctest.
 # granlc_cli_driver gives tests the command-line front end (runGranlc) and the command
 # registry, so a test can define and register its own Command.
+#
+# Labels: every test is `fast` or `slow`. `ctest -L fast` is the edit–test loop (≤ 60 s on
+# 2 cores); `slow` holds the tests that take seconds each (brute-force comparisons, energy
+# conservation over long runs, the fault fuzz and the kill/resume campaign, browser and
+# plot rendering). The README's test command runs both. GRANLC_SLOW_TESTS is the one list
+# of slow tests (gtest filter patterns); a test not matched by it is fast.
+set(GRANLC_SLOW_TESTS
+    "AllKinds/PlotKindTest.*"
+    "CapsulePairList.NoMissedPairsAndMarginIndependentTrajectory"
+    "CompareExperimentTest.*"
+    "ConstantStress.*"
+    "DemCliTest.StopAndResumeEqualsTheUninterruptedRun"
+    "DemEngine.ElasticGasConservesEnergyToSecondOrder"
+    "DriveFit.NinetyFivePercentIntervalsCoverTheTruth"
+    "DriveFit.ProfileOffsetRecoversCoefficientsAndOffset"
+    "FaultFuzz.*"
+    "FaultResume.*"
+    "Faults.Case03CheckpointsTruncatedAtEveryObjectBoundaryAreRefused"
+    "GranlcBinary.SolveProgressOnlyOnATerminalAndNotQuiet"
+    "JointDriveFit.*NinetyFivePercentIntervalsCoverTheTruth"
+    "OrientationalAutocorrelation.FreeRotationalDiffusionWithinTwoPercent"
+    "OrientationalAutocorrelation.JackknifeErrorMatchesReplicateScatter"
+    "PlotTest.DefaultSizeIsOnePaperColumnAndPdfWorks"
+    "RealDemRunTest.*"
+    "ReportTest.*"
+    "Resume.InterruptedRunEqualsTheUninterruptedOne"
+    "ShapeContact.RandomPairsAgainstBruteForceAndSymmetric"
+    "ShapeEngine.*"
+    "ShapeProtocol.*"
+    "SolveModesTest.StrainRunRestartedFromFileEqualsOneRun"
+    "SolverConvergence.*"
+    "SolverDynamics.*"
+    "SolverEquilibrium.*"
+    "SolverJeffery.PureDriftMatchesExactTransportSpectrally"
+    "Superellipsoid.BoundingRadiusAndCapsuleContainSampledSurface"
+    "SweepTest.*")
+list(JOIN GRANLC_SLOW_TESTS ":" GRANLC_SLOW_FILTER)
+
 file(GLOB GRANLC_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(src ${GRANLC_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
@@ -15,5 +53,8 @@ foreach(src ${GRANLC_TEST_SOURCES})
   target_compile_definitions(${name} PRIVATE GRANLC_BINARY="$<TARGET_FILE:granlc>"
                              GRANLC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(${name} granlc)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "-${GRANLC_SLOW_FILTER}"
+                       PROPERTIES TIMEOUT 600 LABELS fast)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "${GRANLC_SLOW_FILTER}"
+                       PROPERTIES TIMEOUT 1500 LABELS slow)
 endforeach()

@@ -38,6 +38,13 @@ namespace {
 
 namespace fs = std::filesystem;
 using granlc::testsupport::ChildProcess;
+
+// The binary under test: GRANLC_TEST_BINARY if set (to show a case failing on another build),
+// else the one of this build.
+std::string binary() {
+  const char* other = std::getenv("GRANLC_TEST_BINARY");
+  return other != nullptr && *other != '\0' ? std::string(other) : std::string(GRANLC_BINARY);
+}
 using granlc::testsupport::ProcessResult;
 using granlc::testsupport::RunOptions;
 
@@ -59,7 +66,7 @@ class Faults : public ::testing::Test {
   std::string path(const std::string& name) const { return (dir_ / name).string(); }
 
   ProcessResult run(std::vector<std::string> args, double timeout = 120) const {
-    args.insert(args.begin(), GRANLC_BINARY);
+    args.insert(args.begin(), binary());
     RunOptions o;
     o.cwd = dir_;
     o.timeoutSeconds = timeout;
@@ -390,7 +397,7 @@ TEST_F(Faults, Case07ASecondWriterOfTheSameOutputIsRefused) {
   ChildProcess first;
   RunOptions o;
   o.cwd = dir_;
-  first.start(with(with({GRANLC_BINARY}, kLongDem), {"--seed", "1", "--out", "run.h5"}), o);
+  first.start(with(with({binary()}, kLongDem), {"--seed", "1", "--out", "run.h5"}), o);
   const auto t0 = std::chrono::steady_clock::now();
   while (!fs::exists(path("run.h5.checkpoint.h5")) && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60))
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
@@ -550,7 +557,7 @@ TEST_F(Faults, Case16SigtermLeavesNoTemporaryAndStaleOnesAreCleared) {
     ChildProcess child;
     RunOptions o;
     o.cwd = dir_;
-    child.start(with({GRANLC_BINARY}, cmd), o);
+    child.start(with({binary()}, cmd), o);
     const auto t0 = std::chrono::steady_clock::now();
     bool seen = false;
     while (!seen && child.running() && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(30)) {
