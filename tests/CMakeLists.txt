@@ -20,6 +20,7 @@ set(GRANLC_SLOW_TESTS
     "FaultFuzz.*"
     "FaultResume.*"
     "Faults.Case03CheckpointsTruncatedAtEveryObjectBoundaryAreRefused"
+    "Faults.Case05ASweepStoppedBySigtermContinuesFromTheCheckpoint"
     "GranlcBinary.SolveProgressOnlyOnATerminalAndNotQuiet"
     "JointDriveFit.*NinetyFivePercentIntervalsCoverTheTruth"
     "OrientationalAutocorrelation.FreeRotationalDiffusionWithinTwoPercent"

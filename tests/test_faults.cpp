@@ -193,6 +193,25 @@ TEST_F(Faults, Case02HugeTimeStepsAreRefusedBeforeTheRun) {
   EXPECT_TRUE(entries("x.h5").empty());
 }
 
+TEST_F(Faults, Case02ABlownUpRunStopsWithExit3AndKeepsTheLastGoodCheckpoint) {
+  // Compressing 200 spheres to phi 0.99 within one step: the overlaps throw grains across the
+  // box in the next step (an accepted but unphysical configuration, as a user could give).
+  const std::vector<std::string> violent = {"dem", "--grains", "200", "--strain-end", "1", "--strain-stats", "0",
+                                            "--snapshots", "5", "--mode", "volume", "--phi", "0.99",
+                                            "--compress-rate", "100", "--dt-fraction", "0.49", "--quiet",
+                                            "--out", "b.h5"};
+  const ProcessResult first = run(with(violent, {"--stop-after-steps", "1"}), 60);
+  ASSERT_EQ(first.exitCode, 130) << first.err;
+  const std::string ck = bytes(path("b.h5.checkpoint.h5"));
+  const ProcessResult blown = run(with(violent, {"--resume", "b.h5.checkpoint.h5"}), 60);
+  EXPECT_EQ(blown.exitCode, 3) << blown.describe() << " " << blown.err;
+  EXPECT_NE(blown.err.find("the state blew up"), std::string::npos) << blown.err;
+  EXPECT_NE(blown.err.find("the last good checkpoint b.h5.checkpoint.h5 is kept"), std::string::npos) << blown.err;
+  EXPECT_FALSE(fs::exists(path("b.h5")));
+  EXPECT_EQ(bytes(path("b.h5.checkpoint.h5")), ck);
+  EXPECT_TRUE(entries("b.h5.tmp").empty());
+}
+
 TEST(FaultsUnit, Case02WrapOfAHugeOrInfiniteCoordinateEnds) {
   using granlc::dem::Vec3;
   const granlc::dem::LeesEdwardsBox box(Vec3(4.0, 8.0, 4.0), 0.1, 1.3);
@@ -361,6 +380,32 @@ TEST_F(Faults, Case05SweepResumesAnUnfinishedPointFromItsCheckpoint) {
   EXPECT_EQ(refused.exitCode, 2) << refused.err;
   EXPECT_NE(refused.err.find("seed: recorded 9, this sweep 1"), std::string::npos) << refused.err;
   EXPECT_EQ(bytes(path("d/alpha1_mu0.h5.checkpoint.h5")), ck);
+}
+
+TEST_F(Faults, Case05ASweepStoppedBySigtermContinuesFromTheCheckpoint) {
+  const std::vector<std::string> sweep = {"sweep", "--alphas", "1", "--mus", "0.2", "--grains", "100",
+                                          "--strain-end", "8", "--strain-stats", "0", "--snapshots", "20",
+                                          "--calibrate", "false", "--quiet", "--dir", "d"};
+  ChildProcess child;
+  RunOptions o;
+  o.cwd = dir_;
+  child.start(with({binary()}, sweep), o);
+  std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+  ASSERT_TRUE(child.sendSignal(SIGTERM)) << "the sweep ended before it could be stopped";
+  const ProcessResult stopped = child.wait();
+  EXPECT_EQ(stopped.exitCode, 130) << stopped.describe() << " " << stopped.err;
+  EXPECT_NE(stopped.err.find("run the same sweep command again"), std::string::npos) << stopped.err;
+  ASSERT_TRUE(fs::exists(path("d/alpha1_mu0.2.h5.checkpoint.h5"))) << "the point's checkpoint was not written";
+  EXPECT_FALSE(fs::exists(path("d/alpha1_mu0.2.h5")));
+  const ProcessResult resumed = run(sweep);
+  ASSERT_EQ(resumed.exitCode, 0) << resumed.err;
+  const ProcessResult ref = run({"dem", "--shape", "sphere", "--mu", "0.2", "--grains", "100", "--strain-end", "8",
+                                 "--strain-stats", "0", "--snapshots", "20", "--seed", "1", "--quiet", "--out",
+                                 "ref.h5"});
+  ASSERT_EQ(ref.exitCode, 0) << ref.err;
+  const granlc::io::H5Input a(path("d/alpha1_mu0.2.h5")), b(path("ref.h5"));
+  EXPECT_EQ(a.readDoubles("/timeseries/sigma_xy"), b.readDoubles("/timeseries/sigma_xy"));
+  EXPECT_EQ(a.readDoubles("/snapshots/orientation"), b.readDoubles("/snapshots/orientation"));
 }
 
 TEST_F(Faults, Case12ABadDemArgIsAnInputErrorBeforeAnyRun) {
