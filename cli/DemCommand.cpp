@@ -164,9 +164,9 @@ void DemCommand::run(granlc::cli::RunContext& ctx) {
   const std::int64_t sessionSteps = sim->steps() - stepsBefore;
   if (outcome == DemSimulation::Outcome::StepLimit)
     throw granlc::NumericalError(fmt::format(
-        "the run reached max-steps = {} at strain {:.4f} (stage {}); checkpoint written to {}; continue with: "
-        "granlc dem --resume {} --max-steps N (N larger) and the same options",
-        config_.max_steps, sim->strain(), stageName(sim->stage()), ckPath, ckPath));
+        "the run reached max-grain-steps = {} at step {}, strain {:.4f} (stage {}); checkpoint written to {}; "
+        "continue with: granlc dem --resume {} --max-grain-steps N (N larger) and the same options",
+        config_.max_grain_steps, sim->steps(), sim->strain(), stageName(sim->stage()), ckPath, ckPath));
   if (outcome == DemSimulation::Outcome::Stopped) {
     throw granlc::cli::Interrupted(fmt::format(
         "{} after {} steps (step {}, strain {:.4f}); checkpoint written to {}; continue with: granlc dem --resume {} "

@@ -89,10 +89,11 @@ void DemConfig::describe(ParameterSet& ps) {
   ps.add("resume", resume, "continue the run stored in this checkpoint (same configuration)");
   ps.add("stop-after-steps", stop_after_steps, "1",
          "> 0: write the checkpoint and stop after this many steps of this session", Range::atLeast(0));
-  ps.add("max-steps", max_steps, "1",
-         "cost limit: a run whose shear needs more steps is refused before it starts, and a run that reaches it "
-         "stops with exit 3 (checkpoint kept; resume with a larger value)",
-         Range::closed(1, std::numeric_limits<int>::max()));
+  ps.add("max-grain-steps", max_grain_steps, "1",
+         "cost limit in grains x time steps (one grain-step costs about 0.2-1.3 us on one core): a run whose shear "
+         "needs more is refused before it starts, and a run that reaches it stops with exit 3 (checkpoint kept; "
+         "resume with a larger value)",
+         Range::closed(1.0, 1e18));
   measurement.describe(ps, false);
 }
 
@@ -133,7 +134,7 @@ void DemConfig::validate() const {
 }
 
 bool DemConfig::isSessionKey(const std::string& key) {
-  static const std::set<std::string> keys = {"resume", "checkpoint", "checkpoint-interval", "stop-after-steps", "max-steps",
+  static const std::set<std::string> keys = {"resume", "checkpoint", "checkpoint-interval", "stop-after-steps", "max-grain-steps",
                                              "threads", "dump", "dump-every", "candidate-margin"};
   return keys.count(key) != 0;
 }

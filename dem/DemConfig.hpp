@@ -77,7 +77,7 @@ struct DemConfig {
   double checkpoint_interval = 600.0;  // wall seconds between periodic checkpoints (0: none)
   std::string resume;                  // continue from this checkpoint
   int stop_after_steps = 0;            // > 0: checkpoint and stop after this many steps
-  int max_steps = 100000000;           // cost limit (README.md "Contract")
+  double max_grain_steps = 2e11;       // cost limit, grains x steps (README.md "Contract")
 
   static constexpr int kMaxGrains = 1000000;
   static constexpr double kMaxSamples = 1e6;          // time-series rows
@@ -94,7 +94,7 @@ struct DemConfig {
   // the measurement options, which do not change the trajectory).
   static bool isRunControlKey(const std::string& key);
   // The run-control keys that change neither the trajectory nor the measurement (resume,
-  // checkpoint, checkpoint-interval, stop-after-steps, max-steps, threads, dump, dump-every,
+  // checkpoint, checkpoint-interval, stop-after-steps, max-grain-steps, threads, dump, dump-every,
   // candidate-margin): a finished run is the same run whatever they were.
   static bool isSessionKey(const std::string& key);
   double youngsModulus() const;

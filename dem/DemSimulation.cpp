@@ -103,56 +103,23 @@ void DemSimulation::requireStableTimeStep(const Particles& p, const Vec3& L, dou
                          fmt::format("{}", config_.dt));
 }
 
-// The cost limit (README.md "Contract"): the shear alone must fit into max-steps.
-void DemSimulation::requireAffordable(double dt) const {
+// The cost limit (README.md "Contract"): the shear alone, in grain-steps, must fit into
+// max-grain-steps.
+void DemSimulation::requireAffordable(double dt, std::size_t grains) const {
   const double shear = config_.shear_steps > 0 ? static_cast<double>(config_.shear_steps)
                                                : std::ceil(config_.strain_end / (shearRate_ * dt));
-  if (!(shear <= static_cast<double>(config_.max_steps)))
-    throw ParameterError("max-steps",
-                         fmt::format(">= {:.4g} for this run (strain-end {} at shear rate {:.4g} and dt {:.4g} needs "
-                                     "that many shear steps; raise max-steps to accept the cost)",
-                                     shear, config_.strain_end, shearRate_, dt),
-                         std::to_string(config_.max_steps));
+  const double cost = shear * static_cast<double>(grains);
+  if (!(cost <= config_.max_grain_steps))
+    throw ParameterError("max-grain-steps",
+                         fmt::format(">= {:.4g} for this run ({} grains x {:.4g} shear steps: strain-end {} at shear "
+                                     "rate {:.4g} and dt {:.4g}; raise max-grain-steps to accept the cost)",
+                                     cost, grains, shear, config_.strain_end, shearRate_, dt),
+                         fmt::format("{}", config_.max_grain_steps));
 }
 
-DemSimulation::DemSimulation(const DemConfig& config) : config_(config), rng_(static_cast<std::uint64_t>(config.seed)) {
-  config_.validate();
-  Particles p;
-  Vec3 L;
-  double offset = 0.0;
-  if (!config_.read_data.empty()) {
-    LammpsData data = LammpsDataReader::read(config_.read_data);
-    p = std::move(data.particles);
-    L = data.lengths;
-    offset = data.offset;
-    for (const std::string& n : data.notes) notes_.push_back(config_.read_data + ": " + n);
-    if (static_cast<int>(p.size()) != config_.grains)
-      notes_.push_back(fmt::format("{} grains from {} (the grains parameter is not used)", p.size(), config_.read_data));
-    if (p.size() < 2) throw ParameterError("grains", ">= 2", std::to_string(p.size()));
-  } else {
-    GrainGenerator gen(static_cast<std::size_t>(config_.grains), config_.effectivePolydispersity());
-    if (config_.shaped()) gen.withShape(config_.alpha, config_.shapeN1(), config_.shapeN2());
-    p = gen.generate(rng_);
-    L = config_.shaped() ? Insertion::boxForBoundingPackingFraction(p, config_.phi_insert)
-                         : Insertion::boxForPackingFraction(p, config_.phi_insert);
-    const LeesEdwardsBox box(L, 0.0);
-    if (config_.insertion == "sequential") {
-      Insertion::sequential(p, box, rng_);
-    } else {
-      Insertion::random(p, box, rng_);
-      const Insertion::RelaxResult r = Insertion::relaxOverlaps(p, box);
-      if (!r.converged)
-        throw ParameterError("phi-insert",
-                             fmt::format("a packing fraction whose overlaps can be pushed apart (largest overlap "
-                                         "still {:.3g} after {} iterations)",
-                                         r.maxOverlap, r.iterations),
-                             fmt::format("{}", config_.phi_insert));
-    }
-  }
-  solidVolume_ = GrainGenerator::solidVolume(p);
-  if (config_.read_data.empty()) requireRoomForNeighbourCutoff(p);
-  const LeesEdwardsBox box(L, 0.0, offset);
-
+// The inertial-number diameter, the shear rate and the time step of a new run, checked
+// against the stable time step and the cost limit (before the costly insertion).
+double DemSimulation::ratesAndTimeStep(const Particles& p, const Vec3& L) {
   if (config_.diameter_convention == "authors") {
     double s = 0.0;
     for (const Vec3& a : p.semiAxes) s += 2.0 * (2.0 * a.x() + a.z()) / 3.0;
@@ -177,7 +144,52 @@ DemSimulation::DemSimulation(const DemConfig& config) : config_(config), rng_(st
   } else {
     requireStableTimeStep(p, L, rmin);
   }
-  requireAffordable(dt);
+  requireAffordable(dt, p.size());
+  return dt;
+}
+
+DemSimulation::DemSimulation(const DemConfig& config) : config_(config), rng_(static_cast<std::uint64_t>(config.seed)) {
+  config_.validate();
+  Particles p;
+  Vec3 L;
+  double offset = 0.0;
+  double dt = 0.0;
+  if (!config_.read_data.empty()) {
+    LammpsData data = LammpsDataReader::read(config_.read_data);
+    p = std::move(data.particles);
+    L = data.lengths;
+    offset = data.offset;
+    for (const std::string& n : data.notes) notes_.push_back(config_.read_data + ": " + n);
+    if (static_cast<int>(p.size()) != config_.grains)
+      notes_.push_back(fmt::format("{} grains from {} (the grains parameter is not used)", p.size(), config_.read_data));
+    if (p.size() < 2) throw ParameterError("grains", ">= 2", std::to_string(p.size()));
+    solidVolume_ = GrainGenerator::solidVolume(p);
+    dt = ratesAndTimeStep(p, L);
+  } else {
+    GrainGenerator gen(static_cast<std::size_t>(config_.grains), config_.effectivePolydispersity());
+    if (config_.shaped()) gen.withShape(config_.alpha, config_.shapeN1(), config_.shapeN2());
+    p = gen.generate(rng_);
+    L = config_.shaped() ? Insertion::boxForBoundingPackingFraction(p, config_.phi_insert)
+                         : Insertion::boxForPackingFraction(p, config_.phi_insert);
+    solidVolume_ = GrainGenerator::solidVolume(p);
+    requireRoomForNeighbourCutoff(p);
+    dt = ratesAndTimeStep(p, L);
+    const LeesEdwardsBox box(L, 0.0);
+    if (config_.insertion == "sequential") {
+      Insertion::sequential(p, box, rng_);
+    } else {
+      Insertion::random(p, box, rng_);
+      const Insertion::RelaxResult r = Insertion::relaxOverlaps(p, box);
+      if (!r.converged)
+        throw ParameterError("phi-insert",
+                             fmt::format("a packing fraction whose overlaps can be pushed apart (largest overlap "
+                                         "still {:.3g} after {} iterations)",
+                                         r.maxOverlap, r.iterations),
+                             fmt::format("{}", config_.phi_insert));
+    }
+  }
+  const LeesEdwardsBox box(L, 0.0, offset);
+
   engine_ = std::make_unique<DemEngine>(std::move(p), box, contactParams(config_), engineOptions(config_, dt));
   setupCommon();
   engine_->initialize();
@@ -252,7 +264,7 @@ DemSimulation::DemSimulation(const DemConfig& config, const CheckpointData& ck) 
   if (rs.fail()) throw InputError("resume: the checkpoint's random-number state is unreadable");
   series_ = ck.series;
   snapshots_ = ck.snapshots;
-  requireAffordable(dt());
+  requireAffordable(dt(), engine_->particles().size());
   try {
     engine_->checkState();
   } catch (const NumericalError& e) {
@@ -410,7 +422,7 @@ DemSimulation::Outcome DemSimulation::run(const DemRunControl& control) {
     return Outcome::Stopped;
   };
   while (stage_ != DemStage::Done) {
-    if (step_ >= config_.max_steps) {
+    if (static_cast<double>(step_) * static_cast<double>(engine_->particles().size()) >= config_.max_grain_steps) {
       if (!control.checkpointPath.empty()) writeCheckpoint(control.checkpointPath);
       return Outcome::StepLimit;
     }

@@ -65,7 +65,7 @@ class DemSimulation {
   DemSimulation(const DemConfig& config, const CheckpointData& checkpoint);
   ~DemSimulation();
 
-  // Stopped: control asked to stop; StepLimit: max-steps reached (checkpoint written).
+  // Stopped: control asked to stop; StepLimit: max-grain-steps reached (checkpoint written).
   enum class Outcome { Finished, Stopped, StepLimit };
   // Runs until the end of the protocol or until control asks to stop (a checkpoint is
   // then written to control.checkpointPath).
@@ -103,7 +103,8 @@ class DemSimulation {
   void setupCommon();
   void requireRoomForNeighbourCutoff(const Particles& p) const;
   void requireStableTimeStep(const Particles& p, const Vec3& L, double rmin) const;
-  void requireAffordable(double dt) const;
+  void requireAffordable(double dt, std::size_t grains) const;
+  double ratesAndTimeStep(const Particles& p, const Vec3& L);
   void beginShear();
   void sample();
   void snapshot();

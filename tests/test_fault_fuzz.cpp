@@ -4,22 +4,29 @@
 // For each subcommand a cheap valid base invocation is run once (it must succeed); the
 // numeric parameters (float, int, list) are discovered from `granlc <cmd> --print-config`
 // at test time, so a new parameter is fuzzed without editing this file. Every key gets the
-// base invocation plus `--key V` for V in a fixed set of hostile spellings (NaN, ±inf,
-// ±0, subnormals, ±1e308, overflow, hex, surrounding spaces, empty, "1e", "+", "--",
-// "1,2"; ints also 2^31, -2^31-1, 1.5; lists also "1,nan", ","). Each run gets its own
-// fresh directory and output path. The contract checked (README "Exit status"):
-//   * the run ends (safety timeout 120 s) and takes at most 20 s: the cost limits
-//     (dem --max-steps), not the timeout, bound it;
-//   * the exit status is 0, 2 or 3 (never 4, 130, another code, or a signal);
+// base invocation plus `--key V` for V in a fixed set of hostile spellings: nan, NaN, ±inf,
+// 0, -0, 0.0, ±1e-320, 4.9e-324, ±1e308, 1e400, 0x10, 0x1p3, " 1", "1 ", "", "1e", "+",
+// "--", "1,2", -1, 1e-300, 9e15, 1e6; ints also 2^31, -2^31-1, 1.5, 2^31-1, 2^63, 1e5, 1e6;
+// lists also "1,nan", ",", "1,,2", "[1,2]", "1e400,1". dem always gets --max-steps 20000
+// (its cost limit), also through sweep's --dem-args. Each run gets its own fresh directory
+// and output path. The contract checked (README "Exit status"):
+//   * the run ends (safety timeout 120 s; after the first hang 25 s) and takes at most
+//     20 s: the cost limits, not the timeout, must bound it;
+//   * the exit status is 0, 2 or 3 (never 4, 130, another code, or a signal; dem's
+//     --stop-after-steps N > 0 is documented to exit 130 and is allowed to);
 //   * after a non-zero exit there is no file at --out, no `<out>.tmp.*` and (drawing
-//     commands) no CSV beside the image;
+//     commands) no CSV beside the image; after any exit no other stray file (dem may keep
+//     its checkpoint on exit 3 / 130);
 //   * exit 2: stderr is exactly one line starting `granlc <cmd>: error:`;
 //   * exit 0: --out exists and (HDF5 commands) starts with the HDF5 signature.
-// All violations are collected and reported at the end in one readable list.
-//   FaultFuzz.EveryNumericFlagOfEveryCommand   the full fuzz (>= 2000 runs, several minutes)
-//   FaultFuzzSample.OneValueClassPerCommand    a few values per command (fast edit-test loop)
+// All violations are collected, printed as they happen, and reported at the end in one
+// readable list grouped by command and cause.
+//   FaultFuzz.EveryNumericFlagOfEveryCommand   the full fuzz (> 3000 runs, ≈ 6–8 min)
+//   FaultFuzzSample.OneValueClassPerCommand    a few values per command (≈ 15 s)
 // Environment: GRANLC_FUZZ_ONLY=solve,dem restricts the commands; GRANLC_FUZZ_KEEP=1 keeps
-// the fixture directory; GRANLC_FUZZ_LOG=FILE also writes the violation list to FILE.
+// the fixture directory; GRANLC_FUZZ_LOG=FILE also writes the violation list to FILE;
+// GRANLC_FUZZ_BUDGET=SECONDS the wall-time budget (default 560; runs beyond it are skipped
+// and reported as a failure). The children are pinned to one CPU.
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -56,8 +63,8 @@ using granlc::testsupport::commandLine;
 using granlc::testsupport::runProcess;
 
 constexpr double kSafetyTimeout = 120.0;  // seconds: the run is killed after this
-constexpr double kLaterTimeout = 30.0;    // after kHangBudget hangs (keeps the test bounded)
-constexpr int kHangBudget = 2;
+constexpr double kLaterTimeout = 25.0;    // after kHangBudget hangs (keeps the test bounded)
+constexpr int kHangBudget = 1;
 constexpr double kSlowRun = 20.0;         // seconds: a run longer than this is a violation
 
 // ---- the binary (it may be rebuilt while the tests run) ------------------------------
@@ -210,9 +217,10 @@ std::vector<std::string> fuzzValues(Kind kind) {
   std::vector<std::string> v = {"nan",  "NaN",     "inf",    "-inf",   "0",      "-0",      "0.0",     "1e-320",
                                 "-1e-320", "4.9e-324", "1e308", "-1e308", "1e400", "0x10",   "0x1p3",   " 1",
                                 "1 ",   "",        "1e",     "+",      "--",     "1,2",     "-1",      "1e-300",
-                                "9e15"};
+                                "9e15",   "1e6"};
   if (kind == Kind::Int) {
-    for (const char* x : {"2147483648", "-2147483649", "1.5", "2147483647", "9223372036854775808"}) v.push_back(x);
+    for (const char* x : {"2147483648", "-2147483649", "1.5", "2147483647", "9223372036854775808", "100000", "1000000"})
+      v.push_back(x);
   }
   if (kind == Kind::List) {
     for (const char* x : {"1,nan", ",", "1,,2", "[1,2]", "1e400,1"}) v.push_back(x);
@@ -255,11 +263,13 @@ class Fixtures {
   // The base invocations, in the order fuzzed.
   std::vector<CommandSpec> commands() const {
     const std::string d = dir_.string();
-    std::vector<std::string> dem = {"--shape", "sphere",  "--grains",      "100",   "--strain-end",
-                                    "0.1",     "--strain-stats", "0",      "--snapshots", "5",
-                                    "--compress-tol", "0.05", "--quiet"};
+    // ≈ 2500 steps, 0.1 s: insertion close to the final density, a loose compression
+    // tolerance, strain 0.1 of shear.
+    std::vector<std::string> dem = {"--shape",        "sphere", "--grains",     "100", "--phi-insert", "0.55",
+                                    "--compress-tol", "0.2",    "--strain-end", "0.1", "--strain-stats", "0",
+                                    "--snapshots",    "5",      "--quiet"};
     if (demMaxSteps_) dem.insert(dem.end(), {"--max-steps", "20000"});
-    std::string demArgs = "--compress-tol 0.05";
+    std::string demArgs = "--phi-insert 0.55 --compress-tol 0.2";
     if (demMaxSteps_) demArgs += " --max-steps 20000";
     std::vector<std::string> calibrate;
     for (const char* mu : {"0", "0.001", "0.01", "0.1", "1", "10"})
@@ -335,6 +345,26 @@ class Fixtures {
   double setupSeconds_ = 0;
 };
 
+// A wall-time budget for one test (GRANLC_FUZZ_BUDGET seconds, default 560: within ctest's
+// 600 s limit even with a few hangs: a run's timeout is cut to what is left of it, but
+// not below kLaterTimeout); runs beyond it are skipped, counted and reported.
+std::chrono::steady_clock::time_point g_start = std::chrono::steady_clock::now();
+int g_skipped = 0;
+double g_budget = 540;
+
+void startBudget(double defaultSeconds) {
+  g_start = std::chrono::steady_clock::now();
+  g_skipped = 0;
+  const char* b = std::getenv("GRANLC_FUZZ_BUDGET");
+  g_budget = b && *b ? std::atof(b) : defaultSeconds;
+}
+
+double budgetRemaining() {
+  return g_budget - std::chrono::duration<double>(std::chrono::steady_clock::now() - g_start).count();
+}
+
+bool budgetLeft() { return budgetRemaining() > 0; }
+
 // ---- one fuzz run and its checks -------------------------------------------------------
 
 struct Violation {
@@ -351,7 +381,8 @@ class Fuzzer {
   ProcessResult run(const CommandSpec& spec, const std::string& key, const std::string& value) {
     // The safety timeout; after kHangBudget hangs a shorter one (still > kSlowRun, so a
     // hang is still reported) keeps the whole test within ctest's limit.
-    const double timeout = hangs_ < kHangBudget ? kSafetyTimeout : kLaterTimeout;
+    const double timeout =
+        std::max(kLaterTimeout, std::min(hangs_ < kHangBudget ? kSafetyTimeout : kLaterTimeout, budgetRemaining()));
     const fs::path dir = root_ / ("r" + std::to_string(++runs_));
     fs::create_directories(dir);
     std::vector<std::string> args{spec.name};
@@ -534,7 +565,13 @@ void fuzzAll(Fuzzer& fz, const Pick& pick, std::vector<std::string>& problems) {
       problems.push_back("base invocation of " + spec.name + " failed: " + base.describe() + ": " + firstLine(base.err));
       continue;
     }
-    for (const auto& [key, value] : pick(spec, params)) fz.run(spec, key, value);
+    for (const auto& [key, value] : pick(spec, params)) {
+      if (budgetLeft()) {
+        fz.run(spec, key, value);
+      } else {
+        ++g_skipped;
+      }
+    }
     std::printf("[fault-fuzz] %-18s %2zu numeric keys, %4d runs (base %.2f s), %.1f s\n", spec.name.c_str(),
                 params.size(), fz.runs() - before, base.seconds,
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
@@ -577,6 +614,7 @@ TEST(FaultFuzz, EveryNumericFlagOfEveryCommand) {
   ASSERT_TRUE(fx.ok()) << fx.error();
   if (!fx.demHasMaxSteps()) std::printf("[fault-fuzz] note: dem has no max-steps parameter yet; running without it\n");
   const auto t0 = std::chrono::steady_clock::now();
+  startBudget(560);
   const fs::path root = makeTempDir("granlc-fault-fuzz-runs");
   Fuzzer fz(root);
   std::vector<std::string> problems;
@@ -592,6 +630,8 @@ TEST(FaultFuzz, EveryNumericFlagOfEveryCommand) {
   const std::string rep = fz.report();
   writeLog(rep);
   for (const auto& p : problems) ADD_FAILURE() << p;
+  EXPECT_EQ(g_skipped, 0) << g_skipped << " runs skipped: the time budget of " << g_budget
+                          << " s (GRANLC_FUZZ_BUDGET) was used up (hangs? a loaded machine?)";
   if (selectedCommands().empty()) {
     EXPECT_GE(fz.runs(), 2000);
   }
@@ -602,6 +642,7 @@ TEST(FaultFuzzSample, OneValueClassPerCommand) {
   Fixtures& fx = Fixtures::get();
   ASSERT_TRUE(fx.ok()) << fx.error();
   const auto t0 = std::chrono::steady_clock::now();
+  startBudget(120);
   const fs::path root = makeTempDir("granlc-fault-fuzz-sample");
   Fuzzer fz(root);
   std::vector<std::string> problems;

@@ -174,11 +174,7 @@ TEST_F(Faults, Case01SpecialFilesAtOutAreNeverReplaced) {
     }
   }
   EXPECT_EQ(bytes(target), "keep");  // never written through the link
-  struct stat devnull {};
-  const ProcessResult r = run({"equilibrium", "--quiet", "--out", "/dev/null"});
-  EXPECT_EQ(r.exitCode, 2) << r.err;
-  ASSERT_EQ(::stat("/dev/null", &devnull), 0);
-  EXPECT_TRUE(S_ISCHR(devnull.st_mode));
+  // (The system's /dev/null is not used here: a broken build under test would replace it.)
 }
 
 // ---------------------------------------------------------------- 2
@@ -487,16 +483,21 @@ TEST_F(Faults, Case09TinyValuesAndCostlyRunsAreRefusedBeforeTheRun) {
   }
   const ProcessResult costly =
       run(with(kSmallDem, {"--strain-end", "1e6", "--sample-strain", "10", "--out", "x.h5"}), 30);
+  // Many grains: refused before their (costly) insertion.
+  const ProcessResult many = run(with(kSmallDem, {"--grains", "1000000", "--max-grain-steps", "1e6", "--out", "x.h5"}), 30);
+  EXPECT_EQ(many.exitCode, 2) << many.err;
+  EXPECT_LT(many.seconds, 10.0);
   EXPECT_EQ(costly.exitCode, 2) << costly.err;
-  EXPECT_EQ(firstLine(costly.err).rfind("granlc dem: error: max-steps: must be >=", 0), 0u) << costly.err;
+  EXPECT_EQ(firstLine(costly.err).rfind("granlc dem: error: max-grain-steps: must be >=", 0), 0u) << costly.err;
 }
 
 TEST_F(Faults, Case09TheStepLimitStopsARunThatResumesBitwise) {
   ASSERT_EQ(run(with(kSmallDem, {"--out", "ref.h5"})).exitCode, 0);
-  // The shear alone needs 2382 steps (accepted); the compression before it takes more than 18.
-  const ProcessResult limited = run(with(kSmallDem, {"--max-steps", "2400", "--out", "run.h5"}));
+  // The shear alone needs 100 x 2382 grain-steps (accepted); the compression before it takes
+  // more than 18 steps.
+  const ProcessResult limited = run(with(kSmallDem, {"--max-grain-steps", "240000", "--out", "run.h5"}));
   EXPECT_EQ(limited.exitCode, 3) << limited.err;
-  EXPECT_NE(limited.err.find("reached max-steps = 2400"), std::string::npos) << limited.err;
+  EXPECT_NE(limited.err.find("reached max-grain-steps = 240000"), std::string::npos) << limited.err;
   EXPECT_FALSE(fs::exists(path("run.h5")));
   ASSERT_TRUE(fs::exists(path("run.h5.checkpoint.h5")));
   const ProcessResult resumed = run(with(kSmallDem, {"--resume", "run.h5.checkpoint.h5", "--out", "run.h5"}));
