@@ -87,22 +87,6 @@ void DemSimulation::requireRoomForNeighbourCutoff(const Particles& p) const {
                        std::to_string(config_.grains));
 }
 
-// A given dt must stay below half the smaller of the Rayleigh and Hertz times of the smallest
-// grain (the bound of dt-fraction): above it the contacts are not resolved and the state
-// blows up within a few steps.
-void DemSimulation::requireStableTimeStep(const Particles& p, const Vec3& L, double rmin) const {
-  const double vref = std::max(shearRate_ * L.y(), std::sqrt(config_.pressure));
-  const double density = p.shaped() ? p.mass[0] / p.shape[0].volume()
-                                    : p.mass[0] / (4.0 / 3.0 * std::numbers::pi * std::pow(p.radius[0], 3));
-  const double limit = TimeStep::automatic(0.5, rmin, density, config_.youngsModulus(), config_.poisson, vref);
-  if (!(config_.dt <= limit))
-    throw ParameterError("dt",
-                         fmt::format("0 (automatic) or <= {:.4g} (half the smaller of the Rayleigh and Hertz times "
-                                     "of the smallest grain)",
-                                     limit),
-                         fmt::format("{}", config_.dt));
-}
-
 // The cost limit (README.md "Contract"): the shear alone, in grain-steps, must fit into
 // max-grain-steps.
 void DemSimulation::requireAffordable(double dt, std::size_t grains) const {
@@ -135,15 +119,21 @@ double DemSimulation::ratesAndTimeStep(const Particles& p, const Vec3& L) {
                                      std::sqrt(config_.pressure) / diameter_),
                          fmt::format("{}", config_.shear_rate));
   const double rmin = smallestRadius(p);
-  double dt = config_.dt;
-  if (dt == 0.0) {
-    const double vref = std::max(shearRate_ * L.y(), std::sqrt(config_.pressure));
-    const double density = p.shaped() ? p.mass[0] / p.shape[0].volume()
-                                      : p.mass[0] / (4.0 / 3.0 * std::numbers::pi * std::pow(p.radius[0], 3));
-    dt = TimeStep::automatic(config_.dt_fraction, rmin, density, config_.youngsModulus(), config_.poisson, vref);
-  } else {
-    requireStableTimeStep(p, L, rmin);
-  }
+  const double vref = std::max(shearRate_ * L.y(), std::sqrt(config_.pressure));
+  const double density = p.shaped() ? p.mass[0] / p.shape[0].volume()
+                                    : p.mass[0] / (4.0 / 3.0 * std::numbers::pi * std::pow(p.radius[0], 3));
+  const auto timeStep = [&](double fraction) {
+    return TimeStep::automatic(fraction, rmin, density, config_.youngsModulus(), config_.poisson, vref);
+  };
+  const double dt = config_.dt == 0.0 ? timeStep(config_.dt_fraction) : config_.dt;
+  // A given dt must stay below half the smaller of the Rayleigh and Hertz times (the bound of
+  // dt-fraction): above it the contacts are not resolved and the state blows up.
+  if (config_.dt != 0.0 && !(config_.dt <= timeStep(0.5)))
+    throw ParameterError("dt",
+                         fmt::format("0 (automatic) or <= {:.4g} (half the smaller of the Rayleigh and Hertz times "
+                                     "of the smallest grain)",
+                                     timeStep(0.5)),
+                         fmt::format("{}", config_.dt));
   requireAffordable(dt, p.size());
   return dt;
 }

@@ -102,7 +102,6 @@ class DemSimulation {
  private:
   void setupCommon();
   void requireRoomForNeighbourCutoff(const Particles& p) const;
-  void requireStableTimeStep(const Particles& p, const Vec3& L, double rmin) const;
   void requireAffordable(double dt, std::size_t grains) const;
   double ratesAndTimeStep(const Particles& p, const Vec3& L);
   void beginShear();

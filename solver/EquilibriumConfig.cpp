@@ -24,7 +24,7 @@ void EquilibriumConfig::describe(ParameterSet& ps) {
          "(empty: computed as U_l = -F(phi) B_l)",
          Range::closed(-kMaxStericStrength, kMaxStericStrength));
   ps.add("lmax", lmax, "1", "highest Legendre degree of the gaussian-overlap kernel", Range::atLeast(2)).even_only = true;
-  ps.add("bins", bins, "1", "polar-angle bins on [0, 90] deg for f_bar and f_tilde", Range::atLeast(1));
+  ps.add("bins", bins, "1", "polar-angle bins on [0, 90] deg for f_bar and f_tilde", Range::closed(1, 10000));
 }
 
 KernelKind EquilibriumConfig::resolvedKernel() const {
@@ -39,7 +39,7 @@ void EquilibriumConfig::validate() const {
     throw ParameterError("alpha", fmt::format("in [1, {}]", kMaxAspectRatio), fmt::format("{}", alpha));
   if (!(phi > 0.0 && phi < 1.0)) throw ParameterError("phi", "in (0, 1)", fmt::format("{}", phi));
   if (lmax < 2 || lmax % 2 != 0) throw ParameterError("lmax", "an even integer >= 2", std::to_string(lmax));
-  if (bins < 1) throw ParameterError("bins", ">= 1", std::to_string(bins));
+  if (bins < 1 || bins > 10000) throw ParameterError("bins", "in [1, 10000]", std::to_string(bins));
   for (const double v : u)
     if (!(std::abs(v) <= kMaxStericStrength))
       throw ParameterError("u", fmt::format("a list of numbers, each in [-{0}, {0}]", kMaxStericStrength),

@@ -7,8 +7,9 @@
 // base invocation plus `--key V` for V in a fixed set of hostile spellings: nan, NaN, ±inf,
 // 0, -0, 0.0, ±1e-320, 4.9e-324, ±1e308, 1e400, 0x10, 0x1p3, " 1", "1 ", "", "1e", "+",
 // "--", "1,2", -1, 1e-300, 9e15, 1e6; ints also 2^31, -2^31-1, 1.5, 2^31-1, 2^63, 1e5, 1e6;
-// lists also "1,nan", ",", "1,,2", "[1,2]", "1e400,1". dem always gets --max-steps 20000
-// (its cost limit), also through sweep's --dem-args. Each run gets its own fresh directory
+// lists also "1,nan", ",", "1,,2", "[1,2]", "1e400,1". dem always gets its cost limit,
+// also through sweep's --dem-args: --max-steps 20000 when dem has that key, else
+// --max-grain-steps 2000000 (the same for the base's 100 grains) when it has that one. Each run gets its own fresh directory
 // and output path. The contract checked (README "Exit status"):
 //   * the run ends (safety timeout 120 s; after the first hang 25 s) and takes at most
 //     20 s: the cost limits, not the timeout, must bound it;
@@ -257,7 +258,8 @@ class Fixtures {
   bool ok() const { return error_.empty(); }
   const std::string& error() const { return error_; }
   const fs::path& dir() const { return dir_; }
-  bool demHasMaxSteps() const { return demMaxSteps_; }
+  // The cost-limit flag given to every dem run ("" if dem has none).
+  const std::vector<std::string>& demCostLimit() const { return demCostLimit_; }
   double setupSeconds() const { return setupSeconds_; }
 
   // The base invocations, in the order fuzzed.
@@ -268,9 +270,9 @@ class Fixtures {
     std::vector<std::string> dem = {"--shape",        "sphere", "--grains",     "100", "--phi-insert", "0.55",
                                     "--compress-tol", "0.2",    "--strain-end", "0.1", "--strain-stats", "0",
                                     "--snapshots",    "5",      "--quiet"};
-    if (demMaxSteps_) dem.insert(dem.end(), {"--max-steps", "20000"});
+    dem.insert(dem.end(), demCostLimit_.begin(), demCostLimit_.end());
     std::string demArgs = "--phi-insert 0.55 --compress-tol 0.2";
-    if (demMaxSteps_) demArgs += " --max-steps 20000";
+    for (const auto& a : demCostLimit_) demArgs += " " + a;
     std::vector<std::string> calibrate;
     for (const char* mu : {"0", "0.001", "0.01", "0.1", "1", "10"})
       calibrate.push_back(d + "/fx/dem_a2_mu" + mu + ".h5");
@@ -335,13 +337,16 @@ class Fixtures {
       return;
     }
     const ProcessResult pc = granlc({"dem", "--print-config"}, options(dir_));
-    demMaxSteps_ = pc.out.find("\nmax-steps = ") != std::string::npos;
+    if (pc.out.find("\nmax-steps = ") != std::string::npos)
+      demCostLimit_ = {"--max-steps", "20000"};
+    else if (pc.out.find("\nmax-grain-steps = ") != std::string::npos)
+      demCostLimit_ = {"--max-grain-steps", "2000000"};
     setupSeconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
 
   fs::path dir_;
   std::string error_;
-  bool demMaxSteps_ = false;
+  std::vector<std::string> demCostLimit_;
   double setupSeconds_ = 0;
 };
 
@@ -350,7 +355,7 @@ class Fixtures {
 // not below kLaterTimeout); runs beyond it are skipped, counted and reported.
 std::chrono::steady_clock::time_point g_start = std::chrono::steady_clock::now();
 int g_skipped = 0;
-double g_budget = 540;
+double g_budget = 560;
 
 void startBudget(double defaultSeconds) {
   g_start = std::chrono::steady_clock::now();
@@ -376,8 +381,8 @@ class Fuzzer {
  public:
   explicit Fuzzer(const fs::path& root) : root_(root) {}
 
-  // Runs the base invocation of `spec` with `extra` flags appended (a flag already in the
-  // base is replaced), checks the contract, records violations; returns the result.
+  // Runs the base invocation of `spec` plus `--key value` (a key already in the base is
+  // replaced; key "" runs the base alone), checks the contract, records the violations.
   ProcessResult run(const CommandSpec& spec, const std::string& key, const std::string& value) {
     // The safety timeout; after kHangBudget hangs a shorter one (still > kSlowRun, so a
     // hang is still reported) keeps the whole test within ctest's limit.
@@ -430,7 +435,7 @@ class Fuzzer {
     if (r.exitCode >= 0) {  // nothing else is left in the run's directory
       std::set<std::string> allowed{spec.outName};
       if (spec.csvBeside && r.exitCode == 0) allowed.insert(fs::path(spec.outName).replace_extension(".csv").string());
-      // dem keeps its checkpoint when it stops (exit 130) or reaches max-steps (exit 3).
+      // dem keeps its checkpoint when it stops (exit 130) or reaches its cost limit (exit 3).
       if (spec.name == "dem" && (r.exitCode == 3 || r.exitCode == 130)) allowed.insert(spec.outName + ".checkpoint.h5");
       if (spec.name == "sweep") allowed.insert("runs");  // the sweep's own run directory (--dir)
       std::string stray;
@@ -612,7 +617,10 @@ Picks sampleValues(const CommandSpec&, const std::vector<Param>& params) {
 TEST(FaultFuzz, EveryNumericFlagOfEveryCommand) {
   Fixtures& fx = Fixtures::get();
   ASSERT_TRUE(fx.ok()) << fx.error();
-  if (!fx.demHasMaxSteps()) std::printf("[fault-fuzz] note: dem has no max-steps parameter yet; running without it\n");
+  if (fx.demCostLimit().empty())
+    std::printf("[fault-fuzz] note: dem has no cost-limit parameter (max-steps, max-grain-steps); running without it\n");
+  else
+    std::printf("[fault-fuzz] dem cost limit: %s %s\n", fx.demCostLimit()[0].c_str(), fx.demCostLimit()[1].c_str());
   const auto t0 = std::chrono::steady_clock::now();
   startBudget(560);
   const fs::path root = makeTempDir("granlc-fault-fuzz-runs");

@@ -266,12 +266,12 @@ Outcome interruptAndFinish(const Reference& ref, const fs::path& dir, int sig, i
   const fs::path out = dir / "run.h5", ck = dir / "run.h5.checkpoint.h5";
   std::mt19937 rng(seed);
   // Kill targets, as sorted fractions of the whole run's steps: the first tenth of the
-  // interruptions within the first 0.1 s of a session (at a fresh start: before the first
+  // interruptions within the first 0.06 s of a session (at a fresh start: before the first
   // checkpoint is written), a third of the rest in relaxation + compression, the others in
   // the shear.
   const int early = count / 10, inCompression = (count - early) / 3;
   const double fc = ref.compressionFraction;
-  std::uniform_real_distribution<double> compression(0.0, fc), shear(fc, 0.97), earlyDelay(0.0, 0.1);
+  std::uniform_real_distribution<double> compression(0.0, fc), shear(fc, 0.97), earlyDelay(0.0, 0.06);
   std::vector<double> targets;
   for (int k = 0; k < count - early; ++k) targets.push_back(k < inCompression ? compression(rng) : shear(rng));
   std::sort(targets.begin(), targets.end());
