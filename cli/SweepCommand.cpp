@@ -4,7 +4,7 @@
 // Design: every grid point is run by spawning this same executable (/proc/self/exe) as
 // `granlc dem ... --out <dir>/alpha<a>_mu<m>.h5 --quiet` (a separate process per point: a
 // crash or kill of one run cannot corrupt the sweep, and `granlc dem` writes its file
-// atomically). Under mpirun (OMPI_COMM_WORLD_SIZE / PMI_SIZE set) MPI is initialised and
+// atomically; its stderr goes to <file>.log, removed when empty). Under mpirun (OMPI_COMM_WORLD_SIZE / PMI_SIZE set) MPI is initialised and
 // rank r runs the points i with i mod K = r; without it one process runs them all in turn.
 // Before any run every point's configuration (the grid keys, then --dem-args, which may not
 // set a grid key) is checked, and each existing file in --dir is judged
@@ -27,6 +27,8 @@
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
+
+#include <fcntl.h>
 
 #include <cerrno>
 #include <csignal>
@@ -124,14 +126,19 @@ class SweepSignals {
   struct sigaction oldInt_ {}, oldTerm_ {};
 };
 
-// Runs argv, returns the exit status (or 128 + signal); a signal to the sweep is passed on.
-int spawnAndWait(const std::vector<std::string>& args) {
+// Runs argv with its stderr in `log`, returns the exit status (or 128 + signal); a signal to
+// the sweep is passed on.
+int spawnAndWait(const std::vector<std::string>& args, const std::string& log) {
   std::vector<char*> argv;
   for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   pid_t pid = 0;
-  if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0)
-    throw granlc::InputError("sweep: cannot start " + args[0]);
+  const int spawned = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (spawned != 0) throw granlc::InputError("sweep: cannot start " + args[0]);
   int status = 0;
   bool forwarded = false;
   while (true) {
@@ -147,6 +154,14 @@ int spawnAndWait(const std::vector<std::string>& args) {
   }
   if (WIFEXITED(status)) return WEXITSTATUS(status);
   return 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+}
+
+// The first error line of a point's log ("granlc dem: error: ..."), or "".
+std::string firstError(const std::string& log) {
+  std::ifstream in(log);
+  for (std::string line; std::getline(in, line);)
+    if (line.find(" error: ") != std::string::npos || line.find("interrupted: ") != std::string::npos) return line;
+  return {};
 }
 
 bool underMpirun() {
@@ -362,7 +377,10 @@ void SweepCommand::sweep(granlc::cli::CommandContext& ctx, granlc::io::H5Output*
     progress.update("sweep: point", handled, mine.size(), fmt::format("(now alpha {:g}, mu {:g})", p.alpha, p.mu),
                     perPoint >= 0.0 ? perPoint * static_cast<double>(mine.size() - handled) : -1.0);
     const double t0 = progress.elapsedSeconds();
-    const int st = spawnAndWait(demCommand(t));
+    const std::string log = p.file + ".log";  // the point's stderr (warnings, errors)
+    const int st = spawnAndWait(demCommand(t), log);
+    std::error_code logEc;
+    if (fs::is_regular_file(log, logEc) && fs::file_size(log, logEc) == 0) fs::remove(log, logEc);
     runSeconds += progress.elapsedSeconds() - t0;
     ++handled;
     if (gSweepSignal != 0 || st == 130) {
@@ -378,7 +396,8 @@ void SweepCommand::sweep(granlc::cli::CommandContext& ctx, granlc::io::H5Output*
     } else {
       ++failed;
       if (st == 2) ++refused;
-      failures += fmt::format("{} (exit {}); ", p.file, st);
+      const std::string why = firstError(log);
+      failures += fmt::format("{} (exit {}{}); ", p.file, st, why.empty() ? std::string() : ": " + why);
     }
   }
   if (progress.enabled()) {

@@ -6,6 +6,9 @@
 // round(width·dpi) × round(height·dpi).
 #include <nlohmann/json.hpp>
 
+#include <fmt/format.h>
+
+#include "core/Error.hpp"
 #include "core/ParameterSet.hpp"
 
 namespace granlc::cli::plot {
@@ -17,10 +20,14 @@ struct FigureSize {
 
   void describe(ParameterSet& ps) {
     ps.add("width", width, "in", "figure width (3.4 in = one paper column)", Range::closed(1.0, 20.0));
-    ps.add("height", height, "in", "figure height (0 = the figure's default)", Range::closed(0.0, 20.0));
+    ps.add("height", height, "in", "figure height (0 = the figure's default; else >= 1)", Range::closed(0.0, 20.0));
     ps.add("dpi", dpi, "1", "resolution of PNG output, pixels per inch", Range::closed(30.0, 1200.0));
   }
+  // The job's size, after the check the range cannot say: a height is 0 or at least 1 in (a
+  // smaller one leaves no room for the axes and matplotlib fails).
   void addTo(nlohmann::json& job) const {
+    if (height != 0.0 && height < 1.0)
+      throw ParameterError("height", "0 (the figure's default) or in [1, 20]", fmt::format("{}", height));
     job["width"] = width;
     job["height"] = height;
     job["dpi"] = dpi;
