@@ -351,8 +351,13 @@ void SweepCommand::sweep(granlc::cli::CommandContext& ctx, granlc::io::H5Output*
   std::vector<SweepPoint> mine;
   if (cfg_.point >= 0) mine = {plan.points()[static_cast<std::size_t>(cfg_.point)]};
   else mine = plan.pointsOfRank(rank, size);
+  // Every rank judges every point, so that a conflict stops all ranks alike (no rank left
+  // waiting for another at the reduction below); each then runs its own points.
   std::vector<std::string> planWarnings;
-  const std::vector<Task> tasks = tasksOf(mine, planWarnings);
+  std::vector<Task> tasks;
+  for (Task& t : tasksOf(plan.points(), planWarnings))
+    for (const SweepPoint& m : mine)
+      if (m.index == t.point.index) tasks.push_back(std::move(t));
   long ran = 0, skipped = 0, failed = 0, refused = 0;
   std::string failures;
   // On a terminal the progress line replaces the per-point log lines (rank 0 only).
