@@ -42,18 +42,12 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <memory>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "tests/support/Subprocess.hpp"
-
-#ifndef GRANLC_BINARY
-#define GRANLC_BINARY "/work/main/build/granlc"
-#endif
-#ifndef GRANLC_SOURCE_DIR
-#define GRANLC_SOURCE_DIR "/work/main"
-#endif
 
 namespace {
 
@@ -614,6 +608,29 @@ Picks sampleValues(const CommandSpec&, const std::vector<Param>& params) {
 
 }  // namespace
 
+// One campaign: every command's base invocation and the picked runs, in a fresh directory
+// under a wall-time budget.
+struct Campaign {
+  std::unique_ptr<Fuzzer> fuzzer;
+  std::vector<std::string> problems;
+  double seconds = 0.0;
+};
+
+using Picker = Picks (*)(const CommandSpec&, const std::vector<Param>&);
+
+Campaign runCampaign(Picker pick, double budgetSeconds, const std::string& stem) {
+  const auto t0 = std::chrono::steady_clock::now();
+  startBudget(budgetSeconds);
+  const fs::path root = makeTempDir(stem);
+  Campaign c;
+  c.fuzzer = std::make_unique<Fuzzer>(root);
+  fuzzAll(*c.fuzzer, pick, c.problems);
+  std::error_code ec;
+  fs::remove_all(root, ec);
+  c.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return c;
+}
+
 TEST(FaultFuzz, EveryNumericFlagOfEveryCommand) {
   Fixtures& fx = Fixtures::get();
   ASSERT_TRUE(fx.ok()) << fx.error();
@@ -621,23 +638,16 @@ TEST(FaultFuzz, EveryNumericFlagOfEveryCommand) {
     std::printf("[fault-fuzz] note: dem has no cost-limit parameter (max-steps, max-grain-steps); running without it\n");
   else
     std::printf("[fault-fuzz] dem cost limit: %s %s\n", fx.demCostLimit()[0].c_str(), fx.demCostLimit()[1].c_str());
-  const auto t0 = std::chrono::steady_clock::now();
-  startBudget(560);
-  const fs::path root = makeTempDir("granlc-fault-fuzz-runs");
-  Fuzzer fz(root);
-  std::vector<std::string> problems;
-  fuzzAll(fz, allValues, problems);
-  std::error_code ec;
-  fs::remove_all(root, ec);
-  const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::printf("[fault-fuzz] %d runs in %.0f s (fixtures %.0f s), %zu violations, %d rebuild retries\n", fz.runs(), sec,
-              fx.setupSeconds(), fz.violations().size(), g_rebuildRetries);
+  const Campaign c = runCampaign(allValues, 560, "granlc-fault-fuzz-runs");
+  const Fuzzer& fz = *c.fuzzer;
+  std::printf("[fault-fuzz] %d runs in %.0f s (fixtures %.0f s), %zu violations, %d rebuild retries\n", fz.runs(),
+              c.seconds, fx.setupSeconds(), fz.violations().size(), g_rebuildRetries);
   for (const auto& [k, n] : fz.outcomes()) std::printf("[fault-fuzz]   %-45s %d\n", k.c_str(), n);
   std::printf("[fault-fuzz] slowest runs:\n");
   for (const auto& [t, line] : fz.slowest()) std::printf("[fault-fuzz]   %6.1f s  %s\n", t, line.c_str());
   const std::string rep = fz.report();
   writeLog(rep);
-  for (const auto& p : problems) ADD_FAILURE() << p;
+  for (const auto& p : c.problems) ADD_FAILURE() << p;
   EXPECT_EQ(g_skipped, 0) << g_skipped << " runs skipped: the time budget of " << g_budget
                           << " s (GRANLC_FUZZ_BUDGET) was used up (hangs? a loaded machine?)";
   if (selectedCommands().empty()) {
@@ -649,16 +659,9 @@ TEST(FaultFuzz, EveryNumericFlagOfEveryCommand) {
 TEST(FaultFuzzSample, OneValueClassPerCommand) {
   Fixtures& fx = Fixtures::get();
   ASSERT_TRUE(fx.ok()) << fx.error();
-  const auto t0 = std::chrono::steady_clock::now();
-  startBudget(120);
-  const fs::path root = makeTempDir("granlc-fault-fuzz-sample");
-  Fuzzer fz(root);
-  std::vector<std::string> problems;
-  fuzzAll(fz, sampleValues, problems);
-  std::error_code ec;
-  fs::remove_all(root, ec);
-  const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::printf("[fault-fuzz-sample] %d runs in %.1f s (fixtures %.1f s)\n", fz.runs(), sec, fx.setupSeconds());
-  for (const auto& p : problems) ADD_FAILURE() << p;
-  EXPECT_TRUE(fz.violations().empty()) << fz.report();
+  const Campaign c = runCampaign(sampleValues, 120, "granlc-fault-fuzz-sample");
+  std::printf("[fault-fuzz-sample] %d runs in %.1f s (fixtures %.1f s)\n", c.fuzzer->runs(), c.seconds,
+              fx.setupSeconds());
+  for (const auto& p : c.problems) ADD_FAILURE() << p;
+  EXPECT_TRUE(c.fuzzer->violations().empty()) << c.fuzzer->report();
 }

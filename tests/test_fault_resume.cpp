@@ -34,13 +34,6 @@
 
 #include "tests/support/Subprocess.hpp"
 
-#ifndef GRANLC_BINARY
-#define GRANLC_BINARY "/work/main/build/granlc"
-#endif
-#ifndef GRANLC_SOURCE_DIR
-#define GRANLC_SOURCE_DIR "/work/main"
-#endif
-
 namespace {
 
 namespace fs = std::filesystem;
