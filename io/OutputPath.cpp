@@ -76,6 +76,14 @@ void checkOutput(const std::string& path, const std::string& what, const std::ve
   }
 }
 
+bool samePath(const std::string& a, const std::string& b) {
+  std::error_code ec;
+  const fs::path pa = fs::absolute(a, ec).lexically_normal(), pb = fs::absolute(b, ec).lexically_normal();
+  if (pa == pb) return true;
+  struct stat sa {}, sb {};
+  return ::stat(a.c_str(), &sa) == 0 && ::stat(b.c_str(), &sb) == 0 && sameFile(sa, sb);
+}
+
 std::string temporaryName(const std::string& path) {
   return path + ".tmp." + std::to_string(static_cast<long>(::getpid()));
 }

@@ -24,6 +24,9 @@ namespace granlc::io {
 
 void checkOutput(const std::string& path, const std::string& what, const std::vector<std::string>& inputs = {});
 
+// Whether two names are one file: the same absolute normalised path, or the same inode.
+bool samePath(const std::string& a, const std::string& b);
+
 // `<path>.tmp.<pid>` of this process.
 std::string temporaryName(const std::string& path);
 // Removes `<path>.tmp.<pid>` left by processes that no longer exist (never this process's).

@@ -429,6 +429,10 @@ TEST_F(Faults, Case06AnOutputNeverReplacesAnInput) {
   EXPECT_EQ(jsd.exitCode, 2) << jsd.err;
   const ProcessResult resume = run(with(kSmallDem, {"--resume", "run.h5", "--out", "run.h5"}));
   EXPECT_EQ(resume.exitCode, 2) << resume.err;
+  // Two outputs of one run that are one file.
+  const ProcessResult same = run(with(kSmallDem, {"--checkpoint", "./new.h5", "--out", "new.h5"}));
+  EXPECT_EQ(same.exitCode, 2) << same.err;
+  EXPECT_NE(same.err.find("checkpoint: './new.h5' is also the out file of this run"), std::string::npos) << same.err;
   EXPECT_EQ(bytes(path("run.h5")), before);
 }
 

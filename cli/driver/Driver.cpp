@@ -164,7 +164,13 @@ void printWarnings(const nlohmann::json& summary, const std::string& prefix, std
 std::vector<io::OutputLock::Ptr> claimOutputs(const Command& cmd, const std::string& outFile) {
   const std::vector<std::string> inputs = cmd.inputs();
   const std::vector<OutputFile> outputs = cmd.outputs(outFile);
-  for (const OutputFile& o : outputs) io::checkOutput(o.path, o.what, o.mayBeInput ? std::vector<std::string>{} : inputs);
+  for (std::size_t i = 0; i < outputs.size(); ++i) {
+    const OutputFile& o = outputs[i];
+    io::checkOutput(o.path, o.what, o.mayBeInput ? std::vector<std::string>{} : inputs);
+    for (std::size_t j = 0; j < i; ++j)
+      if (io::samePath(o.path, outputs[j].path))
+        throw InputError(o.what + ": '" + o.path + "' is also the " + outputs[j].what + " file of this run");
+  }
   std::vector<io::OutputLock::Ptr> locks;
   for (const OutputFile& o : outputs) locks.push_back(std::make_unique<io::OutputLock>(o.path, o.what));
   return locks;
