@@ -88,6 +88,9 @@ class Command {
   // Every file the run reads: no output may be one of them (same device and inode).
   virtual std::vector<std::string> inputs() const { return {}; }
   virtual void run(RunContext& ctx) = 0;
+  // Called by the front end once the result file is in place (after the commit): what may
+  // only be removed when the result is safe (a dem run's checkpoints) is removed here.
+  virtual void afterCommit() {}
   virtual void runWithoutResultFile(CommandContext& /*ctx*/) {
     throw std::logic_error("command '" + name() + "' writes no result file but has no runWithoutResultFile()");
   }

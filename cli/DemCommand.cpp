@@ -11,7 +11,8 @@
 // Checkpoints: SIGINT/SIGTERM (and stop-after-steps) write the checkpoint and stop with
 // status 130 without an output file; periodic checkpoints every checkpoint-interval wall
 // seconds; --resume FILE continues bit for bit (same build and thread count). The
-// checkpoint written by a run is removed when that run finishes.
+// checkpoint written by a run, and the one it resumed from, are removed once its result is
+// committed.
 
 #include <csignal>
 #include <chrono>
@@ -90,8 +91,14 @@ class DemCommand final : public granlc::cli::Command {
   }
   std::vector<std::string> inputs() const override { return {config_.resume, config_.read_data}; }
   void run(granlc::cli::RunContext& ctx) override;
+  void afterCommit() override {
+    std::error_code ec;
+    for (const std::string& f : finishedCheckpoints_)
+      if (!f.empty()) std::filesystem::remove(f, ec);
+  }
 
  private:
+  std::vector<std::string> finishedCheckpoints_;
   std::string checkpointPath(const std::string& out) const {
     return config_.checkpoint.empty() ? out + ".checkpoint.h5" : config_.checkpoint;
   }
@@ -209,10 +216,9 @@ void DemCommand::run(granlc::cli::RunContext& ctx) {
   say(fmt::format("granlc dem: {} steps in {:.1f} s ({:.0f} steps/s), strain {:.3f}, phi {:.4f}, {} neighbour builds",
                   sessionSteps, wall, static_cast<double>(sessionSteps) / wall, sim->strain(), sim->packingFraction(),
                   sim->engine().builds()));
-  // The run is complete: its checkpoint, and the one it resumed from, are no longer needed.
-  std::error_code ec;
-  fs::remove(ckPath, ec);
-  if (!config_.resume.empty()) fs::remove(config_.resume, ec);
+  // The run is complete: its checkpoint, and the one it resumed from, go once the result is
+  // committed (afterCommit).
+  finishedCheckpoints_ = {ckPath, config_.resume};
 }
 
 }  // namespace

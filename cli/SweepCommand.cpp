@@ -35,6 +35,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <ctime>
+#include <memory>
 #include <filesystem>
 #include <fstream>
 #include <ostream>
@@ -49,6 +50,7 @@
 #include "core/Error.hpp"
 #include "core/ParameterSet.hpp"
 #include "io/H5Output.hpp"
+#include "io/OutputPath.hpp"
 
 extern char** environ;
 
@@ -134,7 +136,8 @@ int spawnAndWait(const std::vector<std::string>& args, const std::string& log) {
   argv.push_back(nullptr);
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_NOFOLLOW,
+                                   0644);
   pid_t pid = 0;
   const int spawned = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
@@ -358,6 +361,9 @@ void SweepCommand::sweep(granlc::cli::CommandContext& ctx, granlc::io::H5Output*
   for (Task& t : tasksOf(plan.points(), planWarnings))
     for (const SweepPoint& m : mine)
       if (m.index == t.point.index) tasks.push_back(std::move(t));
+  for (const std::string& w : planWarnings)  // now, not only in a summary at the end
+    if (rank == 0 && ctx.progressStream != nullptr) *ctx.progressStream << "granlc sweep: warning: " << w << std::endl;
+  ctx.summary["plan_warnings"] = planWarnings;
   long ran = 0, skipped = 0, failed = 0, refused = 0;
   std::string failures;
   // On a terminal the progress line replaces the per-point log lines (rank 0 only).
@@ -365,8 +371,15 @@ void SweepCommand::sweep(granlc::cli::CommandContext& ctx, granlc::io::H5Output*
   const bool logPoints = !ctx.quiet && !progress.enabled();
   double runSeconds = 0.0;
   std::size_t handled = 0;
-  const SweepSignals signals;
+  auto signals = std::make_unique<SweepSignals>();  // for the runs only (released after the loop)
   for (const Task& t : tasks) {
+    if (gSweepSignal != 0) {
+      progress.finish();
+      if (mpi) MPI_Abort(MPI_COMM_WORLD, 130);
+      throw granlc::cli::Interrupted(fmt::format(
+          "sweep stopped before point {} ({}); run the same sweep command again to continue", t.point.index,
+          t.point.file));
+    }
     const SweepPoint& p = t.point;
     if (t.action == Task::Action::Skip) {
       ++skipped;
@@ -383,6 +396,7 @@ void SweepCommand::sweep(granlc::cli::CommandContext& ctx, granlc::io::H5Output*
                     perPoint >= 0.0 ? perPoint * static_cast<double>(mine.size() - handled) : -1.0);
     const double t0 = progress.elapsedSeconds();
     const std::string log = p.file + ".log";  // the point's stderr (warnings, errors)
+    granlc::io::checkOutput(log, "dir");
     const int st = spawnAndWait(demCommand(t), log);
     std::error_code logEc;
     if (fs::is_regular_file(log, logEc) && fs::file_size(log, logEc) == 0) fs::remove(log, logEc);
@@ -405,14 +419,15 @@ void SweepCommand::sweep(granlc::cli::CommandContext& ctx, granlc::io::H5Output*
       failures += fmt::format("{} (exit {}{}); ", p.file, st, why.empty() ? std::string() : ": " + why);
     }
   }
+  signals.reset();  // a signal from here on (reduction, calibration) ends the process as usual
   if (progress.enabled()) {
     progress.update("sweep: point", handled, mine.size(), "done", 0.0);
     progress.finish();
   }
-  long totals[3] = {ran, skipped, failed};
+  long totals[4] = {ran, skipped, failed, refused};
   if (mpi) {
-    long local[3] = {ran, skipped, failed};
-    MPI_Allreduce(local, totals, 3, MPI_LONG, MPI_SUM, MPI_COMM_WORLD);
+    long local[4] = {ran, skipped, failed, refused};
+    MPI_Allreduce(local, totals, 4, MPI_LONG, MPI_SUM, MPI_COMM_WORLD);
     if (rank != 0) {
       // Only rank 0 writes --out; this rank reports its own points and finishes.
       MPI_Finalize();
@@ -449,14 +464,13 @@ void SweepCommand::sweep(granlc::cli::CommandContext& ctx, granlc::io::H5Output*
   ctx.log << fmt::format("sweep: {} points on {} rank(s): {} run, {} skipped (finished earlier), {} failed\n",
                          plan.points().size(), size, totals[0], totals[1], totals[2]);
   nlohmann::json warnings = nlohmann::json::array();
-  for (const auto& w : planWarnings) warnings.push_back(w);
   if (mpi) MPI_Finalize();
   if (totals[2] > 0) {
     // A point refused by granlc dem (exit 2) is an input error of the sweep; any other
     // failure a numerical one.
     const std::string what = fmt::format("sweep: {} point(s) failed{}", totals[2],
                                          failures.empty() ? std::string() : ": " + failures);
-    if (refused == failed) throw granlc::InputError(what);
+    if (totals[3] == totals[2]) throw granlc::InputError(what);
     throw granlc::NumericalError(what);
   }
   if (cfg_.calibrate && cfg_.point < 0) {

@@ -117,6 +117,7 @@ bool parseDouble(const std::string& text, double& v) {
   const double d = std::strtod(t.c_str(), &end);
   if (end != t.c_str() + t.size() || !std::isfinite(d)) return false;
   if (d != 0.0 && std::abs(d) < std::numeric_limits<double>::min()) return false;
+  if (d == 0.0 && errno == ERANGE) return false;  // "1e-400" underflowed: it is not zero
   v = d;
   return true;
 }
@@ -125,9 +126,11 @@ bool parseDouble(const std::string& text, double& v) {
 std::string numberRemark(const std::string& text) {
   const std::string t = trim(text);
   if (!isDecimal(t)) return t.find_first_of("xX") != std::string::npos ? " (decimal only)" : "";
+  errno = 0;
   const double d = std::strtod(t.c_str(), nullptr);
   if (std::isinf(d)) return " (beyond the double range)";
-  if (d != 0.0 && std::abs(d) < std::numeric_limits<double>::min()) return " (0 or at least 2.2e-308 in magnitude)";
+  if ((d != 0.0 && std::abs(d) < std::numeric_limits<double>::min()) || (d == 0.0 && errno == ERANGE))
+    return " (0 or at least 2.2e-308 in magnitude)";
   return "";
 }
 

@@ -113,7 +113,7 @@ double DemSimulation::ratesAndTimeStep(const Particles& p, const Vec3& L) {
   }
   shearRate_ = config_.shear_rate > 0.0 ? config_.shear_rate
                                         : config_.inertial_number / (diameter_ * std::sqrt(1.0 / config_.pressure));
-  if (config_.shear_rate > 0.0 && shearRate_ * diameter_ / std::sqrt(config_.pressure) > 1.0)
+  if (config_.mode == "stress" && config_.shear_rate > 0.0 && shearRate_ * diameter_ / std::sqrt(config_.pressure) > 1.0)
     throw ParameterError("shear-rate",
                          fmt::format("<= {:.4g} (an inertial number gamma-dot d sqrt(rho/P) <= 1)",
                                      std::sqrt(config_.pressure) / diameter_),

@@ -28,8 +28,11 @@ void LeesEdwardsBox::wrap(Vec3& x, Vec3& v) const {
   // for the engine's state check (dem/StateCheck.hpp) to report.
   if (!std::isfinite(x.y())) return;
   if (std::abs(x.y()) > 8.0 * L_.y()) {
-    const double n = std::floor(x.y() / L_.y());
-    x.y() -= n * L_.y();
+    double r = std::fmod(x.y(), L_.y());  // exact, in (-L_y, L_y)
+    if (r < 0.0) r += L_.y();
+    if (!(r < L_.y())) r = 0.0;
+    const double n = std::round((x.y() - r) / L_.y());  // box heights crossed (approximate for huge y)
+    x.y() = r;
     x.x() -= n * offset_;
     v.x() -= n * velocityJump();
   }

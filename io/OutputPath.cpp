@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <array>
+#include <atomic>
 #include <cerrno>
 #include <csignal>
 #include <cstring>
@@ -108,8 +109,11 @@ void removeStaleTemporaries(const std::string& path) {
 }
 
 OutputLock::OutputLock(const std::string& path, const std::string& what) : lockPath_(path + ".lock") {
+  struct stat ls {};
+  if (::lstat(lockPath_.c_str(), &ls) == 0 && !S_ISREG(ls.st_mode))
+    throw InputError(what + ": cannot write '" + path + "': its lock file '" + lockPath_ + "' is " + kindOf(ls.st_mode));
   for (int attempt = 0; attempt < 5; ++attempt) {
-    const int fd = ::open(lockPath_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    const int fd = ::open(lockPath_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0644);
     if (fd < 0)
       throw InputError(what + ": cannot write '" + path + "': cannot create its lock file '" + lockPath_ +
                        "': " + std::strerror(errno));
@@ -155,6 +159,7 @@ void registerTemporary(const std::string& path) {
   for (std::size_t i = 0; i < kSlots; ++i) {
     if (gUsed[i] != 0) continue;
     std::memcpy(gPaths[i].data(), path.c_str(), path.size() + 1);
+    std::atomic_signal_fence(std::memory_order_release);  // the path is complete before the handler may see it
     gUsed[i] = 1;
     return;
   }

@@ -174,6 +174,11 @@ TEST_F(Faults, Case01SpecialFilesAtOutAreNeverReplaced) {
     }
   }
   EXPECT_EQ(bytes(target), "keep");  // never written through the link
+  // Nor through a link at the output's lock file.
+  fs::create_symlink(target, path("new.h5.lock"));
+  const ProcessResult viaLock = run({"equilibrium", "--quiet", "--out", "new.h5"});
+  EXPECT_EQ(viaLock.exitCode, 2) << viaLock.err;
+  EXPECT_EQ(bytes(target), "keep");
   // (The system's /dev/null is not used here: a broken build under test would replace it.)
 }
 
@@ -215,6 +220,16 @@ TEST(FaultsUnit, Case02WrapOfAHugeOrInfiniteCoordinateEnds) {
     Vec3 x(1.0, y, 1.0), v(0.0, 0.0, 0.0);
     box.wrap(x, v);  // returns (an endless loop before)
     EXPECT_TRUE(std::isfinite(x.y()) || std::isnan(x.x()));
+  }
+  // Box heights that are not powers of two, where y - floor(y/L) L is not exact.
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> height(3.0, 30.0), exponent(20.0, 308.0);
+  for (int k = 0; k < 2000; ++k) {
+    const granlc::dem::LeesEdwardsBox b(Vec3(4.0, height(rng), 4.0), 0.1, 1.3);
+    Vec3 x(1.0, (k % 2 ? -1.0 : 1.0) * std::pow(10.0, exponent(rng)), 1.0), v(0.0, 0.0, 0.0);
+    b.wrap(x, v);
+    EXPECT_GE(x.y(), 0.0);
+    EXPECT_LE(x.y(), b.lengths().y());
   }
   Vec3 x(1.0, std::numeric_limits<double>::infinity(), 1.0), v(0.0, 0.0, 0.0);
   box.wrap(x, v);
@@ -386,7 +401,11 @@ TEST_F(Faults, Case05ASweepStoppedBySigtermContinuesFromTheCheckpoint) {
   RunOptions o;
   o.cwd = dir_;
   child.start(with({binary()}, sweep), o);
-  std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+  // Wait until the point runs (its lock exists), then a little into its shear.
+  const auto t0 = std::chrono::steady_clock::now();
+  while (!fs::exists(path("d/alpha1_mu0.2.h5.lock")) && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60))
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
   ASSERT_TRUE(child.sendSignal(SIGTERM)) << "the sweep ended before it could be stopped";
   const ProcessResult stopped = child.wait();
   EXPECT_EQ(stopped.exitCode, 130) << stopped.describe() << " " << stopped.err;
@@ -429,6 +448,11 @@ TEST_F(Faults, Case06AnOutputNeverReplacesAnInput) {
   EXPECT_EQ(jsd.exitCode, 2) << jsd.err;
   const ProcessResult resume = run(with(kSmallDem, {"--resume", "run.h5", "--out", "run.h5"}));
   EXPECT_EQ(resume.exitCode, 2) << resume.err;
+  // The config file is an input too.
+  std::ofstream(path("c.toml")) << "alpha = 2.0\n";
+  const ProcessResult cfg = run({"equilibrium", "--config", "c.toml", "--quiet", "--out", "c.toml"});
+  EXPECT_EQ(cfg.exitCode, 2) << cfg.err;
+  EXPECT_EQ(bytes(path("c.toml")), "alpha = 2.0\n");
   // Two outputs of one run that are one file.
   const ProcessResult same = run(with(kSmallDem, {"--checkpoint", "./new.h5", "--out", "new.h5"}));
   EXPECT_EQ(same.exitCode, 2) << same.err;
@@ -516,7 +540,11 @@ TEST_F(Faults, Case09TheStepLimitStopsARunThatResumesBitwise) {
 TEST_F(Faults, Case10DrawingCommandsCheckOutBeforeRendering) {
   ASSERT_EQ(run({"solve", "--alpha", "2", "--L", "8", "--quiet", "--out", "s.h5"}).exitCode, 0);
   fs::create_directory(path("ro"));
-  const std::vector<std::string> outs = {"nonexist/p.png", "/sys/p.png", "/proc/p.png"};
+  fs::permissions(path("ro"), fs::perms::owner_read | fs::perms::owner_exec);
+  std::vector<std::string> outs = {"nonexist/p.png", "fifo.png"};
+  ASSERT_EQ(::mkfifo(path("fifo.png").c_str(), 0644), 0);
+  ASSERT_EQ(::mkfifo(path("fifo.html").c_str(), 0644), 0);
+  if (::geteuid() != 0) outs.push_back("ro/p.png");  // root writes anywhere
   for (const std::string& out : outs) {
     const ProcessResult plot = run({"plot", "s.h5", "--kind", "distribution", "--quiet", "--out", out}, 60);
     EXPECT_EQ(plot.exitCode, 2) << out << ": " << plot.err;
@@ -571,7 +599,7 @@ TEST_F(Faults, Case14ADirectoryOrFifoIsNotAConfigFile) {
 }
 
 TEST_F(Faults, Case17NumbersAreDecimal) {
-  for (const char* v : {"0x10", "0X10", "0x1p4", "inf", "nan", "1e400", "1e-320", "16.0.0", "1 6", "e5", "."}) {
+  for (const char* v : {"0x10", "0X10", "0x1p4", "inf", "nan", "1e400", "1e-320", "1e-400", "16.0.0", "1 6", "e5", "."}) {
     const ProcessResult r = run({"solve", "--alpha", v, "--quiet", "--out", "s.h5"});
     EXPECT_EQ(r.exitCode, 2) << v << ": " << r.err;
     EXPECT_EQ(firstLine(r.err).rfind("granlc solve: error: alpha: must be", 0), 0u) << r.err;
@@ -580,6 +608,9 @@ TEST_F(Faults, Case17NumbersAreDecimal) {
     const ProcessResult r = run({"solve", "--L", v, "--quiet", "--out", "s.h5"});
     EXPECT_EQ(r.exitCode, 2) << v << ": " << r.err;
   }
+  // An underflowing value is not silently 0 (which means "automatic" for dem's dt).
+  const ProcessResult dt = run({"dem", "--dt", "1e-400", "--print-config"});
+  EXPECT_EQ(dt.exitCode, 2) << dt.out;
   EXPECT_FALSE(fs::exists(path("s.h5")));
 }
 
@@ -615,12 +646,14 @@ TEST_F(Faults, Case16SigtermLeavesNoTemporaryAndStaleOnesAreCleared) {
       if (!seen) std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
     if (!seen) {
+      // The default solve takes seconds: its temporary must be seen.
+      EXPECT_NE(cmd[0], "solve") << "solve finished before its temporary was seen";
       std::cout << cmd[0] << " finished before its temporary was seen; nothing to interrupt\n";
       continue;
     }
     child.sendSignal(SIGTERM);
     const ProcessResult r = child.wait();
-    EXPECT_TRUE(r.signal == SIGTERM || r.exitCode == 0) << r.describe() << " " << r.err;
+    EXPECT_EQ(r.signal, SIGTERM) << r.describe() << " " << r.err;
     EXPECT_TRUE(entries(cmd.back() + ".tmp.").empty()) << cmd[0];
     EXPECT_TRUE(entries(cmd.back() + ".lock").empty()) << cmd[0];
   }

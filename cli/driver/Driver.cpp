@@ -161,8 +161,10 @@ void printWarnings(const nlohmann::json& summary, const std::string& prefix, std
 }
 
 // Every output of the run checked (io/OutputPath.hpp) and locked before anything runs.
-std::vector<io::OutputLock::Ptr> claimOutputs(const Command& cmd, const std::string& outFile) {
-  const std::vector<std::string> inputs = cmd.inputs();
+std::vector<io::OutputLock::Ptr> claimOutputs(const Command& cmd, const std::string& outFile,
+                                              const std::string& configFile) {
+  std::vector<std::string> inputs = cmd.inputs();
+  inputs.push_back(configFile);
   const std::vector<OutputFile> outputs = cmd.outputs(outFile);
   for (std::size_t i = 0; i < outputs.size(); ++i) {
     const OutputFile& o = outputs[i];
@@ -191,7 +193,7 @@ int execute(CommandEntry& e, std::ostream& out, std::ostream& err) {
   const bool progress = !e.quiet && &err == &std::cerr && stderrIsTerminal();
   CommandContext base{summary, log, e.quiet, e.outFile, &err, progress};
   const bool resultFile = e.command->writesResultFile();
-  const std::vector<io::OutputLock::Ptr> locks = claimOutputs(*e.command, e.outFile);
+  const std::vector<io::OutputLock::Ptr> locks = claimOutputs(*e.command, e.outFile, e.configFile);
   if (resultFile) {
     // Destroyed (temporary file removed) before the caller reports an exception.
     io::H5Output h5(e.outFile);
@@ -199,6 +201,7 @@ int execute(CommandEntry& e, std::ostream& out, std::ostream& err) {
     e.command->run(ctx);
     h5.writeConfig(*e.params);
     h5.commit();
+    e.command->afterCommit();
   } else {
     e.command->runWithoutResultFile(base);
   }
@@ -266,7 +269,8 @@ int runGranlc(int argc, char** argv, std::ostream& out, std::ostream& err,
     app.require_subcommand(1);
     app.footer(
         "Run `granlc <command> --help` for a command's parameters.\n"
-        "Exit status: 0 success, 2 input error, 3 numerical failure, 4 internal error.");
+        "Exit status: 0 success, 2 input error, 3 numerical failure, 130 stopped by a signal (state saved),\n"
+        "4 internal error.");
     for (auto& e : entries) addSubcommand(app, *e);
     try {
       app.parse(argc, argv);

@@ -18,8 +18,10 @@ namespace granlc::cli::sweep {
 namespace {
 
 // Keys of the front end and of the sweep's own bookkeeping: never in dem-args.
-const std::vector<std::string> kManagedKeys = {"out", "config", "json", "quiet", "print-config",
-                                               "help", "version", "resume", "checkpoint"};
+// stop-after-steps would stop every point, dump would make every point write one file.
+const std::vector<std::string> kManagedKeys = {"out",     "config", "json",       "quiet",      "print-config",
+                                               "help",    "version", "resume",    "checkpoint", "stop-after-steps",
+                                               "dump"};
 
 std::vector<std::string> splitWords(const std::string& s) {
   std::vector<std::string> v;
@@ -65,7 +67,7 @@ std::vector<std::pair<std::string, std::string>> demArgPairs(const std::string& 
                        ")");
     }
     if (contains(kManagedKeys, key))
-      throw InputError("dem-args: --" + key + " is set by the sweep for every point (run files in --dir)");
+      throw InputError("dem-args: --" + key + " is not allowed in dem-args (the sweep manages it for every point)");
   }
   return pairs;
 }
@@ -139,9 +141,20 @@ std::vector<std::string> PointConfig::differencesFromRun(const std::string& runF
   return compare(config_, dem::DemSimulation::configMap(recorded), &dem::DemConfig::isSessionKey);
 }
 
+// Only the recorded configuration is read here (a cheap look, on every rank and array task);
+// the resumed run itself verifies the checkpoint's checksum.
 std::vector<std::string> PointConfig::differencesFromCheckpoint(const std::string& checkpointFile) const {
-  const dem::CheckpointData ck = dem::Checkpoint::read(checkpointFile);  // InputError if damaged
-  return compare(config_, ck.config, &dem::DemConfig::isRunControlKey);
+  const io::H5Input in(checkpointFile);  // InputError if it is not HDF5 (damaged)
+  if (!in.hasAttribute("/checkpoint", "format") ||
+      in.attributeString("/checkpoint", "format") != dem::Checkpoint::kFormat)
+    throw InputError(checkpointFile + ": not a granlc dem checkpoint");
+  const std::int64_t version = in.attributeInt("/checkpoint", "format_version");
+  if (version != dem::Checkpoint::kFormatVersion)
+    return {fmt::format("format_version: recorded {}, this granlc reads {}", version, dem::Checkpoint::kFormatVersion)};
+  std::map<std::string, std::string> recorded;
+  for (const std::string& k : in.attributeNames("/checkpoint/config"))
+    recorded[k] = in.attributeString("/checkpoint/config", k);
+  return compare(config_, recorded, &dem::DemConfig::isRunControlKey);
 }
 
 std::string summarize(const std::vector<std::string>& items, std::size_t shown) {
