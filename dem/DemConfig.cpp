@@ -91,8 +91,8 @@ void DemConfig::describe(ParameterSet& ps) {
          "> 0: write the checkpoint and stop after this many steps of this session", Range::atLeast(0));
   ps.add("max-grain-steps", max_grain_steps, "1",
          "cost limit in grains x time steps (one grain-step costs about 0.2-1.3 us on one core): a run whose shear "
-         "needs more is refused before it starts, and a run that reaches it stops with exit 3 (checkpoint kept; "
-         "resume with a larger value)",
+         "alone needs more is refused before it starts, and a run whose steps (compression included) reach it stops "
+         "with exit 3 (checkpoint kept; resume with a larger value)",
          Range::closed(1.0, 1e18));
   measurement.describe(ps, false);
 }
