@@ -28,6 +28,7 @@
 
 #include "cli/Command.hpp"
 #include "cli/driver/ProgressLine.hpp"
+#include "cli/driver/StopSignals.hpp"
 #include "core/Error.hpp"
 #include "core/ParameterSet.hpp"
 #include "dem/Checkpoint.hpp"
@@ -39,8 +40,6 @@
 
 namespace {
 
-volatile std::sig_atomic_t gStopSignal = 0;
-
 const char* stageName(granlc::dem::DemStage s) {
   using granlc::dem::DemStage;
   switch (s) {
@@ -51,28 +50,6 @@ const char* stageName(granlc::dem::DemStage s) {
   }
   return "?";
 }
-
-extern "C" void granlcDemStop(int sig) { gStopSignal = sig; }
-
-// Installs the SIGINT/SIGTERM handlers for the lifetime of the run.
-class SignalGuard {
- public:
-  SignalGuard() {
-    gStopSignal = 0;
-    oldInt_ = std::signal(SIGINT, granlcDemStop);
-    oldTerm_ = std::signal(SIGTERM, granlcDemStop);
-  }
-  ~SignalGuard() {
-    std::signal(SIGINT, oldInt_ == SIG_ERR ? SIG_DFL : oldInt_);
-    std::signal(SIGTERM, oldTerm_ == SIG_ERR ? SIG_DFL : oldTerm_);
-  }
-  SignalGuard(const SignalGuard&) = delete;
-  SignalGuard& operator=(const SignalGuard&) = delete;
-
- private:
-  void (*oldInt_)(int);
-  void (*oldTerm_)(int);
-};
 
 class DemCommand final : public granlc::cli::Command {
  public:
@@ -117,7 +94,7 @@ void DemCommand::run(granlc::cli::RunContext& ctx) {
 
   const auto wall0 = std::chrono::steady_clock::now();
   // From here on SIGINT/SIGTERM only set a flag; the step loop sees it after the set-up.
-  SignalGuard guard;
+  const granlc::cli::StopSignals stopSignals;
   std::unique_ptr<DemSimulation> sim;
   std::int64_t stepsBefore = 0;
   if (!config_.resume.empty()) {
@@ -144,7 +121,7 @@ void DemCommand::run(granlc::cli::RunContext& ctx) {
   // Progress on a terminal only (ctx.progress: stderr is a terminal and not --quiet).
   granlc::cli::ProgressLine progress(ctx);
   DemRunControl control;
-  control.stopRequested = [] { return gStopSignal != 0; };
+  control.stopRequested = [] { return granlc::cli::StopSignals::received() != 0; };
   if (progress.enabled())
     control.progress = [&](const DemProgress& p) {
       progress.update(fmt::format("{:<8} strain {:7.3f}/{:<6.3g} phi {:.4f} Pyy {:8.4g} {:7.0f} steps/s  left {:<8}",
@@ -178,7 +155,7 @@ void DemCommand::run(granlc::cli::RunContext& ctx) {
     throw granlc::cli::Interrupted(fmt::format(
         "{} after {} steps (step {}, strain {:.4f}); checkpoint written to {}; continue with: granlc dem --resume {} "
         "and the same options",
-        gStopSignal != 0 ? "stopped by signal" : "stopped (stop-after-steps)", sessionSteps, sim->steps(),
+        granlc::cli::StopSignals::received() != 0 ? "stopped by signal" : "stopped (stop-after-steps)", sessionSteps, sim->steps(),
         sim->strain(), ckPath, ckPath));
   }
 

@@ -46,6 +46,7 @@
 #include "calibration/SweepPlan.hpp"
 #include "cli/Command.hpp"
 #include "cli/driver/ProgressLine.hpp"
+#include "cli/driver/StopSignals.hpp"
 #include "cli/sweep/PointConfig.hpp"
 #include "core/Error.hpp"
 #include "core/ParameterSet.hpp"
@@ -102,32 +103,6 @@ std::string selfExe() {
   return p.string();
 }
 
-volatile std::sig_atomic_t gSweepSignal = 0;
-extern "C" void granlcSweepStop(int sig) { gSweepSignal = sig; }
-
-// SIGINT/SIGTERM during the sweep: remembered, forwarded to the running `granlc dem` (which
-// writes its checkpoint and exits 130), then the sweep stops (cli::Interrupted).
-class SweepSignals {
- public:
-  SweepSignals() {
-    gSweepSignal = 0;
-    struct sigaction sa {};
-    sa.sa_handler = granlcSweepStop;
-    sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, &oldInt_);
-    sigaction(SIGTERM, &sa, &oldTerm_);
-  }
-  ~SweepSignals() {
-    sigaction(SIGINT, &oldInt_, nullptr);
-    sigaction(SIGTERM, &oldTerm_, nullptr);
-  }
-  SweepSignals(const SweepSignals&) = delete;
-  SweepSignals& operator=(const SweepSignals&) = delete;
-
- private:
-  struct sigaction oldInt_ {}, oldTerm_ {};
-};
-
 // Runs argv with its stderr in `log`, returns the exit status (or 128 + signal); a signal to
 // the sweep is passed on.
 int spawnAndWait(const std::vector<std::string>& args, const std::string& log) {
@@ -148,8 +123,8 @@ int spawnAndWait(const std::vector<std::string>& args, const std::string& log) {
     const pid_t r = waitpid(pid, &status, WNOHANG);
     if (r == pid) break;
     if (r < 0 && errno != EINTR) throw std::runtime_error("sweep: waitpid failed");
-    if (gSweepSignal != 0 && !forwarded) {
-      ::kill(pid, gSweepSignal);
+    if (granlc::cli::StopSignals::received() != 0 && !forwarded) {
+      ::kill(pid, granlc::cli::StopSignals::received());
       forwarded = true;
     }
     const timespec pause{0, 20'000'000};
@@ -371,9 +346,11 @@ void SweepCommand::sweep(granlc::cli::CommandContext& ctx, granlc::io::H5Output*
   const bool logPoints = !ctx.quiet && !progress.enabled();
   double runSeconds = 0.0;
   std::size_t handled = 0;
-  auto signals = std::make_unique<SweepSignals>();  // for the runs only (released after the loop)
+  // SIGINT/SIGTERM during the runs: passed on to the running point (spawnAndWait), which
+  // writes its checkpoint; then the sweep stops (Interrupted). Released after the loop.
+  auto signals = std::make_unique<granlc::cli::StopSignals>();
   for (const Task& t : tasks) {
-    if (gSweepSignal != 0) {
+    if (granlc::cli::StopSignals::received() != 0) {
       progress.finish();
       if (mpi) MPI_Abort(MPI_COMM_WORLD, 130);
       throw granlc::cli::Interrupted(fmt::format(
@@ -402,7 +379,7 @@ void SweepCommand::sweep(granlc::cli::CommandContext& ctx, granlc::io::H5Output*
     if (fs::is_regular_file(log, logEc) && fs::file_size(log, logEc) == 0) fs::remove(log, logEc);
     runSeconds += progress.elapsedSeconds() - t0;
     ++handled;
-    if (gSweepSignal != 0 || st == 130) {
+    if (granlc::cli::StopSignals::received() != 0 || st == 130) {
       progress.finish();
       if (mpi) MPI_Abort(MPI_COMM_WORLD, 130);
       throw granlc::cli::Interrupted(fmt::format(
