@@ -3,10 +3,10 @@
 // `granlc solve --calibration FILE` (docs/calibration.md). Contents:
 //
 //   * per aspect ratio α (sorted, distinct): the two-state fit of ω̃(μp) (omega_0,
-//     omega_inf, mu_t, k; DESIGN.md §3.4) and, through that switch, the μp → 0 ("low")
+//     omega_inf, mu_t, k; docs/calibration.md, step 2) and, through that switch, the μp → 0 ("low")
 //     and μp → ∞ ("high") values of every closure coefficient c0, c2, s2, cd, nu;
 //   * the tube-model fits of D̃_r across aspect ratios at low and at high friction
-//     (C_D, ν; DESIGN.md §3.2) — the per-α cd/nu low/high values are these;
+//     (C_D, ν; docs/calibration.md, step 3) — the per-α cd/nu low/high values are these;
 //   * the φ(α, μp) table (one entry per run);
 //   * the runs it came from: path, their /config (TOML text) and per-run results
 //     (drive coefficients, measured observables and diagnostics).

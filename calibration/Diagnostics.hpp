@@ -1,5 +1,5 @@
 #pragma once
-// The paper's diagnostics of one steady state (DESIGN.md §3.5; paper Figs. 3–4, SI
+// The paper's diagnostics of one steady state (docs/calibration.md, step 4; paper Figs. 3–4, SI
 // "Jensen–Shannon divergence"), for a DEM run or any measured (α, φ, ω̃, D̃_r, S2, f̃(θ)):
 //
 //   S2eq  the Maier–Saupe / Parsons–Lee S2 of the global free-energy minimum at the

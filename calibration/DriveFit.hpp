@@ -1,12 +1,12 @@
 #pragma once
 #include <limits>
-// Fit of the drive coefficients (c0, c2, s2) of the empirical driving flux (DESIGN.md §3.3;
+// Fit of the drive coefficients (c0, c2, s2) of the empirical driving flux (docs/calibration.md, step 1;
 // solver/DrivingFlux.hpp) to a measured in-plane rotation profile ω̃(ϑ) with standard
 // errors (DEM: /profile/omega_tilde, omega_tilde_err; docs/dem.md).
 //
 // Model: the continuum steady state of Eq. 1 for the given closures (SolveConfig `base`:
 // shape, α, φ, kernel, D̃_r, L, ...) with drive = empirical (c0, c2, s2); its profile
-// ω̃(ϑ) is computed from the *total* current (solver/Observables.hpp, DESIGN.md §2), on
+// ω̃(ϑ) is computed from the *total* current (solver/Observables.hpp), on
 // the same bins as the measurement. GSL nonlinear least squares
 // (stats::NonlinearLeastSquares) with weights 1/σ_i² minimises
 //   χ² = Σ_i [ω̃_model(ϑ_i; c) − ω̃_i]² / σ_i²;
@@ -15,7 +15,7 @@
 // LU, no further solves); each steady solve is warm-started from the previous solution
 // (same L).
 //
-// Initial guess (DESIGN.md §3.3: J̃ ≈ measured current + D̃_r ∇(ln f + U)): for a grain in
+// Initial guess (docs/calibration.md, step 1: J̃ ≈ measured current + D̃_r ∇(ln f + U)): for a grain in
 // the flow–gradient plane at angle ϑ the total rotation rate is
 //   ω_z^tot(ϑ) = ⟨1 − u_z²⟩ (c0 + c2 cos 2ϑ + s2 sin 2ϑ) − D̃_r ∂_ϑ (ln f + U).
 // With f approximated by a uniaxial Maier–Saupe form f ∝ exp(a P2(u·n)) of the measured S2

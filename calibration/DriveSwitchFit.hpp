@@ -1,5 +1,5 @@
 #pragma once
-// The two-state switch applied to the drive coefficients (DESIGN.md §3.4; docs/calibration.md
+// The two-state switch applied to the drive coefficients (docs/calibration.md, step 2; docs/calibration.md
 // step 2): for the runs of one aspect ratio with switch weights S_i = S(μp_i) and drive fits
 // c_i = (c0, c2, s2)_i with 3×3 covariances C_i (calibration/DriveFit.hpp),
 //   c_i = (1 − S_i) c_low + S_i c_high,
