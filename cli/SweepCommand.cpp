@@ -184,8 +184,10 @@ class SweepCommand final : public granlc::cli::Command {
     std::string checkpoint;  // <file>.checkpoint.h5
   };
   granlc::cli::sweep::PointConfig pointConfig(const granlc::calibration::SweepPoint& p) const;
+  // `configs[i]`: the configuration of grid point i (pointConfig).
   std::vector<Task> tasksOf(const std::vector<granlc::calibration::SweepPoint>& points,
-                         std::vector<std::string>& warnings) const;
+                            const std::vector<granlc::cli::sweep::PointConfig>& configs,
+                            std::vector<std::string>& warnings) const;
   std::vector<std::string> demCommand(const Task& t) const;
   void writeSlurm(granlc::cli::CommandContext& ctx, const granlc::calibration::SweepPlan& plan) const;
   SweepConfig cfg_;
@@ -215,12 +217,13 @@ granlc::cli::sweep::PointConfig SweepCommand::pointConfig(const granlc::calibrat
 // the same configuration, resume from a checkpoint of the same configuration, else run it.
 // A finished run or a checkpoint of another configuration is refused (nothing is replaced).
 std::vector<SweepCommand::Task> SweepCommand::tasksOf(const std::vector<granlc::calibration::SweepPoint>& points,
+                                                   const std::vector<granlc::cli::sweep::PointConfig>& configs,
                                                    std::vector<std::string>& warnings) const {
   using granlc::cli::sweep::summarize;
   std::vector<Task> tasks;
   std::vector<std::string> conflicts;
   for (const auto& p : points) {
-    Task t{p, pointConfig(p), Task::Action::Run, p.file + ".checkpoint.h5"};
+    Task t{p, configs.at(p.index), Task::Action::Run, p.file + ".checkpoint.h5"};
     std::error_code ec;
     if (granlc::calibration::SweepPlan::finished(p.file)) {
       const auto diff = t.config.differencesFromRun(p.file);
@@ -304,7 +307,8 @@ void SweepCommand::sweep(granlc::cli::CommandContext& ctx, granlc::io::H5Output*
   if (cfg_.point >= static_cast<int>(plan.points().size()))
     throw granlc::ParameterError("point", fmt::format("in [-1, {}]", plan.points().size() - 1),
                                  std::to_string(cfg_.point));
-  for (const auto& p : plan.points()) pointConfig(p);  // dem-args and every point valid before anything runs
+  std::vector<granlc::cli::sweep::PointConfig> configs;  // dem-args and every point valid before anything runs
+  for (const auto& p : plan.points()) configs.push_back(pointConfig(p));
   if (!cfg_.slurm.empty()) {
     writeSlurm(ctx, plan);
     return;
@@ -333,7 +337,7 @@ void SweepCommand::sweep(granlc::cli::CommandContext& ctx, granlc::io::H5Output*
   // waiting for another at the reduction below); each then runs its own points.
   std::vector<std::string> planWarnings;
   std::vector<Task> tasks;
-  for (Task& t : tasksOf(plan.points(), planWarnings))
+  for (Task& t : tasksOf(plan.points(), configs, planWarnings))
     for (const SweepPoint& m : mine)
       if (m.index == t.point.index) tasks.push_back(std::move(t));
   for (const std::string& w : planWarnings)  // now, not only in a summary at the end

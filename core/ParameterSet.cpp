@@ -108,31 +108,34 @@ bool isDecimal(const std::string& t) {
 }
 
 // Strictly a finite decimal double that is 0 or of normal magnitude (>= DBL_MIN: a
-// denormal such as 1e-320 has lost its precision and only feeds endless runs).
-bool parseDouble(const std::string& text, double& v) {
+// denormal such as 1e-320 has lost its precision and only feeds endless runs; "1e-400"
+// underflows and is not zero either). `remark` says why a decimal text was refused.
+struct ParsedNumber {
+  bool ok = false;
+  double value = 0.0;
+  std::string remark;
+};
+
+ParsedNumber parseNumber(const std::string& text) {
   const std::string t = trim(text);
-  if (!isDecimal(t)) return false;
+  if (!isDecimal(t)) return {false, 0.0, t.find_first_of("xX") != std::string::npos ? " (decimal only)" : ""};
   errno = 0;
   char* end = nullptr;
   const double d = std::strtod(t.c_str(), &end);
-  if (end != t.c_str() + t.size() || !std::isfinite(d)) return false;
-  if (d != 0.0 && std::abs(d) < std::numeric_limits<double>::min()) return false;
-  if (d == 0.0 && errno == ERANGE) return false;  // "1e-400" underflowed: it is not zero
-  v = d;
-  return true;
+  if (end != t.c_str() + t.size()) return {};
+  if (!std::isfinite(d)) return {false, 0.0, " (beyond the double range)"};
+  if ((d != 0.0 && std::abs(d) < std::numeric_limits<double>::min()) || (d == 0.0 && errno == ERANGE))
+    return {false, 0.0, " (0 or at least 2.2e-308 in magnitude)"};
+  return {true, d, ""};
 }
 
-// Why a text is not a number parseDouble accepts, for the message: "" or a remark.
-std::string numberRemark(const std::string& text) {
-  const std::string t = trim(text);
-  if (!isDecimal(t)) return t.find_first_of("xX") != std::string::npos ? " (decimal only)" : "";
-  errno = 0;
-  const double d = std::strtod(t.c_str(), nullptr);
-  if (std::isinf(d)) return " (beyond the double range)";
-  if ((d != 0.0 && std::abs(d) < std::numeric_limits<double>::min()) || (d == 0.0 && errno == ERANGE))
-    return " (0 or at least 2.2e-308 in magnitude)";
-  return "";
+bool parseDouble(const std::string& text, double& v) {
+  const ParsedNumber p = parseNumber(text);
+  if (p.ok) v = p.value;
+  return p.ok;
 }
+
+std::string numberRemark(const std::string& text) { return parseNumber(text).remark; }
 
 bool parseInt(const std::string& text, int& v) {
   std::string t = trim(text);
