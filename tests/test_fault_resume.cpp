@@ -32,6 +32,7 @@
 #include <thread>
 #include <vector>
 
+#include "tests/support/H5Diff.hpp"
 #include "tests/support/Subprocess.hpp"
 
 namespace {
@@ -114,52 +115,6 @@ std::vector<double> h5Doubles(const fs::path& file, const std::string& dataset) 
       if (tok.find_first_of("0123456789") != std::string::npos) v.push_back(std::stod(tok));
   }
   return v;
-}
-
-// The top-level groups of an HDF5 file (h5ls).
-std::vector<std::string> topGroups(const fs::path& file) {
-  const ProcessResult r = runProcess({"/usr/bin/h5ls", file.string()}, options(fs::path(), 30));
-  std::vector<std::string> g;
-  std::stringstream ss(r.out);
-  for (std::string line; std::getline(ss, line);) {
-    std::stringstream ls(line);
-    std::string name, type;
-    ls >> name >> type;
-    if (type == "Group") g.push_back(name);
-  }
-  return g;
-}
-
-// h5diff -r of every top-level group except /config; "" when all are equal, else the
-// differences (first lines of each).
-std::string differences(const fs::path& ref, const fs::path& out, std::vector<std::string>& compared) {
-  std::string diffs;
-  const auto groups = topGroups(ref), outGroups = topGroups(out);
-  if (groups != outGroups) {
-    diffs += "different top-level groups:";
-    for (const auto& g : groups) diffs += " " + g;
-    diffs += " vs";
-    for (const auto& g : outGroups) diffs += " " + g;
-    diffs += "\n";
-  }
-  for (const auto& g : groups) {
-    if (g == "config") continue;
-    compared.push_back("/" + g);
-    const ProcessResult r = runProcess({"/usr/bin/h5diff", "-r", ref.string(), out.string(), "/" + g, "/" + g},
-                                       options(fs::path(), 120));
-    if (r.exitCode != 0) {
-      std::string head;
-      std::stringstream ss(r.out + r.err);
-      int n = 0;
-      for (std::string line; std::getline(ss, line) && n < 40;)
-        if (line.find("0 differences found") == std::string::npos) {
-          head += "    " + line + "\n";
-          ++n;
-        }
-      diffs += "/" + g + ": h5diff exit " + std::to_string(r.exitCode) + "\n" + head;
-    }
-  }
-  return diffs;
 }
 
 std::vector<std::string> entries(const fs::path& dir) {
@@ -349,7 +304,7 @@ void scenario(const char* what, int sig, int count, std::uint32_t seed, double m
     std::vector<std::string> compared;
     if (ref.error.empty()) {
       o = interruptAndFinish(ref, dir, sig, count, seed, minDelay, checkStop);
-      if (o.finished) diffs = differences(ref.file, dir / "run.h5", compared);
+      if (o.finished) diffs = granlc::testsupport::h5Differences(ref.file, dir / "run.h5", compared);
     }
     std::error_code ec;
     if (!(binaryId() == id)) {
