@@ -20,9 +20,9 @@
 #include <random>
 #include <vector>
 
-#include "dem/ContactForceLoop.hpp"
+#include "dem/forces/ContactForceLoop.hpp"
 #include "dem/LeesEdwardsBox.hpp"
-#include "dem/MaterialParams.hpp"
+#include "dem/contact/MaterialParams.hpp"
 #include "dem/Particles.hpp"
 
 using namespace granlc::dem;

@@ -35,7 +35,7 @@
 #include <vector>
 
 #include "core/ParameterSet.hpp"
-#include "dem/Checkpoint.hpp"
+#include "dem/io/Checkpoint.hpp"
 #include "dem/DemConfig.hpp"
 #include "dem/DemSimulation.hpp"
 

@@ -1,7 +1,7 @@
 // Speed of the whole DEM step (dem/DemSimulation::advance in the shear stage: Verlet,
 // neighbour list, contact forces, barostat-free constant volume, sampling) on N = 2048
 // dense sheared polydisperse spheres (φ = 0.6, μp = 0.5, e = 0.1, κ = 2000 as the LAMMPS
-// benchmark of ../shared/bench/lammps/in.shear_spheres; γ̇ = 0.1; dt = 5e-4), with 1 and 2
+// benchmark of bench/lammps/in.shear_spheres; γ̇ = 0.1; dt = 5e-4), with 1 and 2
 // OpenMP threads: steps/s, ns per particle-step and the 2-thread speed-up.
 //
 //   bench_dem_step [--steps N] [--max-threads 1|2] [--skin S] [--paper]

@@ -21,16 +21,16 @@
 #include <string>
 #include <vector>
 
-#include "solver/CvodeIntegrator.hpp"
-#include "solver/ExcludedVolumeKernel.hpp"
-#include "solver/InitialState.hpp"
-#include "solver/KinsolSolver.hpp"
-#include "solver/LinearizedOperator.hpp"
-#include "solver/SmoluchowskiProblem.hpp"
+#include "solver/steady/CvodeIntegrator.hpp"
+#include "solver/model/ExcludedVolumeKernel.hpp"
+#include "solver/model/InitialState.hpp"
+#include "solver/steady/KinsolSolver.hpp"
+#include "solver/steady/LinearizedOperator.hpp"
+#include "solver/model/SmoluchowskiProblem.hpp"
 #include "solver/SolveConfig.hpp"
-#include "solver/SparsePreconditioner.hpp"
-#include "solver/SteadyResidual.hpp"
-#include "solver/SteadyStateSolver.hpp"
+#include "solver/steady/SparsePreconditioner.hpp"
+#include "solver/steady/SteadyResidual.hpp"
+#include "solver/steady/SteadyStateSolver.hpp"
 
 using namespace granlc::solver;
 

@@ -7,9 +7,9 @@
 #include <chrono>
 #include <vector>
 
-#include "solver/ExcludedVolumeKernel.hpp"
-#include "solver/InitialState.hpp"
-#include "solver/SmoluchowskiProblem.hpp"
+#include "solver/model/ExcludedVolumeKernel.hpp"
+#include "solver/model/InitialState.hpp"
+#include "solver/model/SmoluchowskiProblem.hpp"
 #include "solver/SolveConfig.hpp"
 
 using namespace granlc::solver;

@@ -10,9 +10,9 @@
 
 #include <omp.h>
 
-#include "dem/NoSquishRotation.hpp"
+#include "dem/integrate/NoSquishRotation.hpp"
 #include "dem/Particles.hpp"
-#include "dem/SphereRotation.hpp"
+#include "dem/integrate/SphereRotation.hpp"
 
 using granlc::dem::NoSquishRotation;
 using granlc::dem::Particles;

@@ -7,9 +7,9 @@
 #include <random>
 #include <vector>
 
-#include "dem/ShapeContact.hpp"
-#include "dem/ShapePrefilter.hpp"
-#include "dem/Superellipsoid.hpp"
+#include "dem/shape/ShapeContact.hpp"
+#include "dem/shape/ShapePrefilter.hpp"
+#include "dem/shape/Superellipsoid.hpp"
 
 namespace {
 

@@ -10,7 +10,7 @@
 #include "io/H5Input.hpp"
 #include "io/H5Output.hpp"
 #include "solver/SolveConfig.hpp"
-#include "solver/TwoStateSwitch.hpp"
+#include "solver/model/TwoStateSwitch.hpp"
 
 namespace granlc::calibration {
 

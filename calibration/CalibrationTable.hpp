@@ -17,7 +17,7 @@
 //     per-α quantity (the low/high coefficients, μt, k); exact at a tabulated α; refused
 //     outside [α_min, α_max] with a ParameterError naming alpha and the table's range;
 //   * in μp: the two-state switch S = [1 + (μp/μt)^−k]^−1 with the interpolated μt, k,
-//     q = (1 − S) q_low + S q_high (solver/TwoStateSwitch.hpp);
+//     q = (1 − S) q_low + S q_high (solver/model/TwoStateSwitch.hpp);
 //   * φ: per tabulated α, piecewise linear in S(μp) between the runs' (S, φ) points
 //     (clamped at the smallest/largest S), then linear in α.
 //

@@ -16,7 +16,7 @@
 #include "calibration/TwoStateFit.hpp"
 #include "core/Error.hpp"
 #include "solver/SmoluchowskiSolver.hpp"
-#include "solver/TwoStateSwitch.hpp"
+#include "solver/model/TwoStateSwitch.hpp"
 #include "stats/NonlinearLeastSquares.hpp"
 
 namespace granlc::calibration {

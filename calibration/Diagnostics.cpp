@@ -5,14 +5,14 @@
 #include <cmath>
 
 #include "core/Error.hpp"
-#include "solver/EquilibriumSolver.hpp"
-#include "solver/ExcludedVolumeKernel.hpp"
-#include "solver/JensenShannon.hpp"
+#include "solver/equilibrium/EquilibriumSolver.hpp"
+#include "solver/model/ExcludedVolumeKernel.hpp"
+#include "solver/observe/JensenShannon.hpp"
 
 namespace granlc::calibration {
 
 namespace {
-constexpr double kIsotropic = 1e-8;  // S2eq below this: isotropic theory (as solver/Observables)
+constexpr double kIsotropic = 1e-8;  // S2eq below this: isotropic theory (as solver/observe/Observables)
 }
 
 std::optional<double> Diagnostics::ericksen(double omegaTilde, double dr, double U2, double S2eq) {

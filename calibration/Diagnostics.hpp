@@ -3,14 +3,14 @@
 // "Jensen–Shannon divergence"), for a DEM run or any measured (α, φ, ω̃, D̃_r, S2, f̃(θ)):
 //
 //   S2eq  the Maier–Saupe / Parsons–Lee S2 of the global free-energy minimum at the
-//         measured φ (kernel of the shape, solver/ExcludedVolumeKernel.hpp, U = −F(φ) B);
+//         measured φ (kernel of the shape, solver/model/ExcludedVolumeKernel.hpp, U = −F(φ) B);
 //   Π  = |ω̃| / (2 D̃_r U2 S2eq)   — undefined (std::nullopt, written as null) where
 //         S2eq = 0 (isotropic theory) or U2 ≤ 0; never infinity;
 //   Pe = |ω̃| / (2 D̃_r)  (= Π U2 S2eq where Π is defined);
 //   |S2 − S2eq| / S2                (undefined where S2 = 0);
 //   √JSD of the measured f̃(θ) against the equilibrium f̃eq(θ) (exact bin averages of
 //   the Maier–Saupe distribution on the same bins) and, when given, against the
-//   calibrated continuum solution's f̃(θ) (solver/JensenShannon.hpp: same bins compared
+//   calibrated continuum solution's f̃(θ) (solver/observe/JensenShannon.hpp: same bins compared
 //   bin by bin, other grids re-binned).
 //
 // Errors (granlc::InputError naming the quantity): α < 1, φ outside (0, 1), D̃_r ≤ 0,
@@ -19,7 +19,7 @@
 #include <string>
 #include <vector>
 
-#include "solver/PolarHistogram.hpp"
+#include "solver/observe/PolarHistogram.hpp"
 
 namespace granlc::calibration {
 

@@ -10,10 +10,10 @@
 #include <numbers>
 
 #include "core/Error.hpp"
-#include "solver/DriveSensitivity.hpp"
-#include "solver/ExcludedVolumeKernel.hpp"
-#include "solver/MaierSaupeDistribution.hpp"
-#include "solver/RotationalDiffusivity.hpp"
+#include "solver/model/DriveSensitivity.hpp"
+#include "solver/model/ExcludedVolumeKernel.hpp"
+#include "solver/equilibrium/MaierSaupeDistribution.hpp"
+#include "solver/model/RotationalDiffusivity.hpp"
 #include "solver/SmoluchowskiSolver.hpp"
 #include "stats/NonlinearLeastSquares.hpp"
 
@@ -204,7 +204,7 @@ FitResult DriveFit::fit(const Profile& p, const solver::DriveCoefficients& start
     return profile[i] + (withOffset && i < nbins ? q(3) : 0.0);
   };
   // Jacobian by the implicit function theorem at the steady state of q
-  // (solver/DriveSensitivity.hpp): no solves beyond the one at q (usually cached).
+  // (solver/model/DriveSensitivity.hpp): no solves beyond the one at q (usually cached).
   auto gradient = [&](double xi, const Eigen::VectorXd& qFull, Eigen::Ref<Eigen::VectorXd> g) {
     const Eigen::VectorXd q = head(qFull);
     if (jac.empty() || jacobianAt.size() != q.size() || jacobianAt != q) {

@@ -1,17 +1,17 @@
 #pragma once
 #include <limits>
 // Fit of the drive coefficients (c0, c2, s2) of the empirical driving flux (docs/calibration.md, step 1;
-// solver/DrivingFlux.hpp) to a measured in-plane rotation profile ω̃(ϑ) with standard
+// solver/model/DrivingFlux.hpp) to a measured in-plane rotation profile ω̃(ϑ) with standard
 // errors (DEM: /profile/omega_tilde, omega_tilde_err; docs/dem.md).
 //
 // Model: the continuum steady state of Eq. 1 for the given closures (SolveConfig `base`:
 // shape, α, φ, kernel, D̃_r, L, ...) with drive = empirical (c0, c2, s2); its profile
-// ω̃(ϑ) is computed from the *total* current (solver/Observables.hpp), on
+// ω̃(ϑ) is computed from the *total* current (solver/observe/Observables.hpp), on
 // the same bins as the measurement. GSL nonlinear least squares
 // (stats::NonlinearLeastSquares) with weights 1/σ_i² minimises
 //   χ² = Σ_i [ω̃_model(ϑ_i; c) − ω̃_i]² / σ_i²;
 // errors are the unscaled covariance (σ known; FitResult.hpp). The Jacobian comes from the
-// implicit function theorem at the steady state (solver/DriveSensitivity.hpp: one sparse
+// implicit function theorem at the steady state (solver/model/DriveSensitivity.hpp: one sparse
 // LU, no further solves); each steady solve is warm-started from the previous solution
 // (same L).
 //
@@ -34,7 +34,7 @@
 
 #include <Eigen/Core>
 
-#include "solver/DrivingFlux.hpp"
+#include "solver/model/DrivingFlux.hpp"
 #include "solver/SmoluchowskiSolver.hpp"
 #include "solver/SolveConfig.hpp"
 #include "stats/FitResult.hpp"

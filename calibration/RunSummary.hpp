@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "solver/PolarHistogram.hpp"
+#include "solver/observe/PolarHistogram.hpp"
 
 namespace granlc::calibration {
 

@@ -1,6 +1,6 @@
 #pragma once
-// Fit of the extended tube model of the rotational diffusivity (DESIGN.md §3.2, SI
-// "Rotational diffusion"; solver/RotationalDiffusivity.hpp):
+// Fit of the extended tube model of the rotational diffusivity (docs/model.md §2.2, SI
+// "Rotational diffusion"; solver/model/RotationalDiffusivity.hpp):
 //   D̃_r = C_D [ (6 φ α²/π) g(α, S2) ]^(−ν),  g = (1 + π/α) + (2π/α − 1) S2²,
 // to measured (α, φ, S2, D̃_r[, σ]) points, as the straight line
 //   log D̃_r = log C_D − ν log X,  X = (6 φ α²/π) g(α, S2),

@@ -1,8 +1,8 @@
 #pragma once
-// Fit of the paper's two-state friction model (DESIGN.md §3.4, SI "Phenomenological model
+// Fit of the paper's two-state friction model (docs/model.md §2.4, SI "Phenomenological model
 // parameters") to ω̃(μp) measured at several friction coefficients of one aspect ratio:
 //   ω̃(μp) = (1 − S) ω̃0 + S ω̃∞,  S(μ) = [1 + (μ/μt)^(−k)]^(−1),  S(0) = 0
-// (the switch of solver/TwoStateSwitch.hpp).
+// (the switch of solver/model/TwoStateSwitch.hpp).
 //
 // Internally fitted parameters are (ω̃0, ω̃∞, log μt, log k), so that μt and k stay
 // positive; the result reports (omega_0, omega_inf, mu_t, k) with delta-method errors.

@@ -1,5 +1,5 @@
-// `granlc analyze RUN.h5`: re-measure a granlc dem run (dem/RunFileReader.hpp,
-// dem/DemMeasurement.hpp) over a statistics window — the configured strain range
+// `granlc analyze RUN.h5`: re-measure a granlc dem run (dem/io/RunFileReader.hpp,
+// dem/measure/DemMeasurement.hpp) over a statistics window — the configured strain range
 // (window-start/window-end; both 0: from the run's own strain-stats to its end) or a
 // detected plateau of S2, η and φ (--window detect) — and add the paper's diagnostics
 // (calibration/Diagnostics.hpp: S2eq at the measured φ, Π, Pe, |S2 − S2eq|/S2, √JSD of
@@ -23,8 +23,8 @@
 #include "cli/Command.hpp"
 #include "core/Error.hpp"
 #include "core/ParameterSet.hpp"
-#include "dem/DemMeasurement.hpp"
-#include "dem/RunFileReader.hpp"
+#include "dem/measure/DemMeasurement.hpp"
+#include "dem/io/RunFileReader.hpp"
 #include "io/H5Input.hpp"
 #include "io/H5Output.hpp"
 #include "io/JsonSummary.hpp"
@@ -75,7 +75,7 @@ class AnalyzeCommand final : public granlc::cli::Command {
     ctx.out.attribute("/source", "alpha", alpha);
     ctx.out.attribute("/source", "config_toml", toml);
 
-    // Diagnostics (DESIGN.md §3.5) from the measured scalars.
+    // Diagnostics (docs/model.md §2.5) from the measured scalars.
     granlc::calibration::DiagnosticsInput d;
     d.kernel = shape == "rod" ? "rod-onsager" : "spheroid-bp";
     d.alpha = alpha;

@@ -2,12 +2,12 @@
 //  [--phi-uncertainty 0.1] --out fig.png`: a measured in-plane orientation histogram against
 // the equilibrium theory (paper Fig. 3c).
 //
-// Theory: the Maier–Saupe / Parsons–Lee equilibrium at (shape, α, φ) (solver/EquilibriumSolver,
-// global minimum; DESIGN.md §3.1), projected on a plane containing the director
-// (solver/Projection2D; DESIGN.md §2) and shifted to the histogram's axial mean angle
+// Theory: the Maier–Saupe / Parsons–Lee equilibrium at (shape, α, φ) (solver/equilibrium/EquilibriumSolver,
+// global minimum; docs/model.md §2.1), projected on a plane containing the director
+// (solver/observe/Projection2D; docs/model.md §1) and shifted to the histogram's axial mean angle
 // ½ atan2(Σ p sin 2θ, Σ p cos 2θ). The band spans the projections at φ and at
 // φ·(1 + phi-uncertainty) (the paper's one-sided "+10 %" for an underestimated φ).
-// √JSD (base 2, solver/JensenShannon) between the histogram's bin masses and the theory's
+// √JSD (base 2, solver/observe/JensenShannon) between the histogram's bin masses and the theory's
 // exact bin averages on the same bins. The CSV format is in cli/plot/AngleHistogramCsv.hpp.
 //
 // Outputs (no HDF5 file: Command::writesResultFile() is false): the figure at --out and its
@@ -32,10 +32,10 @@
 #include "core/Error.hpp"
 #include "core/ParameterSet.hpp"
 #include "io/JsonSummary.hpp"
-#include "solver/EquilibriumConfig.hpp"
-#include "solver/EquilibriumSolver.hpp"
-#include "solver/JensenShannon.hpp"
-#include "solver/Projection2D.hpp"
+#include "solver/equilibrium/EquilibriumConfig.hpp"
+#include "solver/equilibrium/EquilibriumSolver.hpp"
+#include "solver/observe/JensenShannon.hpp"
+#include "solver/observe/Projection2D.hpp"
 
 namespace {
 

@@ -1,4 +1,4 @@
-// `granlc dem`: the Discrete Element run of DESIGN.md §4 (spheres, spheroids and
+// `granlc dem`: the Discrete Element run of docs/model.md §3 (spheres, spheroids and
 // superellipsoid rods: docs/dem-shapes.md) —
 // insertion, compression, shear in a Lees–Edwards box at constant normal stress or volume,
 // the time series, the snapshots and the steady-state measurement (docs/dem.md, output
@@ -6,7 +6,7 @@
 //
 // Output: /grains, /timeseries, /snapshots, /run (dt, shear_rate, diameter, steps,
 // neighbor_builds, strain) written here; /observables, /distribution, /profile,
-// /autocorrelation, /transients by dem/DemMeasurement; /config by the front end.
+// /autocorrelation, /transients by dem/measure/DemMeasurement; /config by the front end.
 //
 // Checkpoints: SIGINT/SIGTERM (and stop-after-steps) write the checkpoint and stop with
 // status 130 without an output file; periodic checkpoints every checkpoint-interval wall
@@ -31,9 +31,9 @@
 #include "cli/driver/StopSignals.hpp"
 #include "core/Error.hpp"
 #include "core/ParameterSet.hpp"
-#include "dem/Checkpoint.hpp"
+#include "dem/io/Checkpoint.hpp"
 #include "dem/DemConfig.hpp"
-#include "dem/DemMeasurement.hpp"
+#include "dem/measure/DemMeasurement.hpp"
 #include "dem/DemSimulation.hpp"
 #include "io/H5Output.hpp"
 #include "io/JsonSummary.hpp"

@@ -1,5 +1,5 @@
 // `granlc equilibrium`: every self-consistent Maier–Saupe / Parsons–Lee branch for a grain
-// model (shape, kernel, α, φ) or for given steric strengths U_l (DESIGN.md §3.1).
+// model (shape, kernel, α, φ) or for given steric strengths U_l (docs/model.md §2.1).
 //
 // Output (HDF5):
 //   /equilibrium/U              U_l, l = 0..L (attributes U2, U4, source, and for kernels
@@ -25,10 +25,10 @@
 #include "core/ParameterSet.hpp"
 #include "io/H5Output.hpp"
 #include "io/JsonSummary.hpp"
-#include "solver/EquilibriumConfig.hpp"
-#include "solver/EquilibriumSolver.hpp"
-#include "solver/ExcludedVolumeKernel.hpp"
-#include "solver/MaierSaupeDistribution.hpp"
+#include "solver/equilibrium/EquilibriumConfig.hpp"
+#include "solver/equilibrium/EquilibriumSolver.hpp"
+#include "solver/model/ExcludedVolumeKernel.hpp"
+#include "solver/equilibrium/MaierSaupeDistribution.hpp"
 
 namespace {
 

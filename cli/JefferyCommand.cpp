@@ -1,5 +1,5 @@
 // `granlc jeffery`: the noise-free Jeffery reference from an isotropic start
-// (solver/JefferyReference.hpp): long-strain (orbit) averages S2, S4, r, η, ω̃ and,
+// (solver/reference/JefferyReference.hpp): long-strain (orbit) averages S2, S4, r, η, ω̃ and,
 // with --strains, the exact transient from the isotropic state.
 //
 // Output (granlc-jeffery.h5):
@@ -23,9 +23,9 @@
 #include "core/ParameterSet.hpp"
 #include "io/H5Output.hpp"
 #include "io/JsonSummary.hpp"
-#include "solver/JefferyConfig.hpp"
-#include "solver/JefferyReference.hpp"
-#include "solver/PolarHistogram.hpp"
+#include "solver/reference/JefferyConfig.hpp"
+#include "solver/reference/JefferyReference.hpp"
+#include "solver/observe/PolarHistogram.hpp"
 
 namespace granlc::cli {
 namespace {

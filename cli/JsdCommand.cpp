@@ -1,8 +1,8 @@
 // `granlc jsd A B`: √JSD between two polar-angle distributions f̃(θ)
-// (solver/JensenShannon.hpp). Each input is either a granlc HDF5 result holding
+// (solver/observe/JensenShannon.hpp). Each input is either a granlc HDF5 result holding
 // /distribution/theta_deg (bin centres, degrees) and /distribution/f_tilde (and, when
 // present, /distribution/theta_edges_deg), or a two-column CSV file (angle in degrees,
-// density; solver/PolarCsvReader.hpp). HDF5 is recognised by its file signature.
+// density; solver/observe/PolarCsvReader.hpp). HDF5 is recognised by its file signature.
 //
 // Output (granlc-jsd.h5):
 //   /jsd/sqrt_jsd, /jsd/jsd          scalars
@@ -28,9 +28,9 @@
 #include "io/H5Input.hpp"
 #include "io/H5Output.hpp"
 #include "io/JsonSummary.hpp"
-#include "solver/JensenShannon.hpp"
-#include "solver/PolarCsvReader.hpp"
-#include "solver/PolarHistogram.hpp"
+#include "solver/observe/JensenShannon.hpp"
+#include "solver/observe/PolarCsvReader.hpp"
+#include "solver/observe/PolarHistogram.hpp"
 
 namespace granlc::cli {
 namespace {

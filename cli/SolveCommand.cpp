@@ -1,5 +1,5 @@
 // `granlc solve`: steady state (or evolution over a given strain) of the strain-parametrised
-// Smoluchowski equation (paper Eq. 1; DESIGN.md §3) in real spherical harmonics.
+// Smoluchowski equation (paper Eq. 1; docs/model.md §2) in real spherical harmonics.
 //
 // Output (HDF5):
 //   /solution/coefficients, degree, order   f_lm with their (l, m) (SphericalHarmonicBasis.hpp);

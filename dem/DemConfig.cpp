@@ -75,7 +75,7 @@ void DemConfig::describe(ParameterSet& ps) {
   ps.add("dt", dt, "time", "time step (0: automatic from dt-fraction)", Range::nonnegative());
   ps.add("skin", skin, "d", "neighbour-list skin", Range{0.0, 5.0, true, false});
   ps.add("candidate-margin", candidate_margin, "d",
-         "spheroids/rods: margin of the capsule candidate list (dem/CapsulePairList.hpp); changes the speed only, "
+         "spheroids/rods: margin of the capsule candidate list (dem/forces/CapsulePairList.hpp); changes the speed only, "
          "never the trajectory",
          Range{0.0, 5.0, true, false});
   ps.add("momentum-removal", momentum_removal, "remove the mean peculiar velocity every step");
@@ -109,7 +109,7 @@ double DemConfig::youngsModulus() const { return std::pow(kappa, 1.5) * pressure
 
 void DemConfig::validate() const {
   if (kappa < 2000.0 && !force_kappa)
-    throw ParameterError("kappa", ">= 2000 (DESIGN.md §2; pass force-kappa to accept less)", fmt::format("{}", kappa));
+    throw ParameterError("kappa", ">= 2000 (docs/model.md §1; pass force-kappa to accept less)", fmt::format("{}", kappa));
   if (strain_stats >= strain_end && snapshots > 0 && shear_steps == 0)
     throw ParameterError("strain-stats", fmt::format("< strain-end = {}", strain_end), fmt::format("{}", strain_stats));
   measurement.validate();

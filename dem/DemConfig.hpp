@@ -1,5 +1,5 @@
 #pragma once
-// DemConfig: every parameter of `granlc dem` (DESIGN.md §2, §4; docs/dem.md). One field
+// DemConfig: every parameter of `granlc dem` (docs/model.md §1, §3; docs/dem.md). One field
 // per parameter with its default; keys, units and ranges are listed once, in describe().
 // The whole struct is written into every output file (/config) and every checkpoint.
 //
@@ -8,11 +8,11 @@
 // overlap), isotropic compression to the mean stress P (mode stress) or to the packing
 // fraction phi (mode volume), then shear at γ̇ = I/(d √(ρ/P)) to strain-end, statistics
 // (1000 snapshots) from strain-stats. Constant normal stress: L_y follows the P_yy
-// controller of dem/StressBarostat.hpp; constant volume: the box stays fixed.
+// controller of dem/integrate/StressBarostat.hpp; constant volume: the box stays fixed.
 #include <string>
 
-#include "dem/CapsulePairList.hpp"
-#include "dem/DemMeasurement.hpp"
+#include "dem/forces/CapsulePairList.hpp"
+#include "dem/measure/DemMeasurement.hpp"
 
 namespace granlc {
 class ParameterSet;
@@ -55,7 +55,7 @@ struct DemConfig {
   double sample_strain = 0.01;         // time-series interval (strain); also sets the step
                                        // interval of the compression samples
   int shear_steps = 0;                 // > 0: shear exactly this many steps (benchmarks)
-  // Contacts (DESIGN.md §4).
+  // Contacts (docs/model.md §3).
   double mu = 0.5;                     // μp
   double restitution = 0.1;            // e
   double poisson = 0.3;
@@ -83,7 +83,7 @@ struct DemConfig {
   static constexpr double kMaxSamples = 1e6;          // time-series rows
   static constexpr double kMaxSnapshotValues = 2e8;   // snapshots x grains
                                        // of this session (batch slots, tests)
-  // The steady-state measurement at the end (dem/DemMeasurement.hpp; its window range is
+  // The steady-state measurement at the end (dem/measure/DemMeasurement.hpp; its window range is
   // [strain-stats, strain-end) unless window = detect).
   MeasurementConfig measurement;
 

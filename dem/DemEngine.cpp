@@ -1,7 +1,7 @@
 #include "dem/DemEngine.hpp"
 
-#include "dem/MomentumControl.hpp"
-#include "dem/StateCheck.hpp"
+#include "dem/integrate/MomentumControl.hpp"
+#include "dem/integrate/StateCheck.hpp"
 
 namespace granlc::dem {
 

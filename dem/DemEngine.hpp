@@ -16,16 +16,16 @@
 #include <cstdint>
 #include <memory>
 
-#include "dem/ContactForceLoop.hpp"
-#include "dem/HertzMindlinContact.hpp"
+#include "dem/forces/ContactForceLoop.hpp"
+#include "dem/contact/HertzMindlinContact.hpp"
 #include "dem/LeesEdwardsBox.hpp"
-#include "dem/NeighborList.hpp"
+#include "dem/forces/NeighborList.hpp"
 #include "dem/Particles.hpp"
-#include "dem/NoSquishRotation.hpp"
-#include "dem/ShapeContact.hpp"
-#include "dem/ShapeForceLoop.hpp"
-#include "dem/SphereRotation.hpp"
-#include "dem/VelocityVerlet.hpp"
+#include "dem/integrate/NoSquishRotation.hpp"
+#include "dem/shape/ShapeContact.hpp"
+#include "dem/forces/ShapeForceLoop.hpp"
+#include "dem/integrate/SphereRotation.hpp"
+#include "dem/integrate/VelocityVerlet.hpp"
 
 namespace granlc::dem {
 
@@ -48,7 +48,7 @@ class DemEngine {
   void initialize();
   void step();
   // NumericalError when the state is not finite or a grain moved more than half the skin in
-  // one step (dem/StateCheck.hpp); step() runs it at every neighbour-list rebuild.
+  // one step (dem/integrate/StateCheck.hpp); step() runs it at every neighbour-list rebuild.
   void checkState() const;
 
   Particles& particles() { return p_; }

@@ -9,13 +9,13 @@
 
 #include "core/Error.hpp"
 #include "core/ParameterSet.hpp"
-#include "dem/GrainGenerator.hpp"
-#include "dem/Insertion.hpp"
-#include "dem/LammpsDataReader.hpp"
-#include "dem/LammpsDumpWriter.hpp"
-#include "dem/MaterialParams.hpp"
-#include "dem/MomentumControl.hpp"
-#include "dem/TimeStep.hpp"
+#include "dem/setup/GrainGenerator.hpp"
+#include "dem/setup/Insertion.hpp"
+#include "dem/io/LammpsDataReader.hpp"
+#include "dem/io/LammpsDumpWriter.hpp"
+#include "dem/contact/MaterialParams.hpp"
+#include "dem/integrate/MomentumControl.hpp"
+#include "dem/integrate/TimeStep.hpp"
 #include "io/H5Output.hpp"
 #include "stats/NematicTensor.hpp"
 
@@ -109,7 +109,7 @@ double DemSimulation::ratesAndTimeStep(const Particles& p, const Vec3& L) {
     for (const Vec3& a : p.semiAxes) s += 2.0 * (2.0 * a.x() + a.z()) / 3.0;
     diameter_ = s / static_cast<double>(p.size());
   } else {
-    diameter_ = 1.0;  // the volume-equivalent convention (DESIGN.md §2)
+    diameter_ = 1.0;  // the volume-equivalent convention (docs/model.md §1)
   }
   shearRate_ = config_.shear_rate > 0.0 ? config_.shear_rate
                                         : config_.inertial_number / (diameter_ * std::sqrt(1.0 / config_.pressure));

@@ -1,9 +1,9 @@
 #pragma once
-// The `granlc dem` protocol (DESIGN.md §4; docs/dem.md): grains → insertion (random with
+// The `granlc dem` protocol (docs/model.md §3; docs/dem.md): grains → insertion (random with
 // the overlaps pushed apart, or sequential; or a LAMMPS data file) → compression
 // (mode stress: isotropic barostat on the mean stress until |P/P0 − 1| < compress-tol held
 // for one time unit; mode volume: affine compression at compress-rate to phi) → shear at
-// γ̇ (mode stress: L_y under the P_yy controller, dem/StressBarostat.hpp) to strain-end,
+// γ̇ (mode stress: L_y under the P_yy controller, dem/integrate/StressBarostat.hpp) to strain-end,
 // with the time series sampled every sample-strain and snapshots (orientation u = q·ẑ,
 // ω/γ̇, float32, id order) at `snapshots` equally spaced strains in [strain-stats, strain-end).
 //
@@ -24,12 +24,12 @@
 #include <string>
 #include <vector>
 
-#include "dem/Checkpoint.hpp"
+#include "dem/io/Checkpoint.hpp"
 #include "dem/DemConfig.hpp"
 #include "dem/DemEngine.hpp"
-#include "dem/SnapshotSeries.hpp"
-#include "dem/StressBarostat.hpp"
-#include "dem/TimeSeries.hpp"
+#include "dem/measure/SnapshotSeries.hpp"
+#include "dem/integrate/StressBarostat.hpp"
+#include "dem/measure/TimeSeries.hpp"
 
 namespace granlc::io {
 class H5Output;

@@ -25,7 +25,7 @@ void LeesEdwardsBox::advance(double dt) {
 void LeesEdwardsBox::wrap(Vec3& x, Vec3& v) const {
   // y first (it moves x), then x and z. A coordinate many box heights away (a blown-up
   // state) is brought back in one step, never by an endless loop; a non-finite one is left
-  // for the engine's state check (dem/StateCheck.hpp) to report.
+  // for the engine's state check (dem/integrate/StateCheck.hpp) to report.
   if (!std::isfinite(x.y())) return;
   if (std::abs(x.y()) > 8.0 * L_.y()) {
     double r = std::fmod(x.y(), L_.y());  // exact, in (-L_y, L_y)

@@ -1,5 +1,5 @@
 #pragma once
-// The periodic simulation box with Lees–Edwards boundaries in y (DESIGN.md §2, §4).
+// The periodic simulation box with Lees–Edwards boundaries in y (docs/model.md §1, §3).
 //
 // One object owns the box lengths L = (Lx, Ly, Lz), the shear rate γ̇, the image offset
 // and the velocity jump, and is used both to wrap grains into the primary box and to

@@ -2,7 +2,7 @@
 // The state of all grains, structure of arrays (index i = 0 … N−1; the order may change
 // when the engine sorts grains spatially, `id` never does).
 //
-// Conventions (DESIGN.md §2):
+// Conventions (docs/model.md §1):
 //   x      lab-frame position, kept inside the primary box [0, L) by LeesEdwardsBox::wrap;
 //   v      lab-frame (total) velocity, including the streaming part γ̇ y x̂;
 //   omega  lab-frame angular velocity;
@@ -18,7 +18,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "dem/Superellipsoid.hpp"
+#include "dem/shape/Superellipsoid.hpp"
 #include "dem/Vec3.hpp"
 
 namespace granlc::dem {

@@ -1,5 +1,5 @@
 #pragma once
-// Small fixed-size types of the DEM engine. Frame and units: DESIGN.md §2 (x flow,
+// Small fixed-size types of the DEM engine. Frame and units: docs/model.md §1 (x flow,
 // y gradient, z vorticity; d = 1, ρ = 1, P = 1).
 #include <Eigen/Geometry>
 

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Rewrites tests/golden/*.h5 from the current build (tests/test_golden.cpp says what each
+# Rewrites tests/golden/*.h5 from the current build (tests/golden/test_golden.cpp says what each
 # file is). Run it only when a change alters results on purpose, and say in the commit
 # message which change and why; a reorganisation or refactoring must leave them as they are.
 #   scripts/regenerate-golden.sh [BUILD_DIR]     (default build)

@@ -7,8 +7,8 @@
 #include <numbers>
 
 #include "core/Error.hpp"
-#include "solver/InitialState.hpp"
-#include "solver/StabilityCheck.hpp"
+#include "solver/model/InitialState.hpp"
+#include "solver/steady/StabilityCheck.hpp"
 
 namespace granlc::solver {
 
@@ -177,7 +177,7 @@ SolveResult SmoluchowskiSolver::solve() {
   if (res.steady.status == "tumbling" || res.steady.status == "wagging") {
     res.warnings.push_back(fmt::format("no steady state: the director is {} with period {:.4g} strain", res.steady.status, res.steady.period));
   }
-  if (config_.uncalibrated()) res.warnings.push_back("uncalibrated closures: pre-calibration screened-Jeffery drive (DESIGN.md 3.3)");
+  if (config_.uncalibrated()) res.warnings.push_back("uncalibrated closures: pre-calibration screened-Jeffery drive (docs/model.md §2.3)");
   res.seconds = seconds(t0);
   return res;
 }

@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
-#include "solver/Observables.hpp"
+#include "solver/observe/Observables.hpp"
 #include "solver/SolveConfig.hpp"
-#include "solver/SteadyStateSolver.hpp"
+#include "solver/steady/SteadyStateSolver.hpp"
 
 namespace granlc::solver {
 

@@ -5,8 +5,8 @@
 
 #include "core/Error.hpp"
 #include "core/ParameterSet.hpp"
-#include "solver/ExcludedVolumeKernel.hpp"
-#include "solver/TwoStateSwitch.hpp"
+#include "solver/model/ExcludedVolumeKernel.hpp"
+#include "solver/model/TwoStateSwitch.hpp"
 
 namespace granlc::solver {
 

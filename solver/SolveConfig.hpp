@@ -1,19 +1,19 @@
 #pragma once
 // SolveConfig: every parameter of `granlc solve` (the steady state, or the evolution over a
-// given strain, of Eq. 1; DESIGN.md §3). One field per parameter, with its default; the
+// given strain, of Eq. 1; docs/model.md §2). One field per parameter, with its default; the
 // keys, units and ranges are listed once, in describe(). The whole struct is written into
 // every output file (/config).
 //
-// Closures (DESIGN.md §3.2–3.4). Default: the documented pre-calibration "screened Jeffery"
+// Closures (docs/model.md §2.2–3.4). Default: the documented pre-calibration "screened Jeffery"
 // drive (η0 = 12°) with the tube model C_D = 1, ν = 2 — reported as "uncalibrated closures".
 // With friction-switch = true, c0, c2, s2, C_D and ν are each interpolated between their
 // μp → 0 (`*-low`) and μp → ∞ (`*-high`) values by the two-state switch at friction `mu`.
 #include <string>
 #include <vector>
 
-#include "solver/ExcludedVolumeKernel.hpp"
-#include "solver/SmoluchowskiModel.hpp"
-#include "solver/SphericalHarmonicBasis.hpp"
+#include "solver/model/ExcludedVolumeKernel.hpp"
+#include "solver/model/SmoluchowskiModel.hpp"
+#include "solver/basis/SphericalHarmonicBasis.hpp"
 
 namespace granlc {
 class ParameterSet;

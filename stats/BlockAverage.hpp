@@ -23,7 +23,7 @@
 // blocking cannot detect correlations longer than the series, so the error is again only
 // a lower bound. Callers should keep the window ≫ the correlation time.
 //
-// Accuracy (tests/test_block_average.cpp): white noise gives σ/√n (level 0 in ≈ 99 % of
+// Accuracy (tests/stats/test_block_average.cpp): white noise gives σ/√n (level 0 in ≈ 99 % of
 // cases); an AR(1) series of 2^17 values gives the exact error to −3 % (ρ = 0.5), −4 %
 // (ρ = 0.9), −7 % (ρ = 0.98) on average, each replicate within 15 %.
 //

@@ -1,5 +1,5 @@
 #pragma once
-// Nematic order from orientations: Q tensor, eigen-decomposition, S2, η, r (DESIGN.md §2).
+// Nematic order from orientations: Q tensor, eigen-decomposition, S2, η, r (docs/model.md §1).
 //
 // Shared by the Jeffery reference, the spectral solver and the DEM measurements, so that
 // every part of granlc reports the same quantities with the same sign conventions:

@@ -1,9 +1,11 @@
 include(GoogleTest)
-# Every tests/test_*.cpp is one GoogleTest executable; its tests are discovered by ctest.
+# Tests are grouped by the part they test: tests/<part>/test_*.cpp (core, io, stats, solver,
+# dem, calibration, cli, faults, golden). Every file is one GoogleTest executable; its tests
+# are discovered by ctest and labelled with their part (`ctest -L dem`).
 # granlc_cli_driver gives tests the command-line front end (runGranlc) and the command
 # registry, so a test can define and register its own Command.
 #
-# Labels: every test is `fast` or `slow`. `ctest -L fast` is the edit–test loop (≤ 60 s on
+# Speed labels: every test is also `fast` or `slow`. `ctest -L fast` is the edit–test loop (≤ 60 s on
 # 2 cores); `slow` holds the tests that take seconds each (brute-force comparisons, energy
 # conservation over long runs, the fault fuzz and the kill/resume campaign, browser and
 # plot rendering). The README's test command runs both. GRANLC_SLOW_TESTS is the one list
@@ -41,9 +43,11 @@ set(GRANLC_SLOW_TESTS
     "SweepTest.*")
 list(JOIN GRANLC_SLOW_TESTS ":" GRANLC_SLOW_FILTER)
 
-file(GLOB GRANLC_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+file(GLOB GRANLC_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/test_*.cpp)
 foreach(src ${GRANLC_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
+  get_filename_component(dir ${src} DIRECTORY)
+  get_filename_component(part ${dir} NAME)
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE granlc_cli_driver granlc_solver granlc_dem granlc_stats granlc_io granlc_core
                         tomlplusplus::tomlplusplus GTest::gtest_main GTest::gmock
@@ -55,7 +59,7 @@ foreach(src ${GRANLC_TEST_SOURCES})
                              GRANLC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(${name} granlc)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "-${GRANLC_SLOW_FILTER}"
-                       PROPERTIES TIMEOUT 600 LABELS fast)
+                       PROPERTIES TIMEOUT 600 LABELS "fast;${part}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "${GRANLC_SLOW_FILTER}"
-                       PROPERTIES TIMEOUT 1500 LABELS slow)
+                       PROPERTIES TIMEOUT 1500 LABELS "slow;${part}")
 endforeach()

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Peer benchmark: granlc's DEM engine against LAMMPS on the identical configuration of
-# ../shared/bench/lammps/in.shear_spheres (2048 polydisperse frictional Hertz–Mindlin
+# bench/lammps/in.shear_spheres (2048 polydisperse frictional Hertz–Mindlin
 # spheres, E = 89443 (κ = 2000 at P = 1), ν = 0.3, e = 0.1, μp = 0.5, no tangential damping,
 # dt = 5e-4, constant-volume shear at γ̇ = 0.1, 20 000 steps, one thread), both started
 # from the initial.data LAMMPS writes. Prints steps/s of both, the ratio granlc/LAMMPS
@@ -8,7 +8,7 @@
 # Documented in docs/lammps.md.
 #
 # Usage: bash bench/lammps/compare.sh [path/to/in.shear_spheres]
-#   default input: ../shared/bench/lammps/in.shear_spheres relative to the repository root.
+#   default input: bench/lammps/in.shear_spheres relative to the repository root.
 # Environment:
 #   GRANLC   granlc executable (default build/granlc, else build-*/granlc, newest first)
 #   STEPS    number of steps (default 20000)
@@ -18,7 +18,7 @@
 set -euo pipefail
 
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
-input="${1:-${repo}/../shared/bench/lammps/in.shear_spheres}"
+input="${1:-${repo}/bench/lammps/in.shear_spheres}"
 steps="${STEPS:-20000}"
 py=/usr/bin/python3
 
@@ -65,7 +65,7 @@ cd ..
 # ---- the restitution LAMMPS's `damping tsuji` really gives -----------------------------
 # Tsuji's polynomial α(e) inside η_n = α √(m* k_n a) makes a head-on Hertz collision (tensile
 # force kept, as LAMMPS does) return e ≈ 0.235 when 0.1 is asked for (docs/lammps.md;
-# tests/test_dem_lammps_io.cpp checks it three ways). Measured here by a LAMMPS two-sphere
+# tests/dem/test_dem_lammps_io.cpp checks it three ways). Measured here by a LAMMPS two-sphere
 # collision with the benchmark's pair_coeff, so that granlc can be given the same damping
 # (MATCH_DAMPING=1, default) or the nominal e = 0.1 (MATCH_DAMPING=0).
 e_nominal=$(sed -n 's/^pair_coeff.*hertz\/material[[:space:]]\+[0-9.eE+-]\+[[:space:]]\+\([0-9.eE+-]\+\).*/\1/p' "${input}" | head -1)

@@ -6,11 +6,11 @@
 
 #include "core/Error.hpp"
 #include "io/H5Input.hpp"
-#include "solver/EquilibriumConfig.hpp"
-#include "solver/EquilibriumSolver.hpp"
-#include "solver/JefferyReference.hpp"
-#include "solver/JensenShannon.hpp"
-#include "solver/PolarHistogram.hpp"
+#include "solver/equilibrium/EquilibriumConfig.hpp"
+#include "solver/equilibrium/EquilibriumSolver.hpp"
+#include "solver/reference/JefferyReference.hpp"
+#include "solver/observe/JensenShannon.hpp"
+#include "solver/observe/PolarHistogram.hpp"
 
 namespace granlc::cli::plot {
 

@@ -2,14 +2,14 @@
 // RunTheory: what the figures need to know about one granlc result file beyond its datasets —
 // its configuration (/config attributes command, shape, alpha, mu, phi) and the theory at its
 // parameters, computed with the solver's own code:
-//   * the Maier–Saupe / Parsons–Lee equilibrium (solver/EquilibriumSolver, global minimum)
+//   * the Maier–Saupe / Parsons–Lee equilibrium (solver/equilibrium/EquilibriumSolver, global minimum)
 //     at the run's shape, α and φ (the measured /observables/phi of a DEM run, else the
-//     configured phi): U2, U4, S2eq, S4eq and f̄_eq(θ) on 0°, 0.5°, …, 90° (DESIGN.md §3.1);
+//     configured phi): U2, U4, S2eq, S4eq and f̄_eq(θ) on 0°, 0.5°, …, 90° (docs/model.md §2.1);
 //   * √JSD between the run's /distribution/f_tilde and f̃_eq on the run's bins
-//     (solver/JensenShannon; DESIGN.md §2), when the run has a distribution.
+//     (solver/observe/JensenShannon; docs/model.md §1), when the run has a distribution.
 // A theory that cannot be computed (no alpha in /config, an unknown shape) is reported in
 // "theory.error" and only becomes an error for a figure that needs it.
-// Also the Jeffery reference curve S2(α), r(α) (solver/JefferyReference, long-strain
+// Also the Jeffery reference curve S2(α), r(α) (solver/reference/JefferyReference, long-strain
 // average of the ensemble started isotropic; paper Fig. 1b grey line) for α in [1, alphaMax].
 #include <map>
 #include <string>
@@ -17,7 +17,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "solver/MaierSaupeDistribution.hpp"
+#include "solver/equilibrium/MaierSaupeDistribution.hpp"
 
 namespace granlc::cli::plot {
 

@@ -8,7 +8,7 @@
 #include "cli/driver/ConfigBinder.hpp"
 #include "core/Error.hpp"
 #include "core/ParameterSet.hpp"
-#include "dem/Checkpoint.hpp"
+#include "dem/io/Checkpoint.hpp"
 #include "dem/DemConfig.hpp"
 #include "dem/DemSimulation.hpp"
 #include "io/H5Input.hpp"

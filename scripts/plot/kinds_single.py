@@ -12,7 +12,7 @@ def _mu_colours(runs):
 
 def distribution(runs, width, height, dpi):
     """f̄(θ) per solid angle on a log scale, with the Maier–Saupe / Parsons–Lee f̄_eq at each
-    run's α, φ (computed by the granlc command with solver/EquilibriumSolver)."""
+    run's α, φ (computed by the granlc command with solver/equilibrium/EquilibriumSolver)."""
     p = Plot("distribution", width, height or 2.6, dpi=dpi)
     ax = p.ax()
     norm, cols = _mu_colours(runs)
@@ -68,7 +68,7 @@ def omega_profile(runs, width, height, dpi):
 
 
 def autocorrelation(runs, width, height, dpi):
-    """C(Δγ) = ⟨(u(γ0+Δγ)·u(γ0))²⟩ with the fit A∞ + (1 − A∞) e^{−Δγ/γ_r} (DESIGN.md §4)."""
+    """C(Δγ) = ⟨(u(γ0+Δγ)·u(γ0))²⟩ with the fit A∞ + (1 − A∞) e^{−Δγ/γ_r} (docs/model.md §3)."""
     p = Plot("autocorrelation", width, height or 2.6, dpi=dpi)
     ax = p.ax()
     norm, cols = _mu_colours(runs)

@@ -1,6 +1,6 @@
 """Figure kinds over a set of runs (a sweep in α and μp): s2-alpha, phi-alpha (paper
 Fig. 1b, c), omega-mu (Fig. 2a), pi-mu (Fig. 2c), deviation (Fig. 4), jsd-map (SI) and
-biaxiality (SI). The Jeffery references come from solver/JefferyReference (job file
+biaxiality (SI). The Jeffery references come from solver/reference/JefferyReference (job file
 "jeffery_curve"); Π and S2eq from the equilibrium theory of each run (runs.py)."""
 import math
 import warnings
@@ -70,7 +70,7 @@ def phi_alpha(runs, width, height, dpi, job):
 
 
 def two_state(mu, w0, winf, log_mut, k):
-    """ω̃(μp) = ω0 + (ω∞ − ω0) S(μp), S = [1 + (μp/μt)^(−k)]^(−1), S(0) = 0 (DESIGN.md §3.4)."""
+    """ω̃(μp) = ω0 + (ω∞ − ω0) S(μp), S = [1 + (μp/μt)^(−k)]^(−1), S(0) = 0 (docs/model.md §2.4)."""
     mu = np.asarray(mu, dtype=float)
     s = np.zeros_like(mu)
     pos = mu > 0

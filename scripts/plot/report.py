@@ -210,7 +210,7 @@ def build(job):
 
         # measured values
         body.append("<h2>Measured values</h2><p class='note'>value ± block-averaged standard error where "
-                    "the file has X_err; Pi from the file or |omega~|/(2 Dr~ U2 S2eq) (DESIGN.md §3.5); "
+                    "the file has X_err; Pi from the file or |omega~|/(2 Dr~ U2 S2eq) (docs/model.md §2.5); "
                     "S2eq and sqrt(JSD) against the Maier–Saupe / Parsons–Lee equilibrium at the run's alpha, phi.</p>")
         cols = []
         for r in runs:

@@ -86,7 +86,7 @@ class Run:
         return v
 
     def pi(self):
-        """Pi = |omega~| / (2 Dr~ U2 S2eq) (DESIGN.md §3.5), with its standard error.
+        """Pi = |omega~| / (2 Dr~ U2 S2eq) (docs/model.md §2.5), with its standard error.
         Solve files store /observables/Pi; DEM files are evaluated here. None where S2eq = 0."""
         if "observables/Pi" in self.h5:
             v = self.scalar("observables/Pi")

@@ -10,7 +10,7 @@
 
 #include "io/H5Output.hpp"
 #include "solver/SmoluchowskiSolver.hpp"
-#include "solver/TwoStateSwitch.hpp"
+#include "solver/model/TwoStateSwitch.hpp"
 
 namespace granlc::testsupport {
 

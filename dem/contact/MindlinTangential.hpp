@@ -1,0 +1,104 @@
+#pragma once
+// Mindlin tangential spring with Coulomb limit (docs/model.md §3):
+//   k_t = 8 G* √(R* δ)   (G* from MaterialParams),
+// spring ξ (stored in the contact history) = accumulated tangential displacement of the
+// contact point of j relative to i. Each step (order as in LIGGGHTS' tangential_history):
+//   1. rotate ξ into the current tangent plane: remove its normal component and rescale
+//      to the old |ξ|;
+//   2. ξ += v_t dt, v_t = tangential part of the contact-point relative velocity;
+//   3. F_t = −k_t ξ − η_t v_t (force on j; i gets −F_t), η_t = dampingRatio · η_n
+//      (η_n the normal damping coefficient of the contact; default dampingRatio = 0);
+//   4. Coulomb: if |F_t| > μp F_c, with F_c = max(total normal force (elastic + damping), 0),
+//      F_t is scaled to μp F_c and the spring reset to the sliding value
+//      ξ = −(F_t + η_t v_t)/k_t; the contact is then "sliding".
+// μp ∈ [0, 100]. ½ k_t |ξ|² is reported as the tangential spring energy (not an exact
+// potential for Mindlin since k_t depends on δ).
+#include <cmath>
+
+#include "dem/contact/MaterialParams.hpp"
+#include "dem/Vec3.hpp"
+
+namespace granlc::dem {
+
+class MindlinTangential {
+ public:
+  struct Params {
+    double effectiveShear = 0.0;  // G*
+    double friction = 0.5;        // μp ∈ [0, 100]
+    double dampingRatio = 0.0;    // η_t / η_n ≥ 0 (0: no tangential damping, the default)
+    // Throws ParameterError for μp outside [0, 100] or dampingRatio < 0.
+    static Params fromMaterial(const MaterialParams& m, double friction, double dampingRatio = 0.0);
+  };
+
+  struct Result {
+    Vec3 force;    // tangential force on j
+    bool sliding;  // Coulomb limit active
+  };
+
+  explicit MindlinTangential(const Params& p);
+
+  const Params& params() const { return p_; }
+  double stiffness(double overlap, double Rstar) const { return 8.0 * p_.effectiveShear * std::sqrt(Rstar * overlap); }
+
+  // One step of the spring: updates ξ in place. n unit normal (i → j), vt tangential
+  // contact-point velocity of j relative to i (vt·n = 0), kt = stiffness(δ, R*),
+  // etaN the normal damping coefficient, fnCoulomb = max(F_n total, 0).
+  Result update(Vec3& spring, const Vec3& n, const Vec3& vt, double kt, double etaN, double fnCoulomb,
+                double dt) const {
+    Result r;
+    r.sliding = updateLane(p_.friction, p_.dampingRatio, spring.x(), spring.y(), spring.z(), n.x(), n.y(), n.z(), vt.x(), vt.y(), vt.z(), kt, etaN,
+                           fnCoulomb, dt, r.force.x(), r.force.y(), r.force.z());
+    return r;
+  }
+
+  // The same step on plain scalars, without data-dependent branches (selects only), so a
+  // SIMD loop over many contacts can inline it (ContactForceLoop). Returns "sliding".
+  // (Static, with μp and the damping ratio as values: no member load inside a SIMD loop.)
+  [[gnu::always_inline]] static inline bool updateLane(double friction, double dampingRatio, double& sx, double& sy, double& sz, double nx, double ny, double nz, double vtx, double vty,
+                  double vtz, double kt, double etaN, double fnCoulomb, double dt, double& fx, double& fy,
+                  double& fz) {
+    // 1. rotate into the tangent plane, keeping |ξ|.
+    const double s2 = sx * sx + sy * sy + sz * sz;
+    const double sn = sx * nx + sy * ny + sz * nz;
+    sx -= sn * nx;
+    sy -= sn * ny;
+    sz -= sn * nz;
+    const double p2 = sx * sx + sy * sy + sz * sz;
+    // (Every operation is evaluated unconditionally and only its result selected, so the
+    // compiler can if-convert the lane without speculating a possibly trapping division.)
+    const bool rescale = (s2 > 0.0) & (p2 > 0.0);
+    const double keep = std::sqrt((rescale ? s2 : 1.0) / (rescale ? p2 : 1.0));
+    sx *= keep;
+    sy *= keep;
+    sz *= keep;
+    // 2. accumulate.
+    sx += vtx * dt;
+    sy += vty * dt;
+    sz += vtz * dt;
+    // 3. force.
+    const double etaT = dampingRatio * etaN;
+    fx = -kt * sx - etaT * vtx;
+    fy = -kt * sy - etaT * vty;
+    fz = -kt * sz - etaT * vtz;
+    // 4. Coulomb (f2 > fmax² ≥ 0 implies f2 > 0).
+    const double fmax = friction * fnCoulomb;
+    const double f2 = fx * fx + fy * fy + fz * fz;
+    const bool sliding = f2 > fmax * fmax;
+    const double limited = (sliding ? fmax : 1.0) / std::sqrt(sliding ? f2 : 1.0);
+    const double scale = sliding ? limited : 1.0;
+    fx *= scale;
+    fy *= scale;
+    fz *= scale;
+    const double back = -1.0 / kt;
+    const double rx = (fx + etaT * vtx) * back, ry = (fy + etaT * vty) * back, rz = (fz + etaT * vtz) * back;
+    sx = sliding ? rx : sx;
+    sy = sliding ? ry : sy;
+    sz = sliding ? rz : sz;
+    return sliding;
+  }
+
+ private:
+  Params p_;
+};
+
+}  // namespace granlc::dem

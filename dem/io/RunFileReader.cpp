@@ -1,0 +1,71 @@
+#include "dem/io/RunFileReader.hpp"
+
+#include <fmt/format.h>
+
+#include "core/Error.hpp"
+#include "io/H5Input.hpp"
+
+namespace granlc::dem {
+
+void RunFileReader::requireDemRun(const io::H5Input& in) {
+  if (in.isGroup("/config") && in.hasAttribute("/config", "command")) {
+    const std::string cmd = in.attributeString("/config", "command");
+    if (cmd != "dem")
+      throw InputError(fmt::format("{}: not a granlc dem run (written by '{}')", in.path(), cmd));
+  }
+  if (!in.isGroup("/snapshots"))
+    throw InputError(fmt::format("{}: not a granlc dem run (no /snapshots group)", in.path()));
+}
+
+SnapshotSeries RunFileReader::readSnapshots(const io::H5Input& in) {
+  SnapshotSeries s;
+  s.strain = in.readDoubles("/snapshots/strain");
+  const std::size_t n = s.strain.size();
+  auto read3 = [&](const std::string& name) {
+    const auto dims = in.dims(name);
+    if (dims.size() != 3 || dims[0] != n || dims[2] != 3)
+      throw InputError(fmt::format("{}: {} must have shape ({}, N, 3), got {} dimensions", in.path(), name, n,
+                                   dims.size()));
+    if (s.grains == 0) s.grains = dims[1];
+    if (dims[1] != s.grains)
+      throw InputError(fmt::format("{}: {} has {} grains, the orientations {}", in.path(), name, dims[1], s.grains));
+    const auto d = in.readDoubles(name);
+    return std::vector<float>(d.begin(), d.end());
+  };
+  s.orientation = read3("/snapshots/orientation");
+  s.omega = read3("/snapshots/omega");
+  return s;
+}
+
+TimeSeriesColumns RunFileReader::readTimeSeries(const io::H5Input& in) {
+  TimeSeriesColumns cols;
+  if (!in.isGroup("/timeseries")) return cols;
+  std::size_t len = 0;
+  bool first = true;
+  for (const auto& name : in.children("/timeseries")) {
+    const std::string path = "/timeseries/" + name;
+    if (!in.isDataset(path) || in.dims(path).size() != 1) continue;
+    auto v = in.readDoubles(path);
+    if (!first && v.size() != len)
+      throw InputError(fmt::format("{}: {} has {} samples, the other time-series columns {}", in.path(), path,
+                                   v.size(), len));
+    len = v.size();
+    first = false;
+    cols.emplace(name, std::move(v));
+  }
+  if (!cols.empty() && !cols.count("strain"))
+    throw InputError(fmt::format("{}: /timeseries has no 'strain' column", in.path()));
+  return cols;
+}
+
+RunFile RunFileReader::read(const std::string& path) {
+  const io::H5Input in(path);
+  requireDemRun(in);
+  RunFile r;
+  r.path = path;
+  r.snapshots = readSnapshots(in);
+  r.timeSeries = readTimeSeries(in);
+  return r;
+}
+
+}  // namespace granlc::dem

@@ -1,0 +1,210 @@
+#include "dem/measure/OrientationalAutocorrelation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "core/Error.hpp"
+#include "stats/AutocorrelationFit.hpp"
+#include "stats/BlockAverage.hpp"
+
+namespace granlc::dem {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+struct Fit {
+  bool ok = false;
+  stats::FitResult r;
+  std::string message;
+};
+
+Fit fitC(const std::vector<double>& x, const std::vector<double>& c, const std::vector<double>& sigma) {
+  Fit f;
+  try {
+    f.r = stats::AutocorrelationFit::fit(x, c, sigma);
+    f.ok = f.r.converged && f.r.values.allFinite();
+    if (!f.ok) f.message = "autocorrelation fit did not converge";
+  } catch (const std::exception& e) {
+    f.message = std::string("autocorrelation fit failed: ") + e.what();
+  }
+  return f;
+}
+
+}  // namespace
+
+void OrientationalAutocorrelation::validate(const AutocorrelationOptions& o) {
+  if (!(o.maxLagFraction > 0.0 && o.maxLagFraction < 1.0))
+    throw ParameterError("acf-max-lag-fraction", "in (0, 1)", std::to_string(o.maxLagFraction));
+  if (o.maxLags < 4) throw ParameterError("acf-max-lags", ">= 4", std::to_string(o.maxLags));
+  if (o.maxOrigins < 1) throw ParameterError("acf-max-origins", ">= 1", std::to_string(o.maxOrigins));
+}
+
+AutocorrelationResult OrientationalAutocorrelation::compute(const SnapshotSeries& s, std::size_t first,
+                                                            std::size_t last, const AutocorrelationOptions& opt) {
+  validate(opt);
+  if (s.grains == 0) throw InputError("orientational autocorrelation: the snapshots have no grains");
+  if (first >= last || last > s.frames() || s.orientation.size() != s.frames() * s.grains * 3)
+    throw InputError("orientational autocorrelation: empty or invalid frame range [" + std::to_string(first) +
+                     ", " + std::to_string(last) + ") of " + std::to_string(s.frames()) + " frames");
+  AutocorrelationResult res;
+  res.A_inf = res.gamma_r = res.dr = kNaN;
+  res.A_inf_err = res.gamma_r_err = res.dr_err = kNaN;
+  res.A_inf_fit_err = res.gamma_r_fit_err = res.dr_fit_err = kNaN;
+  res.reduced_chi2 = res.rms_residual = kNaN;
+
+  const std::size_t frames = last - first;
+  const std::size_t N = s.grains;
+  const auto L = static_cast<std::size_t>(std::floor(opt.maxLagFraction * static_cast<double>(frames - 1)));
+  // Lags.
+  std::vector<std::size_t> lags;
+  if (L <= opt.maxLags) {
+    for (std::size_t l = 1; l <= L; ++l) lags.push_back(l);
+  } else {
+    for (std::size_t j = 1; j <= opt.maxLags; ++j) {
+      const auto l = static_cast<std::size_t>(
+          std::llround(static_cast<double>(j) * static_cast<double>(L) / static_cast<double>(opt.maxLags)));
+      if (l >= 1 && (lags.empty() || l != lags.back())) lags.push_back(l);
+    }
+  }
+  // Origins: 0 .. frames − 1 − L, strided.
+  const std::size_t originRange = frames - L;  // ≥ 1
+  const std::size_t stride = (originRange + opt.maxOrigins - 1) / opt.maxOrigins;
+  std::vector<std::size_t> origins;
+  for (std::size_t o = 0; o < originRange; o += stride) origins.push_back(o);
+  res.origins = origins.size();
+
+  // Normalised orientations of the frames that are used (float, accumulated in double).
+  std::vector<char> used(frames, 0);
+  for (std::size_t o : origins) {
+    used[o] = 1;
+    for (std::size_t l : lags) used[o + l] = 1;
+  }
+  std::vector<float> unit(s.orientation.begin() + static_cast<std::ptrdiff_t>(first * N * 3),
+                          s.orientation.begin() + static_cast<std::ptrdiff_t>(last * N * 3));
+  for (std::size_t f = 0; f < frames; ++f) {
+    if (!used[f]) continue;
+    for (std::size_t i = 0; i < N; ++i) {
+      float* p = &unit[(f * N + i) * 3];
+      const double n = std::sqrt(double(p[0]) * p[0] + double(p[1]) * p[1] + double(p[2]) * p[2]);
+      if (!std::isfinite(n) || n == 0.0)
+        throw InputError("orientational autocorrelation: orientation of grain " + std::to_string(i) +
+                         " in frame " + std::to_string(first + f) + " is zero or not finite");
+      for (int c = 0; c < 3; ++c) p[c] = static_cast<float>(p[c] / n);
+    }
+  }
+
+  // Per-origin values c[l][o].
+  const std::size_t nl = lags.size(), no = origins.size();
+  std::vector<double> perOrigin(nl * no);
+  for (std::size_t a = 0; a < nl; ++a)
+    for (std::size_t b = 0; b < no; ++b) {
+      const float* u0 = &unit[origins[b] * N * 3];
+      const float* u1 = &unit[(origins[b] + lags[a]) * N * 3];
+      double acc = 0.0;
+      for (std::size_t i = 0; i < N; ++i) {
+        const float d = u0[3 * i] * u1[3 * i] + u0[3 * i + 1] * u1[3 * i + 1] + u0[3 * i + 2] * u1[3 * i + 2];
+        acc += static_cast<double>(d * d);
+      }
+      perOrigin[a * no + b] = acc / static_cast<double>(N);
+    }
+
+  res.dgamma.push_back(0.0);
+  res.C.push_back(1.0);
+  res.C_err.push_back(0.0);
+  res.lagFrames.push_back(0);
+  std::vector<double> x, c, sigma;
+  bool sigmaOk = true;
+  for (std::size_t a = 0; a < nl; ++a) {
+    double dg = 0.0;
+    for (std::size_t o : origins) dg += s.strain[first + o + lags[a]] - s.strain[first + o];
+    dg /= static_cast<double>(no);
+    const std::vector<double> series(perOrigin.begin() + static_cast<std::ptrdiff_t>(a * no),
+                                     perOrigin.begin() + static_cast<std::ptrdiff_t>((a + 1) * no));
+    const auto ba = stats::BlockAverage::compute(series);
+    res.dgamma.push_back(dg);
+    res.C.push_back(ba.mean);
+    res.C_err.push_back(ba.error);
+    res.lagFrames.push_back(lags[a]);
+    x.push_back(dg);
+    c.push_back(ba.mean);
+    sigma.push_back(ba.error);
+    if (!(ba.error > 0.0) || !std::isfinite(ba.error)) sigmaOk = false;
+  }
+  res.C_fit.assign(res.C.size(), kNaN);
+  if (nl < 4) {
+    res.message = "window too short for the autocorrelation fit (" + std::to_string(nl) +
+                  " lags; need at least 4: more frames or a larger acf-max-lag-fraction)";
+    return res;
+  }
+  if (!sigmaOk) sigma.clear();
+  const Fit main = fitC(x, c, sigma);
+  if (!main.ok) {
+    res.message = main.message;
+    return res;
+  }
+  res.fitted = true;
+  res.converged = main.r.converged;
+  res.A_inf = main.r.value("A_inf");
+  res.gamma_r = main.r.value("gamma_r");
+  res.dr = main.r.value("D_r");
+  res.A_inf_fit_err = main.r.error("A_inf");
+  res.gamma_r_fit_err = main.r.error("gamma_r");
+  res.dr_fit_err = main.r.error("D_r");
+  double ss = 0.0, chi2 = 0.0;
+  for (std::size_t k = 0; k < res.C.size(); ++k) {
+    res.C_fit[k] = stats::AutocorrelationFit::model(res.dgamma[k], res.A_inf, res.gamma_r);
+    if (k == 0) continue;
+    const double d = res.C[k] - res.C_fit[k];
+    ss += d * d;
+    if (res.C_err[k] > 0.0) chi2 += d * d / (res.C_err[k] * res.C_err[k]);
+  }
+  res.rms_residual = std::sqrt(ss / static_cast<double>(nl));
+  res.reduced_chi2 = sigmaOk ? chi2 / static_cast<double>(nl - 2) : kNaN;
+
+  // Delete-one-block jackknife over contiguous blocks of origins.
+  const std::size_t K = std::min(opt.jackknifeBlocks, no);
+  if (K >= 2) {
+    std::vector<double> jA, jG, jD;
+    for (std::size_t g = 0; g < K; ++g) {
+      const std::size_t lo = g * no / K, hi = (g + 1) * no / K;
+      std::vector<double> cj(nl);
+      for (std::size_t a = 0; a < nl; ++a) {
+        double acc = 0.0;
+        for (std::size_t b = 0; b < no; ++b)
+          if (b < lo || b >= hi) acc += perOrigin[a * no + b];
+        cj[a] = acc / static_cast<double>(no - (hi - lo));
+      }
+      const Fit f = fitC(x, cj, sigma);
+      if (!f.ok) continue;
+      jA.push_back(f.r.value("A_inf"));
+      jG.push_back(f.r.value("gamma_r"));
+      jD.push_back(f.r.value("D_r"));
+    }
+    res.jackknifeReplicates = jD.size();
+    if (jD.size() >= 2) {
+      auto jk = [](const std::vector<double>& v) {
+        double m = 0.0;
+        for (double q : v) m += q;
+        m /= static_cast<double>(v.size());
+        double s2 = 0.0;
+        for (double q : v) s2 += (q - m) * (q - m);
+        const double k = static_cast<double>(v.size());
+        return std::sqrt((k - 1.0) / k * s2);
+      };
+      res.A_inf_err = jk(jA);
+      res.gamma_r_err = jk(jG);
+      res.dr_err = jk(jD);
+    }
+  }
+  if (!(res.dr_err >= 0.0)) {
+    res.A_inf_err = res.A_inf_fit_err;
+    res.gamma_r_err = res.gamma_r_fit_err;
+    res.dr_err = res.dr_fit_err;
+    res.message = "jackknife unavailable; errors are the fit's own (optimistic)";
+  }
+  return res;
+}
+
+}  // namespace granlc::dem

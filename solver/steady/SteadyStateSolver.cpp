@@ -1,0 +1,256 @@
+#include "solver/steady/SteadyStateSolver.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "stats/NematicTensor.hpp"
+#include "solver/steady/StabilityCheck.hpp"
+#include "solver/steady/SteadyResidual.hpp"
+
+namespace granlc::solver {
+
+namespace {
+double norm2(const std::vector<double>& v) {
+  double s = 0.0;
+  for (double x : v) s += x * x;
+  return std::sqrt(s);
+}
+
+// Unwrapped director angle history: the director is head–tail symmetric, so η has period 180°.
+struct DirectorWatch {
+  double last = 0.0, unwrapped = 0.0, start = 0.0;
+  bool first = true;
+  std::vector<double> halfTurnStrains;  // strains at which |unwrapped − start| passed k·180°
+  void add(double gamma, double eta) {
+    if (first) {
+      last = eta;
+      unwrapped = start = eta;
+      first = false;
+      return;
+    }
+    double d = eta - last;
+    if (d > 90.0) d -= 180.0;
+    if (d < -90.0) d += 180.0;
+    unwrapped += d;
+    last = eta;
+    const auto turns = static_cast<std::size_t>(std::floor(std::abs(unwrapped - start) / 180.0));
+    while (halfTurnStrains.size() < turns) halfTurnStrains.push_back(gamma);
+  }
+  bool tumbling() const { return halfTurnStrains.size() >= 3; }
+  double period() const {
+    const std::size_t n = halfTurnStrains.size();
+    return n >= 2 ? (halfTurnStrains[n - 1] - halfTurnStrains[0]) / static_cast<double>(n - 1) : 0.0;
+  }
+};
+
+// Wagging: the director angle keeps oscillating with a sustained amplitude over the last
+// half of the history (a damped oscillation on its way to a steady state is not wagging).
+bool wagging(const SteadyResult& r, double& period) {
+  const std::size_t n = r.history_eta.size();
+  if (n < 20) return false;
+  const std::size_t from = n - n / 2;
+  const auto& eta = r.history_eta;
+  const auto [mn, mx] = std::minmax_element(eta.begin() + static_cast<long>(from), eta.end());
+  if (*mx - *mn < 0.5) return false;
+  std::vector<double> peakStrain, swing;
+  double lastPeak = 0.0;
+  bool havePeak = false;
+  for (std::size_t i = from + 1; i + 1 < n; ++i) {
+    if (eta[i] > eta[i - 1] && eta[i] >= eta[i + 1]) {
+      peakStrain.push_back(r.history_strain[i]);
+      lastPeak = eta[i];
+      havePeak = true;
+    } else if (havePeak && eta[i] < eta[i - 1] && eta[i] <= eta[i + 1]) {
+      swing.push_back(lastPeak - eta[i]);  // a maximum minus the following minimum
+      havePeak = false;
+    }
+  }
+  if (peakStrain.size() < 2 || swing.size() < 2) return false;
+  if (swing.back() < 0.9 * swing.front()) return false;  // decaying: not sustained
+  period = (peakStrain.back() - peakStrain.front()) / static_cast<double>(peakStrain.size() - 1);
+  return true;
+}
+}  // namespace
+
+double SteadyStateSolver::relativeRate(SmoluchowskiProblem& problem, const std::vector<double>& y) {
+  std::vector<double> d(y.size());
+  problem.rhs(0.0, y.data(), d.data());
+  return norm2(d) / (problem.diffusivity(y.data()) * norm2(y));
+}
+
+SteadyResult SteadyStateSolver::run(SmoluchowskiProblem& problem, const std::vector<double>& y0) const {
+  if (options_.method != SteadyOptions::Method::Kinsol || options_.fixed_strain > 0.0) return integrate(problem, y0);
+  // KINSOL straight from the initial state (Newton with the exact sparse Jacobian converges
+  // in a few iterations from a nematic start). A Newton step may still land on another
+  // branch — the isotropic state is an exact steady state — so an isotropic answer from an
+  // ordered start is not accepted.
+  int rejected = 0;
+  {
+    SteadyResult direct;
+    std::vector<double> y = y0;
+    const double s2Start = stats::nematicOrder(problem.secondMoment(y0.data())).S2;
+    if (solveKinsol(problem, y, direct)) {
+      const stats::NematicOrder q = stats::nematicOrder(problem.secondMoment(y.data()));
+      if (!(s2Start > 1e-2 && q.S2 < 1e-6) && acceptable(problem, y, direct)) {
+        direct.method = "kinsol";
+        direct.history_strain = {options_.strain_offset};
+        direct.history_S2 = {q.S2};
+        direct.history_eta = {q.eta_deg};
+        direct.strain = options_.strain_offset;
+        return direct;
+      }
+    }
+    rejected += direct.rejected_unstable;
+  }
+  return runFallback(problem, y0, rejected);
+}
+
+SteadyResult SteadyStateSolver::runFallback(SmoluchowskiProblem& problem, const std::vector<double>& y0,
+                                            int rejected) const {
+  // Otherwise: a few strain units of time integration to a loose rate first, then Newton;
+  // if Newton fails again, time integration continues to the full tolerance.
+  SteadyOptions loose = options_;
+  loose.method = SteadyOptions::Method::Cvode;
+  loose.steady_tol = std::max(options_.steady_tol, options_.kinsol_start_tol);
+  SteadyResult pre = SteadyStateSolver(loose).integrate(problem, y0);
+  pre.rejected_unstable = rejected;
+  if (pre.status != "steady") {
+    pre.method = "cvode";
+    return pre;  // under-resolved, tumbling, ...: nothing for Newton to polish
+  }
+  SteadyResult out = pre;
+  std::vector<double> y = pre.coeffs;
+  if (solveKinsol(problem, y, out) && acceptable(problem, y, out)) {
+    out.method = "kinsol";
+    out.rhs_evals += pre.rhs_evals;
+    return out;
+  }
+  SteadyOptions rest = options_;
+  rest.method = SteadyOptions::Method::Cvode;
+  rest.strain_offset = pre.strain;
+  SteadyResult t = SteadyStateSolver(rest).integrate(problem, pre.coeffs);
+  t.method = "kinsol->cvode";
+  t.kinsol = out.kinsol;
+  t.rejected_unstable = out.rejected_unstable;
+  t.stability_growth = out.stability_growth;
+  t.rhs_evals += out.rhs_evals + pre.rhs_evals;
+  t.history_strain.insert(t.history_strain.begin(), pre.history_strain.begin(), pre.history_strain.end());
+  t.history_S2.insert(t.history_S2.begin(), pre.history_S2.begin(), pre.history_S2.end());
+  t.history_eta.insert(t.history_eta.begin(), pre.history_eta.begin(), pre.history_eta.end());
+  return t;
+}
+
+bool SteadyStateSolver::acceptable(SmoluchowskiProblem& problem, const std::vector<double>& y,
+                                   SteadyResult& out) const {
+  if (!options_.check_stability) return true;
+  const StabilityReport rep = checkStability(problem, y);
+  out.stability_growth = rep.growth;
+  if (!rep.stable) ++out.rejected_unstable;
+  return rep.stable;
+}
+
+bool SteadyStateSolver::solveKinsol(SmoluchowskiProblem& problem, std::vector<double>& y,
+                                    SteadyResult& out) const {
+  const bool pin = options_.pin_director && problem.model().drive.isZero();
+  SteadyResidual residual(problem, y, pin);
+  KinsolOptions ko;
+  ko.fnormtol = 0.1 * options_.steady_tol * problem.diffusivity(y.data()) * norm2(y);
+  ko.linear_solver = options_.linear_solver == CvodeOptions::LinearSolver::Dense   ? KinsolOptions::LinearSolver::Dense
+                     : options_.linear_solver == CvodeOptions::LinearSolver::Gmres ? KinsolOptions::LinearSolver::Gmres
+                                                                                   : KinsolOptions::LinearSolver::Auto;
+  ko.dense_max = options_.dense_max;
+  ko.max_setup_calls = 5;
+  KinsolSolver kin(residual, ko);
+  out.kinsol = kin.solve(y);
+  out.rhs_evals = residual.evaluations();
+  if (!out.kinsol.converged) return false;
+  out.residual = relativeRate(problem, y);
+  out.rhs_evals += 1;
+  if (!(out.residual <= options_.steady_tol)) return false;
+  out.coeffs = y;
+  out.status = "steady";
+  return true;
+}
+
+SteadyResult SteadyStateSolver::integrate(SmoluchowskiProblem& problem, const std::vector<double>& y0) const {
+  SteadyResult out;
+  out.method = "cvode";
+  CvodeOptions o;
+  o.rtol = options_.rtol;
+  o.atol = options_.atol;
+  o.linear_solver = options_.linear_solver;
+  o.dense_max = options_.dense_max;
+  o.max_steps = 1000000;
+  o.stability_limit_detection = options_.stability_limit_detection;
+  o.max_order = options_.max_order;
+  CvodeIntegrator cv(problem, 0.0, y0, o);
+  const bool fixed = options_.fixed_strain > 0.0;
+  const double t0 = options_.strain_offset;
+  const double target = (fixed ? options_.fixed_strain : options_.max_strain) - t0;
+  const auto& basis = problem.basis();
+  const std::size_t tailFrom = basis.offset(basis.lmax());
+  std::vector<double> y = y0;
+  auto tail = [&]() {
+    double m = 0.0;
+    for (std::size_t i = tailFrom; i < y.size(); ++i) m = std::max(m, std::abs(y[i]));
+    return m / std::abs(y[0]);
+  };
+  double t = 0.0, nextSample = 0.0;
+  long checks = 0;
+  DirectorWatch watch;
+  auto sample = [&](double gamma) {
+    const stats::NematicOrder q = stats::nematicOrder(problem.secondMoment(y.data()));
+    out.history_strain.push_back(t0 + gamma);
+    out.history_S2.push_back(q.S2);
+    out.history_eta.push_back(q.eta_deg);
+    watch.add(gamma, q.eta_deg);
+  };
+  sample(0.0);
+  nextSample = options_.sample_strain;
+  out.status = fixed ? "strain-reached" : "not-converged";
+  for (;;) {
+    const bool reached = cv.step(target, t, y);
+    if (t >= nextSample || reached) {
+      sample(t);
+      nextSample = t + options_.sample_strain;
+    }
+    if (options_.tail_abort > 0.0 && !reached && tail() > options_.tail_abort) {
+      out.status = "under-resolved";
+      break;
+    }
+    if (!fixed) {
+      out.residual = relativeRate(problem, y);
+      ++checks;
+      if (out.residual <= options_.steady_tol) {
+        out.status = "steady";
+        break;
+      }
+      if (watch.tumbling()) {
+        out.status = "tumbling";
+        out.period = watch.period();
+        break;
+      }
+    }
+    if (reached) break;
+  }
+  if (fixed && out.status != "under-resolved") {
+    out.residual = relativeRate(problem, y);
+    ++checks;
+  } else if (out.status == "under-resolved") {
+    out.residual = relativeRate(problem, y);
+    ++checks;
+  } else if (out.status == "not-converged") {
+    double period = 0.0;
+    if (wagging(out, period)) {
+      out.status = "wagging";
+      out.period = period;
+    }
+  }
+  out.strain = t0 + t;
+  out.coeffs = std::move(y);
+  out.cvode = cv.stats();
+  out.rhs_evals = out.cvode.rhs_evals + checks;
+  return out;
+}
+
+}  // namespace granlc::solver
