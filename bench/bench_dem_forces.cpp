@@ -20,7 +20,7 @@
 #include <random>
 #include <vector>
 
-#include "dem/forces/ContactForceLoop.hpp"
+#include "dem/forces/SpherePairs.hpp"
 #include "dem/LeesEdwardsBox.hpp"
 #include "dem/contact/MaterialParams.hpp"
 #include "dem/Particles.hpp"

@@ -3,7 +3,7 @@
 // μp = 0.5, e = 0.1, the `granlc dem` defaults otherwise), one thread: ns per particle-step
 // of DemSimulation::advance in the shear stage, and the same for polydisperse spheres at
 // the same N and φ (constant volume), with their ratio (target ≤ 8) and the absolute
-// target ≤ 3 µs (LIGGGHTS's superquadric model: ≈ 18 µs on this machine, issue 4).
+// target ≤ 3 µs (LIGGGHTS's superquadric model: ≈ 18 µs on this machine, docs/dem-shapes.md).
 //
 // The timing is taken in the sheared state, after --prepare-strain of shear (default 2: φ
 // and the contact number have settled; right after the compression φ is still ≈ 0.43 at

@@ -177,8 +177,8 @@ struct Clock {
 };
 
 // CVODE to a steady state with SteadyStateSolver's criterion (relativeRate <= steady_tol after
-// each step, max_strain 2e4), BDF max order / stability-limit detection selectable (not yet
-// in SteadyOptions), `sparse` or diagonal preconditioner; at most maxCpu seconds.
+// each step, max_strain 2e4), BDF max order / stability-limit detection selectable (options
+// SteadyOptions does not have), `sparse` or diagonal preconditioner; at most maxCpu seconds.
 void cvodeRun(int L, bool sparse, int maxOrder, bool stabLimDet, double maxCpu) {
   SparsePcProblem p(defaultModel(L), L, sparse ? 0.0 : -1.0);
   std::vector<double> y = defaultStart(p);

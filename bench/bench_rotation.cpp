@@ -79,7 +79,7 @@ void BM_NoSquishSphericalAsymmetric(benchmark::State& state) {
       benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
-// Reference: part 1's SphereRotation on the same set treated as spheres.
+// Reference: SphereRotation on the same set treated as spheres.
 void BM_SphereRotation(benchmark::State& state) {
   const auto n = static_cast<std::size_t>(state.range(0));
   omp_set_num_threads(static_cast<int>(state.range(1)));

@@ -1,4 +1,4 @@
-// Steady-state benchmarks of `granlc solve` (issue: performance targets).
+// Steady-state benchmarks of `granlc solve` (docs/performance.md).
 //   default : the default steady state (spheroids α = 5, φ = 0.6, tube D̃_r, screened-Jeffery
 //             drive) at the L its 1e-8 tail needs: wall time, steps, rhs evaluations,
 //             median of --repeat runs (one thread).

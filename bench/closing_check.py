@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Closing check of the DEM -> calibration -> continuum chain (issue 5).
+"""Closing check of the DEM -> calibration -> continuum chain (docs/calibration.md).
 
 Usage: bench/closing_check.py [CALIBRATION.h5] [--samples K] [--seed S] [--granlc PATH]
        (default data/calibration-spheroids.h5)

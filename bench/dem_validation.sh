@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Physics validation of `granlc dem` with spheroids and rods (issue 4; docs/dem-shapes.md):
+# Physics validation of `granlc dem` with spheroids and rods (docs/dem-shapes.md):
 # the paper protocol at reduced size for spheroids alpha in {1.5, 3, 5, 7} x mu_p in
 # {0.001, 0.1, 10} and rods (n1 = 5, n2 = 2) alpha in {2, 3.3, 5} at mu_p = 0.4, I = 0.1,
 # then a table of phi, S2, eta, r, omega~, D~_r and S2 at strain 10, 20, 30 read from the

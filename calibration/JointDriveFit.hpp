@@ -1,6 +1,6 @@
 #pragma once
 // The two states of the drive of one aspect ratio fitted to the raw data of all its runs at
-// once (docs/calibration.md "Joint drive fit"; docs/model.md §2.3–3.4). Parameters
+// once (docs/calibration.md "Joint drive fit"; docs/model.md §2.3–2.4). Parameters
 // θ = (c0, c2, s2)_low, (c0, c2, s2)_high; run i is modelled with
 //   c_i = (1 − S_i) c_low + S_i c_high,   S_i = S(μp_i) (the two-state switch),
 // by its own continuum model (`base`: the calibrated closures at the run's point — φ, the

@@ -88,7 +88,7 @@ void DemConfig::describe(ParameterSet& ps) {
          Range::nonnegative());
   ps.add("resume", resume, "continue the run stored in this checkpoint (same configuration)");
   ps.add("stop-after-steps", stop_after_steps, "1",
-         "> 0: write the checkpoint and stop after this many steps of this session", Range::atLeast(0));
+         "> 0: write the checkpoint and stop after this many steps of this invocation", Range::atLeast(0));
   ps.add("max-grain-steps", max_grain_steps, "1",
          "cost limit in grains x time steps (one grain-step costs about 0.2-1.3 us on one core): a run whose shear "
          "alone needs more is refused before it starts, and a run whose steps (compression included) reach it stops "
@@ -117,7 +117,7 @@ void DemConfig::validate() const {
     throw ParameterError("polydispersity", "-1 (automatic) or in [0, 1)", fmt::format("{}", polydispersity));
   if (!read_data.empty() && shape != "sphere")
     throw ParameterError("shape", "sphere with read-data", shape);
-  // What the stored series may cost in memory (README.md "Contract"): at most kMaxSamples
+  // What the stored series may cost in memory (docs/contract.md): at most kMaxSamples
   // time-series rows and kMaxSnapshotValues grain-frames of snapshots.
   if (sample_strain > strain_end)
     throw ParameterError("sample-strain", fmt::format("<= strain-end = {}", strain_end), fmt::format("{}", sample_strain));

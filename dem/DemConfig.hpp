@@ -77,12 +77,12 @@ struct DemConfig {
   double checkpoint_interval = 600.0;  // wall seconds between periodic checkpoints (0: none)
   std::string resume;                  // continue from this checkpoint
   int stop_after_steps = 0;            // > 0: checkpoint and stop after this many steps
-  double max_grain_steps = 2e11;       // cost limit, grains x steps (README.md "Contract")
+  double max_grain_steps = 2e11;       // cost limit, grains x steps (docs/contract.md)
 
   static constexpr int kMaxGrains = 1000000;
   static constexpr double kMaxSamples = 1e6;          // time-series rows
   static constexpr double kMaxSnapshotValues = 2e8;   // snapshots x grains
-                                       // of this session (batch slots, tests)
+                                       // of this invocation (batch slots, tests)
   // The steady-state measurement at the end (dem/measure/DemMeasurement.hpp; its window range is
   // [strain-stats, strain-end) unless window = detect).
   MeasurementConfig measurement;

@@ -16,14 +16,14 @@
 #include <cstdint>
 #include <memory>
 
-#include "dem/forces/ContactForceLoop.hpp"
-#include "dem/contact/HertzMindlinContact.hpp"
+#include "dem/forces/SpherePairs.hpp"
+#include "dem/contact/ContactLaws.hpp"
 #include "dem/LeesEdwardsBox.hpp"
 #include "dem/forces/NeighborList.hpp"
 #include "dem/Particles.hpp"
 #include "dem/integrate/NoSquishRotation.hpp"
 #include "dem/shape/ShapeContact.hpp"
-#include "dem/forces/ShapeForceLoop.hpp"
+#include "dem/forces/ShapePairs.hpp"
 #include "dem/integrate/SphereRotation.hpp"
 #include "dem/integrate/VelocityVerlet.hpp"
 

@@ -87,7 +87,7 @@ void DemSimulation::requireRoomForNeighbourCutoff(const Particles& p) const {
                        std::to_string(config_.grains));
 }
 
-// The cost limit (README.md "Contract"): the shear alone, in grain-steps, must fit into
+// The cost limit (docs/contract.md): the shear alone, in grain-steps, must fit into
 // max-grain-steps.
 void DemSimulation::requireAffordable(double dt, std::size_t grains) const {
   const double shear = config_.shear_steps > 0 ? static_cast<double>(config_.shear_steps)

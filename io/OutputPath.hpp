@@ -1,5 +1,5 @@
 #pragma once
-// The output-path policy of every granlc command (README.md "Contract"): what a result may be
+// The output-path policy of every granlc command (docs/contract.md): what a result may be
 // written over, who may write it, and what is left behind when a run dies.
 //
 //   * checkOutput(path, what, inputs): a result goes only to a new name or over an existing

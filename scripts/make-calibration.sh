@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Regenerate data/calibration-spheroids.h5 from this project's own DEM runs (issue 5;
-# data/README.md says what was run and how long it takes).
+# Regenerate data/calibration-spheroids.h5 from this project's own DEM runs
+# (data/README.md says what was run and how long it takes).
 #
 #   scripts/make-calibration.sh [WORKDIR]        (default ./calibration-runs)
 #

@@ -4,7 +4,7 @@
 // keys, units and ranges are listed once, in describe(). The whole struct is written into
 // every output file (/config).
 //
-// Closures (docs/model.md §2.2–3.4). Default: the documented pre-calibration "screened Jeffery"
+// Closures (docs/model.md §2.2–2.4). Default: the documented pre-calibration "screened Jeffery"
 // drive (η0 = 12°) with the tube model C_D = 1, ν = 2 — reported as "uncalibrated closures".
 // With friction-switch = true, c0, c2, s2, C_D and ν are each interpolated between their
 // μp → 0 (`*-low`) and μp → ∞ (`*-high`) values by the two-state switch at friction `mu`.

@@ -1,5 +1,5 @@
 #pragma once
-// Result of a least-squares fit of a continuum closure to DEM output (calibration issue).
+// Result of a least-squares fit of a continuum closure to DEM output (docs/calibration.md).
 //
 // Standard errors are the square roots of the diagonal of the covariance matrix
 // C = (JᵀWJ)⁻¹ at the optimum (gsl_multifit_nlinear_covar):

@@ -1,11 +1,13 @@
 include(GoogleTest)
 # Tests are grouped by the part they test: tests/<part>/test_*.cpp (core, io, stats, solver,
 # dem, calibration, cli, faults, golden). Every file is one GoogleTest executable; its tests
-# are discovered by ctest and labelled with their part (`ctest -L dem`).
+# are discovered by ctest under the name <part>.<Suite>.<Test> (`ctest -R '^dem\.'` runs a
+# part). (A second label per test is not possible: gtest_discover_tests splits list-valued
+# properties.)
 # granlc_cli_driver gives tests the command-line front end (runGranlc) and the command
 # registry, so a test can define and register its own Command.
 #
-# Speed labels: every test is also `fast` or `slow`. `ctest -L fast` is the edit–test loop (≤ 60 s on
+# Labels: every test is `fast` or `slow`. `ctest -L fast` is the edit–test loop (≤ 60 s on
 # 2 cores); `slow` holds the tests that take seconds each (brute-force comparisons, energy
 # conservation over long runs, the fault fuzz and the kill/resume campaign, browser and
 # plot rendering). The README's test command runs both. GRANLC_SLOW_TESTS is the one list
@@ -58,8 +60,8 @@ foreach(src ${GRANLC_TEST_SOURCES})
   target_compile_definitions(${name} PRIVATE GRANLC_BINARY="$<TARGET_FILE:granlc>"
                              GRANLC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(${name} granlc)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "-${GRANLC_SLOW_FILTER}"
-                       PROPERTIES TIMEOUT 600 LABELS "fast;${part}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "${GRANLC_SLOW_FILTER}"
-                       PROPERTIES TIMEOUT 1500 LABELS "slow;${part}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_PREFIX "${part}." TEST_FILTER "-${GRANLC_SLOW_FILTER}"
+                       PROPERTIES TIMEOUT 600 LABELS fast)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_PREFIX "${part}." TEST_FILTER "${GRANLC_SLOW_FILTER}"
+                       PROPERTIES TIMEOUT 1500 LABELS slow)
 endforeach()

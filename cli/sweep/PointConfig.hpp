@@ -1,6 +1,6 @@
 #pragma once
 // PointConfig: the `granlc dem` configuration of one grid point of `granlc sweep`, and how a
-// sweep restart decides what an existing file in --dir is worth (README.md "Contract").
+// sweep restart decides what an existing file in --dir is worth (docs/contract.md).
 //
 //   * The point's arguments are the sweep's grid keys (shape, alpha, mu, grains, strain-end,
 //     strain-stats, snapshots, seed = 1 + point index) followed by --dem-args. dem-args

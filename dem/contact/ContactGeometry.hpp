@@ -1,7 +1,7 @@
 #pragma once
 // The geometry of one contact between grains i and j, produced by a shape's contact
-// detection (SphereContact now; spheroids and superellipsoids in DEM part 2) and consumed
-// by the contact law (HertzMindlinContact). Shape and law meet only through this struct.
+// detection (SphereContact; ShapeContact for spheroids and superellipsoids) and consumed
+// by the contact law (dem/contact/ContactModel.hpp). Shape and law meet only through this struct.
 #include "dem/Vec3.hpp"
 
 namespace granlc::dem {

@@ -15,7 +15,7 @@ MindlinTangential::Params MindlinTangential::Params::fromMaterial(const Material
   return p;
 }
 
-MindlinTangential::MindlinTangential(const Params& p) : p_(p) {
+MindlinTangential::MindlinTangential(const Params& p) : p_(p), eightGstar_(8.0 * p.effectiveShear) {
   if (!(p.effectiveShear > 0.0)) throw ParameterError("effective_shear_modulus", "> 0", fmt::format("{}", p.effectiveShear));
   (void)Params::fromMaterial(MaterialParams(1.0), p.friction, p.dampingRatio);  // range checks
 }

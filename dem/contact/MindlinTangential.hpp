@@ -13,9 +13,10 @@
 //      ξ = −(F_t + η_t v_t)/k_t; the contact is then "sliding".
 // μp ∈ [0, 100]. ½ k_t |ξ|² is reported as the tangential spring energy (not an exact
 // potential for Mindlin since k_t depends on δ).
+// The tangential part of a composed contact law (dem/contact/ContactModel.hpp).
 #include <cmath>
 
-#include "dem/contact/MaterialParams.hpp"
+#include "dem/contact/ContactInputs.hpp"
 #include "dem/Vec3.hpp"
 
 namespace granlc::dem {
@@ -28,6 +29,9 @@ class MindlinTangential {
     double dampingRatio = 0.0;    // η_t / η_n ≥ 0 (0: no tangential damping, the default)
     // Throws ParameterError for μp outside [0, 100] or dampingRatio < 0.
     static Params fromMaterial(const MaterialParams& m, double friction, double dampingRatio = 0.0);
+    static Params from(const ContactInputs& in) {
+      return fromMaterial(in.material, in.friction, in.tangentialDamping);
+    }
   };
 
   struct Result {
@@ -39,6 +43,11 @@ class MindlinTangential {
 
   const Params& params() const { return p_; }
   double stiffness(double overlap, double Rstar) const { return 8.0 * p_.effectiveShear * std::sqrt(Rstar * overlap); }
+  // The pair constant kt = 8 G* √R* (given √R*) of k_t = kt √δ.
+  double pairConstant(double sqrtR) const { return eightGstar_ * sqrtR; }
+  [[gnu::always_inline]] static inline double stiffnessLane(double kt, double sqrtDelta) {
+    return kt * sqrtDelta;  // 8 G* √(R* δ)
+  }
 
   // One step of the spring: updates ξ in place. n unit normal (i → j), vt tangential
   // contact-point velocity of j relative to i (vt·n = 0), kt = stiffness(δ, R*),
@@ -99,6 +108,7 @@ class MindlinTangential {
 
  private:
   Params p_;
+  double eightGstar_;
 };
 
 }  // namespace granlc::dem

@@ -18,15 +18,19 @@
 //         attractive near the end of the contact;
 //   Clamp: F_n = max(F_n, 0).
 // e ∈ (0, 1]; e = 1 means no damping (C = 0).
-namespace granlc::dem {
+// The damping part of a composed contact law (dem/contact/ContactModel.hpp).
+#include <cmath>
 
-enum class TensileMode { Keep, Clamp };
+#include "dem/contact/ContactInputs.hpp"
+
+namespace granlc::dem {
 
 class NormalDamping {
  public:
   struct Params {
     double restitution = 0.1;
     TensileMode tensile = TensileMode::Keep;
+    static Params from(const ContactInputs& in) { return {in.restitution, in.tensile}; }
   };
 
   // Throws ParameterError("restitution", …) unless e ∈ (0, 1].
@@ -37,6 +41,14 @@ class NormalDamping {
   bool clampsTensile() const { return p_.tensile == TensileMode::Clamp; }
   // η_n for the pair's effective mass and current normal stiffness S_n.
   double coefficient(double effectiveMass, double normalStiffness) const;
+  // The pair constant eta = C √(s m* √R*) of η_n = eta δ^{1/4}, for a normal stiffness
+  // S_n = s √(R* δ) (s = HertzNormal::stiffnessScale() = 2 E*).
+  double pairConstant(double stiffnessScale, double sqrtR, double effectiveMass) const {
+    return C_ * std::sqrt(stiffnessScale * effectiveMass * sqrtR);
+  }
+  [[gnu::always_inline]] static inline double coefficientLane(double eta, double sqrtDelta) {
+    return eta * std::sqrt(sqrtDelta);  // C √(m* S_n)
+  }
 
   // C of the linear spring–dashpot relation (what LIGGGHTS uses), for comparison.
   static double tsujiPrefactor(double restitution);

@@ -12,7 +12,7 @@
 // exactly (an invertible linear map at fixed q), so ω stays the only stored state and no
 // array has to be added to Particles.
 //
-// One time step, the same calling pattern as the sphere rotation of part 1:
+// One time step, the same calling pattern as SphereRotation:
 //   halfKick(p, dt);   // L ← L + (dt/2) τ                       (τ from the last force call)
 //   drift(p, dt);      // torque-free rotation of (q, π) over dt  (the gyroscopic term)
 //   … positions drift, forces and torques recomputed …

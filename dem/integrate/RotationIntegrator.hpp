@@ -2,8 +2,8 @@
 // The rotational half of the time step, as a strategy: VelocityVerlet calls halfKick(dt)
 // (ω changed by the torque over dt/2) before and after the force evaluation and drift(dt)
 // once in between, so a
-// shape-specific scheme (SphereRotation now; NO_SQUISH with body-frame angular momentum
-// for spheroids and rods in DEM part 2) plugs in without touching the translation.
+// shape-specific scheme (SphereRotation for spheres; NoSquishRotation with body-frame angular
+// momentum for spheroids and rods) plugs in without touching the translation.
 // Frames: Particles.hpp (ω and the torque in the lab frame, q body → lab).
 #include <cstddef>
 

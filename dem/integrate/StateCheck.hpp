@@ -1,5 +1,5 @@
 #pragma once
-// StateCheck: the engine's guard against a blown-up state (README.md "Contract").
+// StateCheck: the engine's guard against a blown-up state (docs/contract.md).
 //
 // A time step far above the contact time, or a corrupted start, makes forces, velocities and
 // positions grow without bound within a few steps and then turn into inf/NaN; without a

@@ -69,7 +69,7 @@ struct ShapeContactOptions {
   // 1e-7: normal error ~1e-7 rad and δ error ~1e-14 L, far inside the accuracy asked of the
   // geometry (1e-3 rad, 1 % of δ at δ/d = 1e-3) — and a warm-started pair, whose normal
   // moves by ~1e-6 per step, then mostly needs no Newton step: 0.72 instead of 1.36 steps
-  // per detection, −18 % instructions per step in the sheared α = 5 state (was 1e-11).
+  // per detection, −18 % instructions per step in the sheared α = 5 state, against a tolerance of 1e-11.
   double tolerance = 1e-7;
   bool usePrefilter = true;        // bounding spheres + capsules before Newton
   // Two spheroids: the common normal in the lab frame with closed forms

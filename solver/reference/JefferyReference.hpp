@@ -41,10 +41,10 @@
 // instantaneous S4 values).
 //
 // Mean rotation. Three averages are reported because they differ off the plane:
-//   omega_tilde        = −2 ⟨(u × u̇)_z⟩: the rotation of the axis, spin excluded — the
-//                        docs/model.md §1 definition, the quantity the continuum solver reports
+//   omega_tilde        = −2 ⟨(u × u̇)_z⟩: the rotation of the axis, spin excluded — ω̃_axis
+//                        of docs/model.md §1.5, the quantity the continuum solver reports
 //                        (−2⟨(u × M u)_z⟩ = (1−β)⟨u_x²⟩ + (1+β)⟨u_y²⟩, a function of ⟨uu⟩)
-//                        and the DEM measures. For α = 1 (rigid rotation with the
+//                        and the DEM measures as omega_tilde_axis. For α = 1 (rigid rotation with the
 //                        vorticity) it is 2/3, not 1: an axis at polar angle θ_z from the
 //                        vorticity has (u × u̇)_z = −½ sin²θ_z.
 //   omega_tilde_body   = −2 ⟨ω_z⟩ with the spheroid's full angular velocity

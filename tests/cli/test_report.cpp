@@ -219,7 +219,7 @@ TEST_F(RealDemRunTest, AnalyzeEndToEndAndClearErrorsForATooShortWindow) {
   ASSERT_EQ(a.code, 0) << a.err;
   const auto s = nlohmann::json::parse(a.out);
   // A sheared sphere packing: a dense φ, and the isotropic equilibrium of α = 1 (S2eq = 0,
-  // hence Π undefined; before the fix the unused alpha default 3 of dem's /config was used).
+  // hence Π undefined; the alpha default 3 in dem's /config does not apply to spheres).
   EXPECT_GT(s["phi"].get<double>(), 0.5);
   EXPECT_LT(s["phi"].get<double>(), 0.7);
   EXPECT_NEAR(s["S2eq"].get<double>(), 0.0, 1e-6);

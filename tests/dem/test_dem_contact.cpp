@@ -1,4 +1,4 @@
-// Contact physics of the DEM (part 1, spheres): Hertz–Mindlin with calibrated damping,
+// Contact physics of the DEM for spheres: Hertz–Mindlin with calibrated damping,
 // checked against analytic results and independent integrations. Each test prints the
 // measured numbers.
 #include <gtest/gtest.h>
@@ -13,9 +13,9 @@
 #include <gsl/gsl_sf_gamma.h>
 
 #include "core/Error.hpp"
-#include "dem/forces/ContactForceLoop.hpp"
+#include "dem/forces/SpherePairs.hpp"
 #include "dem/contact/ContactHistory.hpp"
-#include "dem/contact/HertzMindlinContact.hpp"
+#include "dem/contact/ContactLaws.hpp"
 #include "dem/LeesEdwardsBox.hpp"
 #include "dem/contact/MaterialParams.hpp"
 #include "dem/contact/NormalDamping.hpp"

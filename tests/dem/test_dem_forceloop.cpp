@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "core/Error.hpp"
-#include "dem/forces/ContactForceLoop.hpp"
+#include "dem/forces/SpherePairs.hpp"
 #include "dem/LeesEdwardsBox.hpp"
 #include "dem/contact/MaterialParams.hpp"
 #include "dem/forces/NeighborList.hpp"

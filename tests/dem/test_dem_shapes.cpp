@@ -13,7 +13,7 @@
 #include <cstdio>
 #include <random>
 
-#include "dem/forces/ContactForceLoop.hpp"
+#include "dem/forces/SpherePairs.hpp"
 #include "dem/DemEngine.hpp"
 #include "dem/DemSimulation.hpp"
 #include "dem/setup/GrainGenerator.hpp"
@@ -21,7 +21,7 @@
 #include "dem/contact/MaterialParams.hpp"
 #include "dem/forces/NeighborList.hpp"
 #include "dem/integrate/NoSquishRotation.hpp"
-#include "dem/forces/ShapeForceLoop.hpp"
+#include "dem/forces/ShapePairs.hpp"
 
 using namespace granlc::dem;
 
@@ -249,7 +249,7 @@ TEST(ShapeEngine, ElasticSpheroidGasConservesEnergy) {
   // Curvature R* is not a potential force (docs/model.md §3): each collision does net work of
   // either sign and the drift is physical (it does not shrink with dt) and depends on which
   // collisions the chaotic trajectory meets — measured 4.0e-2 and 6.8e-2 for two round-off
-  // variants of the same engine (before and after the separating-axis shortcut). The bound
+  // variants of the same engine (with and without the separating-axis shortcut). The bound
   // states "no runaway": 0.1 over the run, against ≈ 2e-4 for constant R*.
   std::printf("curvature R*: %ld steps at dt %.2e: max |dE|/E %.3e, linear-fit drift over the run %.3e (bound "
               "0.1; constant R* %.2e), %zu failures\n",
@@ -300,7 +300,7 @@ double collisionEnergyError(double dt, bool oblique, EffectiveRadiusModel model,
 // One elastic frictionless collision (volume-equivalent R*) through DemEngine::step: the
 // energy error is the integrator's only (Verlet + NO_SQUISH, second order). Measured
 // |ΔE|/E: head-on 1.3e-4, 6.7e-6, 1.1e-6 and oblique 1.4e-5, 4.8e-6, 1.4e-6 at dt = 4e-4,
-// 2e-4, 1e-4 (≈ 90…440 steps in contact; the old midway-point overlap gave a
+// 2e-4, 1e-4 (≈ 90…440 steps in contact; the midway-point overlap, not used, gives a
 // dt-independent 6e-4). Bounds: below 2e-4 at every dt, and quartering dt shrinks it by
 // more than 6 (16 nominal; the single-collision error oscillates in sign).
 TEST(ShapeEngine, ElasticTwoSpheroidCollisionEnergy) {

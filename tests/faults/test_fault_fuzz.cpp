@@ -10,7 +10,7 @@
 // lists also "1,nan", ",", "1,,2", "[1,2]", "1e400,1". dem always gets its cost limit,
 // also through sweep's --dem-args: --max-steps 20000 when dem has that key, else
 // --max-grain-steps 2000000 (the same for the base's 100 grains) when it has that one. Each run gets its own fresh directory
-// and output path. The contract checked (README "Exit status"):
+// and output path. The contract checked (docs/contract.md):
 //   * the run ends (safety timeout 120 s; after the first hang 25 s) and takes at most
 //     20 s: the cost limits, not the timeout, must bound it;
 //   * the exit status is 0, 2 or 3 (never 4, 130, another code, or a signal; dem's

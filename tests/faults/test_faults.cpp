@@ -1,4 +1,4 @@
-// Fault injection: the seventeen ways granlc once broke its contract (README.md "Contract"),
+// Fault injection: seventeen ways to break granlc's contract (docs/contract.md),
 // each reproduced against the binary and kept fixed. Test names carry the case number.
 //
 //  1 special files at --out     7 concurrent writers          13 messages name the flag
@@ -31,8 +31,8 @@
 #include "dem/Particles.hpp"
 #include "dem/integrate/StateCheck.hpp"
 #include "io/H5Input.hpp"
-#include "support/CliHarness.hpp"
-#include "support/Subprocess.hpp"
+#include "tests/support/CliHarness.hpp"
+#include "tests/support/Subprocess.hpp"
 
 namespace {
 
@@ -235,7 +235,7 @@ TEST(FaultsUnit, Case02WrapOfAHugeOrInfiniteCoordinateEnds) {
   box.wrap(x, v);
   Vec3 n(std::nan(""), std::nan(""), std::nan("")), w(0.0, 0.0, 0.0);
   box.wrap(n, w);
-  // An ordinary coordinate is wrapped exactly as before: one box height down, offset back.
+  // An ordinary coordinate is wrapped in the ordinary way: one box height down, offset back.
   Vec3 y(1.0, 8.5, 1.0), u(0.0, 0.0, 0.0);
   box.wrap(y, u);
   EXPECT_DOUBLE_EQ(y.y(), 0.5);

@@ -36,6 +36,9 @@ struct GoldenCase {
   std::function<void(const fs::path&)> makeInputs;   // writes the inputs into the run directory
 };
 
+// Test names and failure messages show the case's name.
+void PrintTo(const GoldenCase& g, std::ostream* os) { *os << g.name; }
+
 const std::string kSource = GRANLC_SOURCE_DIR;
 
 std::vector<std::string> demArgs(const std::string& shape) {
@@ -93,6 +96,8 @@ TEST_P(Golden, OutputEqualsTheGoldenFileBitForBit) {
   RunOptions o;
   o.cwd = dir;
   o.timeoutSeconds = 300;
+  // Threads that sleep at barriers: a busy machine (ctest -j2) slows spinning ones 50-fold.
+  o.env = {"OMP_WAIT_POLICY=passive"};
   const ProcessResult r = runProcess(argv, o);
   ASSERT_EQ(r.exitCode, 0) << r.describe() << "\n" << r.err;
   const fs::path golden = fs::path(kSource) / "tests" / "golden" / (g.name + ".h5");

@@ -402,7 +402,7 @@ TEST(SolverDynamics, DefaultTolerancesReachTheSteadyState) {
   EXPECT_LT(t.r.steady.strain, 500.0);
 }
 
-// Regression test (fixed): with the diffusion-diagonal preconditioner the same case never meets
+// Regression test: with the diffusion-diagonal preconditioner the same case never meets
 // steady-tol 1e-8 at the default rtol 1e-7: the relative rate stalls at ≈ 4.4e-8 and the run
 // ends "not-converged" at max-strain 2e4 (rtol 1e-9 reaches steady at strain ≈ 77); the
 // default rtol is now 1e-9.
@@ -425,7 +425,7 @@ TEST(SolverDynamics, DefaultTolerancesReachTheSteadyStateDiagonalPreconditioner)
 // "wagging" when max-strain ends it while its amplitude is still above 0.5° (φ = 0.45,
 // D̃_r = 0.03, near the wagging/aligning transition: the η extremes shrink every cycle).
 // SteadyStateSolver.cpp wagging() looks only at the range of η over the second half of the
-// history; it now also requires the swing of the last cycle to be ≥ 0.9 × the first.
+// history; it also requires the swing of the last cycle to be ≥ 0.9 × the first.
 TEST(SolverDynamics, DampedOscillationIsNotWagging) {
   SolveConfig c = jefferyConfig(0.45, 0.03, 32);
   c.max_strain = 100.0;
@@ -466,7 +466,7 @@ TEST(SolverDynamics, CvodeSteadyStateIsLinearlyStable) {
 // stationary states: for the default drive (screened Jeffery, D̃_r = 0.1) the saddle at
 // η ≈ −8.2° instead of the attractor at η ≈ +8.8°, and in the tumbling regime (Jeffery,
 // φ = 0.45, D̃_r = 0.1) a "steady" S2 ≈ 0.51 state where the dynamics tumble. KINSOL answers
-// are now checked by StabilityCheck (Cayley power iteration on the assembled Jacobian).
+// are checked by StabilityCheck (Cayley power iteration on the assembled Jacobian).
 TEST(SolverDynamics, KinsolSteadyStatesAreStable) {
   SolveConfig a;
   a.diffusivity = "constant";

@@ -1,27 +1,31 @@
-#include "dem/forces/ContactForceLoop.hpp"
+#include "dem/forces/SpherePairs.hpp"
 
 #include <algorithm>
-
 #include <cmath>
-
-#include <fmt/format.h>
-#include <omp.h>
 
 #include "core/Error.hpp"
 #include "dem/LeesEdwardsBox.hpp"
-#include "dem/forces/NeighborList.hpp"
 #include "dem/Particles.hpp"
 #include "dem/contact/SphereContact.hpp"
+#include "dem/forces/ForceLoopImpl.hpp"
+#include "dem/forces/NeighborList.hpp"
 
 namespace granlc::dem {
 
-ContactForceLoop::ContactForceLoop(const HertzMindlinContact::Params& params) : law_(params) {}
+SpherePairs::SpherePairs(const HertzMindlinContact::Params& params) : law_(params) {}
 
-void ContactForceLoop::compute(Particles& p, const LeesEdwardsBox& box, const NeighborList& list, double dt) {
-  compute(p, box, PairListView::of(list), dt);
+void SpherePairs::checkInputs(const Particles& p) {
+  const std::size_t n = p.size();
+  if (p.force.size() != n || p.torque.size() != n || p.radius.size() != n || p.mass.size() != n)
+    throw InputError("force loop: Particles arrays of unequal length (use Particles::resize)");
 }
 
-void ContactForceLoop::refreshPairData(const Particles& p, const PairListView& list) {
+void SpherePairs::prepare(Particles& p, const LeesEdwardsBox&, const PairListView& list, int) {
+  history_.bind(p, list);  // validates a new list
+  refreshPairData(p, list);
+}
+
+void SpherePairs::refreshPairData(const Particles& p, const PairListView& list) {
   if (pairsValid_ && list.version == pairsVersion_ && list.rows == pairsRows_ && list.pairs == pairsCount_ &&
       p.size() == pairsGrains_)
     return;
@@ -76,7 +80,7 @@ void contactKernel(Batch& b, std::size_t count, const HertzMindlinContact::LaneP
   const int m = static_cast<int>(count);
 #pragma GCC ivdep
   for (int l = 0; l < m; ++l) {
-    HertzMindlinContact::ContactLane c;
+    ContactLane c;
     SphereContact::touchingLane(b.dx[l], b.dy[l], b.dz[l], b.d2[l], b.ri[l], b.rj[l], c.nx, c.ny, c.nz, c.overlap,
                                 c.aIx, c.aIy, c.aIz, c.aJx, c.aJy, c.aJz);
     c.vx = b.vx[l], c.vy = b.vy[l], c.vz = b.vz[l];
@@ -132,122 +136,83 @@ void screenKernel(std::size_t k0, std::size_t count, const std::uint32_t* __rest
 
 }  // namespace
 
-void ContactForceLoop::compute(Particles& p, const LeesEdwardsBox& box, const PairListView& list, double dt) {
-  const std::size_t n = p.size();
-  if (list.rows > n) throw InputError("force loop: neighbour list has more rows than grains");
-  if (!(std::isfinite(dt) && dt > 0.0)) throw ParameterError("dt", "finite and > 0", fmt::format("{}", dt));
-  if (p.force.size() != n || p.torque.size() != n || p.radius.size() != n || p.mass.size() != n)
-    throw InputError("force loop: Particles arrays of unequal length (use Particles::resize)");
-  history_.bind(p, list);  // validates a new list
-  refreshPairData(p, list);
-  const int nThreads = std::max(1, omp_get_max_threads());
-  if (buffers_.size() != static_cast<std::size_t>(nThreads)) buffers_.resize(static_cast<std::size_t>(nThreads));
-  for (std::size_t t = 1; t < buffers_.size(); ++t) {
-    buffers_[t].force.resize(n);
-    buffers_[t].torque.resize(n);
-  }
+void SpherePairs::visitRows(std::size_t rowBegin, std::size_t rowEnd, const Particles& p, const LeesEdwardsBox& box,
+                            const PairListView& list, double dt, Vec3* F, Vec3* T, ContactStatistics& s,
+                            ThreadStatistics&) {
   const std::uint32_t* offsets = list.offsets;
   const std::uint32_t* nbr = list.neighbors;
   const PairData* pd = pairs_.data();
-  const long rows = static_cast<long>(list.rows);
   const HertzMindlinContact::LaneParams lp = law_.laneParams();
   ContactHistory& hist = history_;
+  double sliding = 0.0;
+  const Vec3* v = p.v.data();
+  const Vec3* w = p.omega.data();
+  const double* r = p.radius.data();
+  const std::uint64_t* id = p.id.data();
+  const Vec3 L = box.lengths();
+  Batch b;
+  std::size_t count = 0;
 
-#pragma omp parallel num_threads(nThreads)
-  {
-    const auto t = static_cast<std::size_t>(omp_get_thread_num());
-    ThreadBuffer& buf = buffers_[t];
-    Vec3* F = t == 0 ? p.force.data() : buf.force.data();
-    Vec3* T = t == 0 ? p.torque.data() : buf.torque.data();
-    std::fill(F, F + n, Vec3::Zero());
-    std::fill(T, T + n, Vec3::Zero());
-    ContactStatistics s;
-    double sliding = 0.0;
-    const Vec3* v = p.v.data();
-    const Vec3* w = p.omega.data();
-    const double* r = p.radius.data();
-    const std::uint64_t* id = p.id.data();
-    const Vec3 L = box.lengths();
-    Batch b;
-    std::size_t count = 0;
-
-    // Gather the packed contacts, run the kernel, scatter forces, torques and springs.
-    auto flush = [&]() {
-      for (std::size_t l = 0; l < count; ++l) {
-        const std::uint32_t i = b.i[l], j = b.j[l], k = b.slot[l];
-        if (!hist.active(k)) hist.touch(k, id[i], id[j]);
-        const Vec3& spring = hist.state(k).spring;
-        b.sx[l] = spring.x(), b.sy[l] = spring.y(), b.sz[l] = spring.z();
-        double vx = v[j].x() - v[i].x();
-        if (b.images[l] != 0) vx += box.velocityCorrection(b.images[l]);
-        b.vx[l] = vx, b.vy[l] = v[j].y() - v[i].y(), b.vz[l] = v[j].z() - v[i].z();
-        b.wIx[l] = w[i].x(), b.wIy[l] = w[i].y(), b.wIz[l] = w[i].z();
-        b.wJx[l] = w[j].x(), b.wJy[l] = w[j].y(), b.wJz[l] = w[j].z();
-        b.ri[l] = r[i], b.rj[l] = r[j];
-        b.kn[l] = pd[k].c.kn, b.kt[l] = pd[k].c.kt, b.eta[l] = pd[k].c.eta;
-      }
-      contactKernel(b, count, lp, dt);
-      for (std::size_t l = 0; l < count; ++l) {
-        const std::uint32_t i = b.i[l], j = b.j[l];
-        const Vec3 f(b.fx[l], b.fy[l], b.fz[l]);
-        F[j] += f;
-        F[i] -= f;
-        T[i] += Vec3(b.tIx[l], b.tIy[l], b.tIz[l]);
-        T[j] += Vec3(b.tJx[l], b.tJy[l], b.tJz[l]);
-        hist.state(b.slot[l]).spring = Vec3(b.sx[l], b.sy[l], b.sz[l]);
-        // statistics: virial d ⊗ F_j, energies, Coulomb-limited contacts, max δ
-        s.virial.noalias() += Vec3(b.dx[l], b.dy[l], b.dz[l]) * f.transpose();
-        sliding += b.sliding[l];
-        s.maxOverlap = std::max(s.maxOverlap, b.overlap[l]);
-        s.normalEnergy += b.normalEnergy[l];
-        s.tangentialEnergy += b.springEnergy[l];
-      }
-      s.contacts += count;
-      count = 0;
-    };
-
-    // This thread's rows (a static split: deterministic for a thread count) and their pairs.
-    const std::size_t nth = static_cast<std::size_t>(nThreads), urows = static_cast<std::size_t>(rows);
-    const std::size_t kBegin = urows > 0 ? offsets[urows * t / nth] : 0;
-    const std::size_t kEnd = urows > 0 ? offsets[urows * (t + 1) / nth] : 0;
-    const ScreenBox sbox{L.x(), L.y(), L.z(), box.offset()};
-    const double* xs = p.x.data()->data();
-    Screen scr;
-    for (std::size_t k0 = kBegin; k0 < kEnd; k0 += Screen::kLength) {
-      const std::size_t m = std::min(Screen::kLength, kEnd - k0);
-      screenKernel(k0, m, pairRow_.data(), nbr, pairRadiusSum2_.data(), xs, sbox, scr);
-      // Pack the touching pairs (no branch on "touching").
-      for (std::size_t l = 0; l < m; ++l) {
-        const auto k = static_cast<std::uint32_t>(k0 + l);
-        const bool touching = scr.touching[l] != 0.0;
-        b.dx[count] = scr.dx[l], b.dy[count] = scr.dy[l], b.dz[count] = scr.dz[l], b.d2[count] = scr.d2[l];
-        b.i[count] = pairRow_[k], b.j[count] = nbr[k], b.slot[count] = k;
-        b.images[count] = static_cast<int>(scr.images[l]);
-        count += touching ? 1u : 0u;
-        if (!touching & hist.active(k)) hist.erase(k);  // separated
-        if (count == Batch::kCapacity) flush();
-      }
+  // Gather the packed contacts, run the kernel, scatter forces, torques and springs.
+  auto flush = [&]() {
+    for (std::size_t l = 0; l < count; ++l) {
+      const std::uint32_t i = b.i[l], j = b.j[l], k = b.slot[l];
+      if (!hist.active(k)) hist.touch(k, id[i], id[j]);
+      const Vec3& spring = hist.state(k).spring;
+      b.sx[l] = spring.x(), b.sy[l] = spring.y(), b.sz[l] = spring.z();
+      double vx = v[j].x() - v[i].x();
+      if (b.images[l] != 0) vx += box.velocityCorrection(b.images[l]);
+      b.vx[l] = vx, b.vy[l] = v[j].y() - v[i].y(), b.vz[l] = v[j].z() - v[i].z();
+      b.wIx[l] = w[i].x(), b.wIy[l] = w[i].y(), b.wIz[l] = w[i].z();
+      b.wJx[l] = w[j].x(), b.wJy[l] = w[j].y(), b.wJz[l] = w[j].z();
+      b.ri[l] = r[i], b.rj[l] = r[j];
+      b.kn[l] = pd[k].c.kn, b.kt[l] = pd[k].c.kt, b.eta[l] = pd[k].c.eta;
     }
-    if (count > 0) flush();
-    s.sliding = static_cast<std::size_t>(sliding);
-    buf.stats = s;
-#pragma omp barrier  // every thread's buffer is complete
-    if (nThreads > 1) {
-#pragma omp for schedule(static)
-      for (long ii = 0; ii < static_cast<long>(n); ++ii) {
-        const auto i = static_cast<std::size_t>(ii);
-        for (std::size_t u = 1; u < buffers_.size(); ++u) {
-          p.force[i] += buffers_[u].force[i];
-          p.torque[i] += buffers_[u].torque[i];
-        }
-      }
+    contactKernel(b, count, lp, dt);
+    for (std::size_t l = 0; l < count; ++l) {
+      const std::uint32_t i = b.i[l], j = b.j[l];
+      const Vec3 f(b.fx[l], b.fy[l], b.fz[l]);
+      F[j] += f;
+      F[i] -= f;
+      T[i] += Vec3(b.tIx[l], b.tIy[l], b.tIz[l]);
+      T[j] += Vec3(b.tJx[l], b.tJy[l], b.tJz[l]);
+      hist.state(b.slot[l]).spring = Vec3(b.sx[l], b.sy[l], b.sz[l]);
+      // statistics: virial d ⊗ F_j, energies, Coulomb-limited contacts, max δ
+      s.virial.noalias() += Vec3(b.dx[l], b.dy[l], b.dz[l]) * f.transpose();
+      sliding += b.sliding[l];
+      s.maxOverlap = std::max(s.maxOverlap, b.overlap[l]);
+      s.normalEnergy += b.normalEnergy[l];
+      s.tangentialEnergy += b.springEnergy[l];
+    }
+    s.contacts += count;
+    count = 0;
+  };
+
+  // The pairs of this block of rows.
+  const std::size_t kBegin = rowEnd > rowBegin ? offsets[rowBegin] : 0;
+  const std::size_t kEnd = rowEnd > rowBegin ? offsets[rowEnd] : 0;
+  const ScreenBox sbox{L.x(), L.y(), L.z(), box.offset()};
+  const double* xs = p.x.data()->data();
+  Screen scr;
+  for (std::size_t k0 = kBegin; k0 < kEnd; k0 += Screen::kLength) {
+    const std::size_t m = std::min(Screen::kLength, kEnd - k0);
+    screenKernel(k0, m, pairRow_.data(), nbr, pairRadiusSum2_.data(), xs, sbox, scr);
+    // Pack the touching pairs (no branch on "touching").
+    for (std::size_t l = 0; l < m; ++l) {
+      const auto k = static_cast<std::uint32_t>(k0 + l);
+      const bool touching = scr.touching[l] != 0.0;
+      b.dx[count] = scr.dx[l], b.dy[count] = scr.dy[l], b.dz[count] = scr.dz[l], b.d2[count] = scr.d2[l];
+      b.i[count] = pairRow_[k], b.j[count] = nbr[k], b.slot[count] = k;
+      b.images[count] = static_cast<int>(scr.images[l]);
+      count += touching ? 1u : 0u;
+      if (!touching & hist.active(k)) hist.erase(k);  // separated
+      if (count == Batch::kCapacity) flush();
     }
   }
-
-  stats_ = ContactStatistics{};
-  for (const ThreadBuffer& b : buffers_) {
-    stats_ += b.stats;
-  }
+  if (count > 0) flush();
+  s.sliding = static_cast<std::size_t>(sliding);
 }
+
+template class ForceLoop<SpherePairs>;
 
 }  // namespace granlc::dem

@@ -1,0 +1,137 @@
+#include "dem/forces/ShapePairs.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <omp.h>
+
+#include "core/Error.hpp"
+#include "dem/LeesEdwardsBox.hpp"
+#include "dem/Particles.hpp"
+#include "dem/forces/ForceLoopImpl.hpp"
+#include "dem/forces/NeighborList.hpp"
+#include "dem/shape/ShapePrefilter.hpp"
+
+namespace granlc::dem {
+
+ShapePairs::ShapePairs(const HertzMindlinContact::Params& params, const ShapeContactOptions& options,
+                       double candidateMargin)
+    : law_(params), contact_(options), candidates_(candidateMargin) {
+  history_.enableWarmStarts();
+}
+
+void ShapePairs::checkInputs(const Particles& p) {
+  const std::size_t n = p.size();
+  if (p.force.size() != n || p.torque.size() != n || p.radius.size() != n || p.mass.size() != n ||
+      p.shape.size() != n)
+    throw InputError("shape force loop: Particles arrays of unequal length or no shapes (Particles::setShapes)");
+}
+
+void ShapePairs::prepare(Particles& p, const LeesEdwardsBox& box, const PairListView& list, int threads) {
+  history_.bind(p, list);
+  const std::size_t n = p.size();
+  // Body → lab rotations once per grain and step (each grain is in ≈ 30 prefilter tests per
+  // step at α = 5; converting the quaternion per pair cost as much as the tests).
+  rotation_.resize(n);
+  const Quat* qq = p.q.data();
+  Mat3* rot = rotation_.data();
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (long ii = 0; ii < static_cast<long>(n); ++ii) rot[ii] = qq[ii].toRotationMatrix();
+  // the pairs whose widened capsules overlap (all listed pairs without the prefilter)
+  candidates_.update(p, rotation_.data(), box, list, history_, !contact_.options().usePrefilter);
+}
+
+void ShapePairs::visitRows(std::size_t rowBegin, std::size_t rowEnd, const Particles& p, const LeesEdwardsBox& box,
+                           const PairListView& list, double dt, Vec3* F, Vec3* T, ContactStatistics& s,
+                           ShapeLoopStatistics& ss) {
+  const std::uint32_t* nbr = list.neighbors;
+  const Mat3* rot = rotation_.data();
+  const bool prefilter = contact_.options().usePrefilter;
+  const std::uint32_t* offsets = candidates_.offsets().data();
+  const std::uint32_t* slot = candidates_.slots().data();
+  const HertzMindlinContact& law = law_;
+  const ShapeContact& detector = contact_;
+  ContactHistory& hist = history_;
+  const Vec3* x = p.x.data();
+  const Vec3* v = p.v.data();
+  const Vec3* w = p.omega.data();
+  const double* r = p.radius.data();
+  const double* m = p.mass.data();
+  const Superellipsoid* shape = p.shape.data();
+  const std::uint64_t* id = p.id.data();
+  const Vec3& L = box.lengths();
+
+  for (std::size_t i = rowBegin; i < rowEnd; ++i) {
+    const Vec3 xi = x[i];
+    const double ri = r[i];
+    Vec3 fi = Vec3::Zero(), ti = Vec3::Zero();
+    for (std::uint32_t e = offsets[i]; e < offsets[i + 1]; ++e) {
+      const std::uint32_t k = slot[e];  // slot of the neighbour list (and the history)
+      const std::size_t j = nbr[k];
+      Vec3 d = x[j] - xi;
+      int images = 0;
+      if (!(std::abs(d.x()) < 0.5 * L.x() && std::abs(d.y()) < 0.5 * L.y() && std::abs(d.z()) < 0.5 * L.z()))
+        images = box.minimumImage(d);
+      // bounding spheres first, inline (most listed pairs stop here)
+      const double rs = ri + r[j];
+      if (!(d.squaredNorm() < rs * rs)) {
+        hist.forget(k);
+        continue;
+      }
+      // the exact capsule test, except for pairs that touched at the previous step (they
+      // mostly still do, and the detection decides exactly either way)
+      if (prefilter && !hist.active(k) &&
+          ShapePrefilter::capsulesApart(shape[i], rot[i].col(2), shape[j], rot[j].col(2), d)) {
+        hist.forget(k);
+        continue;
+      }
+      const ShapeContactResult res = detector.detectCandidate(shape[i], rot[i], shape[j], rot[j], d, hist.warm(k));
+      if (res.status != ShapeContactStatus::Prefiltered) {
+        ++ss.detections;
+        ss.newtonIterations += static_cast<std::size_t>(res.iterations);
+        ss.coldRestarts += res.coldRestart ? 1u : 0u;
+        ss.fallbacks += res.usedFallback ? 1u : 0u;
+      }
+      if (isFailure(res.status)) {
+        ++ss.newtonFailures;
+        hist.forget(k);
+        continue;
+      }
+      hist.setWarm(k, res.warm);
+      if (res.status != ShapeContactStatus::Touching) {
+        if (hist.active(k)) hist.erase(k);
+        continue;
+      }
+      ContactGeometry g = res.geometry;
+      g.armI = 0.5 * (res.surfacePointI + res.surfacePointJ);  // middle of the overlap region
+      g.armJ = g.armI - d;
+      if (!hist.active(k)) hist.touch(k, id[i], id[j]);
+      Vec3 vRel = v[j] - v[i];
+      if (images != 0) vRel.x() += box.velocityCorrection(images);
+      const double mStar = m[i] * m[j] / (m[i] + m[j]);
+      Vec3& spring = hist.state(k).spring;
+      const ContactForce c = law.compute(g, vRel, w[i], w[j], mStar, spring, dt);
+      F[j] += c.forceJ;
+      T[j] += c.torqueJ;
+      fi -= c.forceJ;
+      ti += c.torqueI;
+      s.virial.noalias() += d * c.forceJ.transpose();
+      ++s.contacts;
+      s.sliding += c.sliding ? 1u : 0u;
+      s.maxOverlap = std::max(s.maxOverlap, g.overlap);
+      s.normalEnergy += 0.4 * c.elasticForce * g.overlap;
+      s.tangentialEnergy += 0.5 * c.tangentialStiffness * spring.squaredNorm();
+    }
+    F[i] += fi;
+    T[i] += ti;
+  }
+}
+
+void ShapePairs::finish(const ShapeLoopStatistics& total) {
+  shapeStats_ = total;
+  totalFailures_ += shapeStats_.newtonFailures;
+}
+
+template class ForceLoop<ShapePairs>;
+
+}  // namespace granlc::dem
