@@ -206,57 +206,17 @@ void evaluateCommon(const PairFrame& P, CommonNormal& c) {
 // evaluated: c already holds evaluateCommon of its unit normal (skips a repeat)
 Outcome solveCommonNormal(const PairFrame& P, CommonNormal& c, int maxIt, double tolLength,
                           int& iterations, bool evaluated = false) {
-  if (!evaluated) {
-    c.n.normalize();
-    evaluateCommon(P, c);
-  }
-  for (int it = 0;; ++it) {
-    const double g = c.gradT.norm();
-    if (!std::isfinite(g) || !std::isfinite(c.phi)) return Outcome::NonFinite;
-    if (g <= tolLength) return Outcome::Converged;
-    if (it == maxIt) return Outcome::NoConvergence;
-    // tangent basis and the 2×2 Newton system (W_A + W_B − φ) Δ = −G_t
-    const Vec3 e1 = c.gradT / g;
-    const Vec3 e2 = c.n.cross(e1);
-    const Mat3 W = P.A.supportHessian(c.n) +
-                   P.R * P.B.supportHessian(P.R.transpose() * (-c.n)) * P.R.transpose();
-    double m11 = e1.dot(W * e1) - c.phi, m22 = e2.dot(W * e2) - c.phi;
-    const double m12 = e1.dot(W * e2);
-    // keep the system positive definite (deep overlaps, where φ exceeds a radius of
-    // curvature): where it is not, a Levenberg shift to 5 % of the scale
-    const double scale = std::abs(m11) + std::abs(m22) + 1e-300;
-    const double tr = 0.5 * (m11 + m22), det = m11 * m22 - m12 * m12;
-    const double lmin = tr - std::sqrt(std::max(tr * tr - det, 0.0));
-    if (lmin <= 1e-12 * scale) {
-      m11 += 0.05 * scale - lmin;
-      m22 += 0.05 * scale - lmin;
-    }
-    const double dd = m11 * m22 - m12 * m12;
-    double s1 = -(m22 * g) / dd, s2 = (m12 * g) / dd;
-    const double len2 = s1 * s1 + s2 * s2;  // trust region: at most 0.5 rad per step
-    if (len2 > 0.25) {
-      const double len = std::isfinite(len2) ? std::sqrt(len2) : std::hypot(s1, s2);  // hypot: no overflow
-      s1 *= 0.5 / len, s2 *= 0.5 / len;
-    }
-    ++iterations;
-    if (!std::isfinite(s1) || !std::isfinite(s2)) return Outcome::NonFinite;
-    // backtracking: accept a decrease of φ or of the residual |G_t|
-    CommonNormal trial = c;
-    double t = 1.0;
-    bool accepted = false;
-    for (int ls = 0; ls < 40; ++ls) {
-      trial.n = (c.n + t * (s1 * e1 + s2 * e2)).normalized();
-      evaluateCommon(P, trial);
-      if (std::isfinite(trial.phi) &&
-          (trial.phi < c.phi || trial.gradT.norm() < (1.0 - 1e-4 * t) * g)) {
-        accepted = true;
-        c = trial;
-        break;
-      }
-      t *= 0.5;
-    }
-    if (!accepted) return g <= 100.0 * tolLength ? Outcome::Converged : Outcome::NoConvergence;
-  }
+  const auto evaluate = [&P](CommonNormal& p) { evaluateCommon(P, p); };
+  // W_A + W_B in the tangent basis
+  const auto tangentMatrix = [&P](const CommonNormal& p, const Vec3& e1, const Vec3& e2, double& m11, double& m22,
+                                  double& m12) {
+    const Mat3 W = P.A.supportHessian(p.n) +
+                   P.R * P.B.supportHessian(P.R.transpose() * (-p.n)) * P.R.transpose();
+    m11 = e1.dot(W * e1);
+    m22 = e2.dot(W * e2);
+    m12 = e1.dot(W * e2);
+  };
+  return solveTangentNewton(c, maxIt, tolLength, iterations, evaluated, evaluate, tangentMatrix);
 }
 
 double localRadius(const Superellipsoid& shape, const Vec3& Xbody, EffectiveRadiusModel model,

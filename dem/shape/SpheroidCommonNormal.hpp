@@ -15,11 +15,11 @@
 #include <cmath>
 
 #include "dem/shape/Superellipsoid.hpp"
+#include "dem/shape/TangentNewton.hpp"
 #include "dem/Vec3.hpp"
 
 namespace granlc::dem {
 
-enum class NewtonOutcome { Converged, NoConvergence, NonFinite };
 
 class SpheroidCommonNormal {
  public:
