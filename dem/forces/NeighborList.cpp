@@ -25,6 +25,77 @@ int cellCoord(double x, double width, int n) {
   return std::clamp(k, 0, n - 1);
 }
 
+// The cell grid: cells at least `cutoff` wide in every direction.
+struct CellGrid {
+  int nx, ny, nz;
+  Vec3 w;  // cell widths
+  std::size_t count() const {
+    return static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny) * static_cast<std::size_t>(nz);
+  }
+  std::uint32_t index(int cx, int cy, int cz) const { return static_cast<std::uint32_t>((cy * nz + cz) * nx + cx); }
+};
+
+CellGrid makeGrid(const Vec3& L, double cutoff) {
+  if (L.minCoeff() < 2.0 * cutoff)
+    throw InputError(fmt::format(
+        "box {:.4g} x {:.4g} x {:.4g} is too small for the neighbour cutoff {:.4g} (2 r_max + skin): "
+        "every length must be >= {:.4g}; use more grains or a smaller skin",
+        L.x(), L.y(), L.z(), cutoff, 2.0 * cutoff));
+  CellGrid g;
+  g.nx = std::max(1, static_cast<int>(std::floor(L.x() / cutoff)));
+  g.ny = std::max(1, static_cast<int>(std::floor(L.y() / cutoff)));
+  g.nz = std::max(1, static_cast<int>(std::floor(L.z() / cutoff)));
+  g.w = Vec3(L.x() / g.nx, L.y() / g.ny, L.z() / g.nz);
+  return g;
+}
+
+// Counting sort of the grains into cells (grain order kept inside a cell): the cell of every
+// grain, the start of every cell's run in `items` (one past the end at [count]), the runs.
+void sortIntoCells(const std::vector<Vec3>& x, const CellGrid& g, std::vector<std::uint32_t>& cellOf,
+                   std::vector<std::uint32_t>& start, std::vector<std::uint32_t>& items) {
+  const std::size_t n = x.size(), ncell = g.count();
+  cellOf.assign(n, 0);
+  start.assign(ncell + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint32_t c = g.index(cellCoord(x[i].x(), g.w.x(), g.nx), cellCoord(x[i].y(), g.w.y(), g.ny),
+                                    cellCoord(x[i].z(), g.w.z(), g.nz));
+    cellOf[i] = c;
+    ++start[c + 1];
+  }
+  for (std::size_t c = 0; c < ncell; ++c) start[c + 1] += start[c];
+  items.assign(n, 0);
+  std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+  for (std::size_t i = 0; i < n; ++i) items[fill[cellOf[i]]++] = static_cast<std::uint32_t>(i);
+}
+
+// The cells around cell c (sorted, each once), with the Lees–Edwards shift of the rows seen
+// through the images below and above (offsetCells = box offset / cell width).
+void stencilOf(std::uint32_t c, const CellGrid& g, double offsetCells, std::vector<std::uint32_t>& stencil) {
+  const int nx = g.nx, ny = g.ny, nz = g.nz;
+  const int cx = static_cast<int>(c % static_cast<std::uint32_t>(nx));
+  const int cz = static_cast<int>((c / static_cast<std::uint32_t>(nx)) % static_cast<std::uint32_t>(nz));
+  const int cy = static_cast<int>(c / static_cast<std::uint32_t>(nx * nz));
+  stencil.clear();
+  for (int dy = -1; dy <= 1; ++dy) {
+    const int ry = cy + dy;
+    int x0 = cx - 1, x1 = cx + 1;
+    if (ry < 0) {  // the partner is seen through the image below: x_j − offset
+      x0 = static_cast<int>(std::floor(cx - 1 + offsetCells));
+      x1 = x0 + 3;
+    } else if (ry >= ny) {  // through the image above: x_j + offset
+      x0 = static_cast<int>(std::floor(cx - 1 - offsetCells));
+      x1 = x0 + 3;
+    }
+    const int wy = wrapIndex(ry, ny);
+    for (int dz = -1; dz <= 1; ++dz) {
+      const int wz = wrapIndex(cz + dz, nz);
+      for (int kx = x0; kx <= x1; ++kx) stencil.push_back(g.index(wrapIndex(kx, nx), wy, wz));
+    }
+  }
+  std::sort(stencil.begin(), stencil.end());
+  stencil.erase(std::unique(stencil.begin(), stencil.end()), stencil.end());
+}
+
 }  // namespace
 
 NeighborList::NeighborList(double skin) : skin_(skin) {
@@ -38,67 +109,17 @@ void NeighborList::buildFrom(const std::vector<Vec3>& x, const std::vector<doubl
   const std::size_t n = x.size();
   maxRadius_ = 0.0;
   for (double r : radius) maxRadius_ = std::max(maxRadius_, r);
-  const double cutoff = 2.0 * maxRadius_ + skin_;
   const Vec3& L = box.lengths();
-  if (L.minCoeff() < 2.0 * cutoff)
-    throw InputError(fmt::format(
-        "box {:.4g} x {:.4g} x {:.4g} is too small for the neighbour cutoff {:.4g} (2 r_max + skin): "
-        "every length must be >= {:.4g}; use more grains or a smaller skin",
-        L.x(), L.y(), L.z(), cutoff, 2.0 * cutoff));
-  const int nx = std::max(1, static_cast<int>(std::floor(L.x() / cutoff)));
-  const int ny = std::max(1, static_cast<int>(std::floor(L.y() / cutoff)));
-  const int nz = std::max(1, static_cast<int>(std::floor(L.z() / cutoff)));
-  const Vec3 w(L.x() / nx, L.y() / ny, L.z() / nz);
-  const std::size_t ncell = static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny) * static_cast<std::size_t>(nz);
-  auto cellIndex = [&](int cx, int cy, int cz) {
-    return static_cast<std::uint32_t>((cy * nz + cz) * nx + cx);
-  };
-
-  // Counting sort of the grains into cells (grain order kept inside a cell).
-  cellOf_.assign(n, 0);
-  cellStart_.assign(ncell + 1, 0);
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::uint32_t c = cellIndex(cellCoord(x[i].x(), w.x(), nx), cellCoord(x[i].y(), w.y(), ny),
-                                      cellCoord(x[i].z(), w.z(), nz));
-    cellOf_[i] = c;
-    ++cellStart_[c + 1];
-  }
-  for (std::size_t c = 0; c < ncell; ++c) cellStart_[c + 1] += cellStart_[c];
-  cellItems_.assign(n, 0);
-  {
-    std::vector<std::uint32_t> fill(cellStart_.begin(), cellStart_.end() - 1);
-    for (std::size_t i = 0; i < n; ++i) cellItems_[fill[cellOf_[i]]++] = static_cast<std::uint32_t>(i);
-  }
+  const CellGrid grid = makeGrid(L, 2.0 * maxRadius_ + skin_);
+  sortIntoCells(x, grid, cellOf_, cellStart_, cellItems_);
 
   offsets_.assign(n + 1, 0);
   neighbors_.clear();
   std::vector<std::uint32_t> stencil;
   stencil.reserve(64);
-  const double offsetCells = box.offset() / w.x();
+  const double offsetCells = box.offset() / grid.w.x();
   for (std::size_t i = 0; i < n; ++i) {
-    const std::uint32_t c = cellOf_[i];
-    const int cx = static_cast<int>(c % static_cast<std::uint32_t>(nx));
-    const int cz = static_cast<int>((c / static_cast<std::uint32_t>(nx)) % static_cast<std::uint32_t>(nz));
-    const int cy = static_cast<int>(c / static_cast<std::uint32_t>(nx * nz));
-    stencil.clear();
-    for (int dy = -1; dy <= 1; ++dy) {
-      const int ry = cy + dy;
-      int x0 = cx - 1, x1 = cx + 1;
-      if (ry < 0) {  // the partner is seen through the image below: x_j − offset
-        x0 = static_cast<int>(std::floor(cx - 1 + offsetCells));
-        x1 = x0 + 3;
-      } else if (ry >= ny) {  // through the image above: x_j + offset
-        x0 = static_cast<int>(std::floor(cx - 1 - offsetCells));
-        x1 = x0 + 3;
-      }
-      const int wy = wrapIndex(ry, ny);
-      for (int dz = -1; dz <= 1; ++dz) {
-        const int wz = wrapIndex(cz + dz, nz);
-        for (int kx = x0; kx <= x1; ++kx) stencil.push_back(cellIndex(wrapIndex(kx, nx), wy, wz));
-      }
-    }
-    std::sort(stencil.begin(), stencil.end());
-    stencil.erase(std::unique(stencil.begin(), stencil.end()), stencil.end());
+    stencilOf(cellOf_[i], grid, offsetCells, stencil);
     const std::size_t rowStart = neighbors_.size();
     for (std::uint32_t cell : stencil) {
       for (std::uint32_t k = cellStart_[cell]; k < cellStart_[cell + 1]; ++k) {

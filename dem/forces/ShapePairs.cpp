@@ -41,6 +41,72 @@ void ShapePairs::prepare(Particles& p, const LeesEdwardsBox& box, const PairList
   candidates_.update(p, rotation_.data(), box, list, history_, !contact_.options().usePrefilter);
 }
 
+namespace {
+
+// One candidate pair through the detection, with its statistics; true when it touches (the
+// history is updated for every outcome: warm start, reset after a failure, erase on
+// separation).
+[[gnu::always_inline]] inline bool detectTouching(const ShapeContact& detector, ContactHistory& hist, std::uint32_t k,
+                                                  const Superellipsoid& A, const Mat3& RA, const Superellipsoid& B,
+                                                  const Mat3& RB, const Vec3& d, ShapeLoopStatistics& ss,
+                                                  ShapeContactResult& res) {
+  res = detector.detectCandidate(A, RA, B, RB, d, hist.warm(k));
+  if (res.status != ShapeContactStatus::Prefiltered) {
+    ++ss.detections;
+    ss.newtonIterations += static_cast<std::size_t>(res.iterations);
+    ss.coldRestarts += res.coldRestart ? 1u : 0u;
+    ss.fallbacks += res.usedFallback ? 1u : 0u;
+  }
+  if (isFailure(res.status)) {
+    ++ss.newtonFailures;
+    hist.forget(k);
+    return false;
+  }
+  hist.setWarm(k, res.warm);
+  if (res.status != ShapeContactStatus::Touching) {
+    if (hist.active(k)) hist.erase(k);
+    return false;
+  }
+  return true;
+}
+
+// The grains' arrays the pairs read.
+struct GrainView {
+  const Vec3 *x, *v, *w;
+  const double *r, *m;
+  const Superellipsoid* shape;
+  const std::uint64_t* id;
+};
+
+// The law on one touching pair: force and torque on j into F, T, on i into fi, ti; statistics.
+[[gnu::always_inline]] inline void addContact(const HertzMindlinContact& law, const LeesEdwardsBox& box,
+                                              ContactHistory& hist, const GrainView& gr, std::size_t i,
+                                              std::size_t j, std::uint32_t k, const Vec3& d, int images,
+                                              const ShapeContactResult& res, double dt, Vec3* F, Vec3* T, Vec3& fi,
+                                              Vec3& ti, ContactStatistics& s) {
+  ContactGeometry g = res.geometry;
+  g.armI = 0.5 * (res.surfacePointI + res.surfacePointJ);  // middle of the overlap region
+  g.armJ = g.armI - d;
+  if (!hist.active(k)) hist.touch(k, gr.id[i], gr.id[j]);
+  Vec3 vRel = gr.v[j] - gr.v[i];
+  if (images != 0) vRel.x() += box.velocityCorrection(images);
+  const double mStar = gr.m[i] * gr.m[j] / (gr.m[i] + gr.m[j]);
+  Vec3& spring = hist.state(k).spring;
+  const ContactForce c = law.compute(g, vRel, gr.w[i], gr.w[j], mStar, spring, dt);
+  F[j] += c.forceJ;
+  T[j] += c.torqueJ;
+  fi -= c.forceJ;
+  ti += c.torqueI;
+  s.virial.noalias() += d * c.forceJ.transpose();
+  ++s.contacts;
+  s.sliding += c.sliding ? 1u : 0u;
+  s.maxOverlap = std::max(s.maxOverlap, g.overlap);
+  s.normalEnergy += 0.4 * c.elasticForce * g.overlap;
+  s.tangentialEnergy += 0.5 * c.tangentialStiffness * spring.squaredNorm();
+}
+
+}  // namespace
+
 void ShapePairs::visitRows(std::size_t rowBegin, std::size_t rowEnd, const Particles& p, const LeesEdwardsBox& box,
                            const PairListView& list, double dt, Vec3* F, Vec3* T, ContactStatistics& s,
                            ShapeLoopStatistics& ss) {
@@ -49,78 +115,34 @@ void ShapePairs::visitRows(std::size_t rowBegin, std::size_t rowEnd, const Parti
   const bool prefilter = contact_.options().usePrefilter;
   const std::uint32_t* offsets = candidates_.offsets().data();
   const std::uint32_t* slot = candidates_.slots().data();
-  const HertzMindlinContact& law = law_;
-  const ShapeContact& detector = contact_;
   ContactHistory& hist = history_;
-  const Vec3* x = p.x.data();
-  const Vec3* v = p.v.data();
-  const Vec3* w = p.omega.data();
-  const double* r = p.radius.data();
-  const double* m = p.mass.data();
-  const Superellipsoid* shape = p.shape.data();
-  const std::uint64_t* id = p.id.data();
+  const GrainView gr{p.x.data(), p.v.data(), p.omega.data(), p.radius.data(), p.mass.data(), p.shape.data(),
+                     p.id.data()};
   const Vec3& L = box.lengths();
-
+  ShapeContactResult res;
   for (std::size_t i = rowBegin; i < rowEnd; ++i) {
-    const Vec3 xi = x[i];
-    const double ri = r[i];
+    const Vec3 xi = gr.x[i];
+    const double ri = gr.r[i];
     Vec3 fi = Vec3::Zero(), ti = Vec3::Zero();
     for (std::uint32_t e = offsets[i]; e < offsets[i + 1]; ++e) {
       const std::uint32_t k = slot[e];  // slot of the neighbour list (and the history)
       const std::size_t j = nbr[k];
-      Vec3 d = x[j] - xi;
+      Vec3 d = gr.x[j] - xi;
       int images = 0;
       if (!(std::abs(d.x()) < 0.5 * L.x() && std::abs(d.y()) < 0.5 * L.y() && std::abs(d.z()) < 0.5 * L.z()))
         images = box.minimumImage(d);
-      // bounding spheres first, inline (most listed pairs stop here)
-      const double rs = ri + r[j];
-      if (!(d.squaredNorm() < rs * rs)) {
+      // bounding spheres first, inline (most listed pairs stop here); then the exact capsule
+      // test, except for pairs that touched at the previous step (they mostly still do, and
+      // the detection decides exactly either way)
+      const double rs = ri + gr.r[j];
+      if (!(d.squaredNorm() < rs * rs) ||
+          (prefilter && !hist.active(k) &&
+           ShapePrefilter::capsulesApart(gr.shape[i], rot[i].col(2), gr.shape[j], rot[j].col(2), d))) {
         hist.forget(k);
         continue;
       }
-      // the exact capsule test, except for pairs that touched at the previous step (they
-      // mostly still do, and the detection decides exactly either way)
-      if (prefilter && !hist.active(k) &&
-          ShapePrefilter::capsulesApart(shape[i], rot[i].col(2), shape[j], rot[j].col(2), d)) {
-        hist.forget(k);
-        continue;
-      }
-      const ShapeContactResult res = detector.detectCandidate(shape[i], rot[i], shape[j], rot[j], d, hist.warm(k));
-      if (res.status != ShapeContactStatus::Prefiltered) {
-        ++ss.detections;
-        ss.newtonIterations += static_cast<std::size_t>(res.iterations);
-        ss.coldRestarts += res.coldRestart ? 1u : 0u;
-        ss.fallbacks += res.usedFallback ? 1u : 0u;
-      }
-      if (isFailure(res.status)) {
-        ++ss.newtonFailures;
-        hist.forget(k);
-        continue;
-      }
-      hist.setWarm(k, res.warm);
-      if (res.status != ShapeContactStatus::Touching) {
-        if (hist.active(k)) hist.erase(k);
-        continue;
-      }
-      ContactGeometry g = res.geometry;
-      g.armI = 0.5 * (res.surfacePointI + res.surfacePointJ);  // middle of the overlap region
-      g.armJ = g.armI - d;
-      if (!hist.active(k)) hist.touch(k, id[i], id[j]);
-      Vec3 vRel = v[j] - v[i];
-      if (images != 0) vRel.x() += box.velocityCorrection(images);
-      const double mStar = m[i] * m[j] / (m[i] + m[j]);
-      Vec3& spring = hist.state(k).spring;
-      const ContactForce c = law.compute(g, vRel, w[i], w[j], mStar, spring, dt);
-      F[j] += c.forceJ;
-      T[j] += c.torqueJ;
-      fi -= c.forceJ;
-      ti += c.torqueI;
-      s.virial.noalias() += d * c.forceJ.transpose();
-      ++s.contacts;
-      s.sliding += c.sliding ? 1u : 0u;
-      s.maxOverlap = std::max(s.maxOverlap, g.overlap);
-      s.normalEnergy += 0.4 * c.elasticForce * g.overlap;
-      s.tangentialEnergy += 0.5 * c.tangentialStiffness * spring.squaredNorm();
+      if (detectTouching(contact_, hist, k, gr.shape[i], rot[i], gr.shape[j], rot[j], d, ss, res))
+        addContact(law_, box, hist, gr, i, j, k, d, images, res, dt, F, T, fi, ti, s);
     }
     F[i] += fi;
     T[i] += ti;
