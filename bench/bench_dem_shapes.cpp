@@ -65,7 +65,7 @@ double median(std::vector<double> v) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+struct Options {
   double alpha = 5.0, skin = 0.3, prepareStrain = 2.0, margin = DemConfig{}.candidate_margin;
   std::string state, fromRun, newtonTol;
   bool shapesOnly = false;
@@ -73,124 +73,150 @@ int main(int argc, char** argv) {
   int grains = 2000;
   long steps = 2000;
   std::string shape = "spheroid";
+};
+
+Options parseOptions(int argc, char** argv) {
+  Options o;
   for (int a = 1; a < argc; ++a) {
-    if (!std::strcmp(argv[a], "--alpha") && a + 1 < argc) alpha = std::stod(argv[++a]);
-    if (!std::strcmp(argv[a], "--grains") && a + 1 < argc) grains = std::stoi(argv[++a]);
-    if (!std::strcmp(argv[a], "--steps") && a + 1 < argc) steps = std::stol(argv[++a]);
-    if (!std::strcmp(argv[a], "--shape") && a + 1 < argc) shape = argv[++a];
-    if (!std::strcmp(argv[a], "--skin") && a + 1 < argc) skin = std::stod(argv[++a]);
-    if (!std::strcmp(argv[a], "--candidate-margin") && a + 1 < argc) margin = std::stod(argv[++a]);
-    if (!std::strcmp(argv[a], "--from-run") && a + 1 < argc) fromRun = argv[++a];
-    if (!std::strcmp(argv[a], "--newton-tolerance") && a + 1 < argc) newtonTol = argv[++a];
-    if (!std::strcmp(argv[a], "--prepare-strain") && a + 1 < argc) prepareStrain = std::stod(argv[++a]);
-    if (!std::strcmp(argv[a], "--state") && a + 1 < argc) state = argv[++a];
-    if (!std::strcmp(argv[a], "--shapes-only")) shapesOnly = true;
-    if (!std::strcmp(argv[a], "--threads") && a + 1 < argc) threads = std::max(1, std::stoi(argv[++a]));
-    if (!std::strcmp(argv[a], "--repeats") && a + 1 < argc) repeats = std::max(1, std::stoi(argv[++a]));
+    if (!std::strcmp(argv[a], "--alpha") && a + 1 < argc) o.alpha = std::stod(argv[++a]);
+    if (!std::strcmp(argv[a], "--grains") && a + 1 < argc) o.grains = std::stoi(argv[++a]);
+    if (!std::strcmp(argv[a], "--steps") && a + 1 < argc) o.steps = std::stol(argv[++a]);
+    if (!std::strcmp(argv[a], "--shape") && a + 1 < argc) o.shape = argv[++a];
+    if (!std::strcmp(argv[a], "--skin") && a + 1 < argc) o.skin = std::stod(argv[++a]);
+    if (!std::strcmp(argv[a], "--candidate-margin") && a + 1 < argc) o.margin = std::stod(argv[++a]);
+    if (!std::strcmp(argv[a], "--from-run") && a + 1 < argc) o.fromRun = argv[++a];
+    if (!std::strcmp(argv[a], "--newton-tolerance") && a + 1 < argc) o.newtonTol = argv[++a];
+    if (!std::strcmp(argv[a], "--prepare-strain") && a + 1 < argc) o.prepareStrain = std::stod(argv[++a]);
+    if (!std::strcmp(argv[a], "--state") && a + 1 < argc) o.state = argv[++a];
+    if (!std::strcmp(argv[a], "--shapes-only")) o.shapesOnly = true;
+    if (!std::strcmp(argv[a], "--threads") && a + 1 < argc) o.threads = std::max(1, std::stoi(argv[++a]));
+    if (!std::strcmp(argv[a], "--repeats") && a + 1 < argc) o.repeats = std::max(1, std::stoi(argv[++a]));
   }
-  omp_set_num_threads(1);
+  return o;
+}
+
+// The sheared shape state to time: from a run's checkpoint (--from-run, its configuration;
+// o is updated to it), from a saved state (--state, if it exists) or prepared here (insertion,
+// compression, shear to --prepare-strain; saved to --state if given).
+std::unique_ptr<DemSimulation> prepareShapes(Options& o, bool& resumed) {
   DemConfig c;
-  c.shape = shape;
-  c.alpha = alpha;
-  c.grains = grains;
-  c.skin = skin;
-  c.candidate_margin = margin;
+  c.shape = o.shape;
+  c.alpha = o.alpha;
+  c.grains = o.grains;
+  c.skin = o.skin;
+  c.candidate_margin = o.margin;
   c.mode = "stress";
   c.compress_tol = 0.05;
-  c.strain_end = 1e9;
-  c.strain_stats = 1e9 - 1;
+  c.strain_end = 1e4;  // never reached (and within the 1e6 time-series rows at sample-strain 0.01)
+  c.strain_stats = 1e4 - 1;
   c.snapshots = 0;
-  const auto w0 = std::chrono::steady_clock::now();
-  std::unique_ptr<DemSimulation> simp;
-  const bool resume = !fromRun.empty() || (!state.empty() && std::filesystem::exists(state));
-  if (!fromRun.empty()) {  // the run's configuration, as stored in its checkpoint
-    CheckpointData ck = Checkpoint::read(fromRun);
+  resumed = !o.fromRun.empty() || (!o.state.empty() && std::filesystem::exists(o.state));
+  if (!o.fromRun.empty()) {  // the run's configuration, as stored in its checkpoint
+    CheckpointData ck = Checkpoint::read(o.fromRun);
     // --newton-tolerance: the stored state continued with another detection tolerance
     // (a numerical parameter; the checkpoint's own value is replaced for the comparison)
-    if (!newtonTol.empty()) ck.config["newton-tolerance"] = newtonTol;
+    if (!o.newtonTol.empty()) ck.config["newton-tolerance"] = o.newtonTol;
     DemConfig rc;
     granlc::ParameterSet ps("dem");
     rc.describe(ps);
     for (const auto& [key, text] : ck.config)
       if (ps.find(key)) ps.set(key, text);
-    rc.candidate_margin = margin;
+    rc.candidate_margin = o.margin;
     rc.threads = 1;
-    c = rc;
-    alpha = c.alpha;
-    grains = c.grains;
-    skin = c.skin;
-    shape = c.shape;
-    simp = std::make_unique<DemSimulation>(c, ck);
-  } else if (resume) {
-    simp = std::make_unique<DemSimulation>(c, Checkpoint::read(state));
-  } else {
-    simp = std::make_unique<DemSimulation>(c);
-    while (simp->stage() != DemStage::Shear) simp->advance();
-    while (simp->strain() < prepareStrain) simp->advance();
-    if (!state.empty()) simp->writeCheckpoint(state);
+    o.alpha = rc.alpha;
+    o.grains = rc.grains;
+    o.skin = rc.skin;
+    o.shape = rc.shape;
+    return std::make_unique<DemSimulation>(rc, ck);
   }
+  if (resumed) return std::make_unique<DemSimulation>(c, Checkpoint::read(o.state));
+  auto sim = std::make_unique<DemSimulation>(c);
+  while (sim->stage() != DemStage::Shear) sim->advance();
+  while (sim->strain() < o.prepareStrain) sim->advance();
+  if (!o.state.empty()) sim->writeCheckpoint(o.state);
+  return sim;
+}
+
+// Spheres at the same N and φ (constant volume), sheared 500 steps, prepared before any timing.
+std::unique_ptr<DemSimulation> prepareSpheres(int grains, double phi) {
+  DemConfig s;
+  s.grains = grains;
+  s.mode = "volume";
+  s.phi = phi;
+  s.compress_rate = 0.1;
+  s.strain_end = 1e4;  // never reached (and within the 1e6 time-series rows at sample-strain 0.01)
+  s.strain_stats = 1e4 - 1;
+  s.snapshots = 0;
+  auto sph = std::make_unique<DemSimulation>(s);
+  while (sph->stage() != DemStage::Shear) sph->advance();
+  for (int k = 0; k < 500; ++k) sph->advance();
+  return sph;
+}
+
+struct Blocks {
+  std::vector<double> shapeWall, shapeCpu, sphereCpu, ratio;
+  double detections = 0.0, iterations = 0.0;
+};
+
+// `repeats` timing blocks, shapes on o.threads threads then spheres (4× the steps) on one.
+Blocks timeBlocks(const Options& o, DemSimulation& sim, DemSimulation* sph) {
+  Blocks b;
+  for (int r = 0; r < o.repeats; ++r) {
+    omp_set_num_threads(o.threads);
+    const Timing shaped = timeSteps(sim, o.steps);
+    omp_set_num_threads(1);
+    const ShapeLoopStatistics& ss = sim.engine().shapeForces()->shapeStatistics();  // last step's
+    b.detections += static_cast<double>(ss.detections);
+    b.iterations += static_cast<double>(ss.newtonIterations);
+    b.shapeWall.push_back(shaped.nsPerParticleStep);
+    b.shapeCpu.push_back(shaped.cpuNsPerParticleStep);
+    std::printf("  block %d: shapes %.0f ns per particle-step (CPU %.0f)", r + 1, shaped.nsPerParticleStep,
+                shaped.cpuNsPerParticleStep);
+    if (sph) {
+      const Timing sphere = timeSteps(*sph, o.steps * 4);
+      b.sphereCpu.push_back(sphere.cpuNsPerParticleStep);
+      b.ratio.push_back(shaped.cpuNsPerParticleStep / sphere.cpuNsPerParticleStep);
+      std::printf(", spheres %.0f ns (CPU %.0f), ratio %.2f", sphere.nsPerParticleStep, sphere.cpuNsPerParticleStep,
+                  b.ratio.back());
+    }
+    std::printf("\n");
+  }
+  return b;
+}
+
+int main(int argc, char** argv) {
+  Options o = parseOptions(argc, argv);
+  omp_set_num_threads(1);
+  const auto w0 = std::chrono::steady_clock::now();
+  bool resumed = false;
+  std::unique_ptr<DemSimulation> simp = prepareShapes(o, resumed);
   DemSimulation& sim = *simp;
   const double prep = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
   const auto& st = sim.engine().contactStatistics();
   std::printf("%s alpha %.3g, N %d, skin %.2g: %s in %.0f s (%ld steps, strain %.2f), phi %.4f, dt %.3g, "
               "coordination %.2f, %.1f listed pairs per grain\n",
-              shape.c_str(), alpha, grains, skin, resume ? "resumed" : "prepared", prep,
+              o.shape.c_str(), o.alpha, o.grains, o.skin, resumed ? "resumed" : "prepared", prep,
               static_cast<long>(sim.steps()), sim.strain(), sim.packingFraction(),
-              sim.dt(), 2.0 * static_cast<double>(st.contacts) / grains,
-              static_cast<double>(sim.engine().neighbors().pairCount()) / grains);
-  // spheres at the same N and φ (constant volume), prepared before any timing
-  std::unique_ptr<DemSimulation> sph;
-  if (!shapesOnly) {
-    DemConfig s;
-    s.grains = grains;
-    s.mode = "volume";
-    s.phi = sim.packingFraction();
-    s.compress_rate = 0.1;
-    s.strain_end = 1e9;
-    s.strain_stats = 1e9 - 1;
-    s.snapshots = 0;
-    sph = std::make_unique<DemSimulation>(s);
-    while (sph->stage() != DemStage::Shear) sph->advance();
-    for (int k = 0; k < 500; ++k) sph->advance();
-  }
+              sim.dt(), 2.0 * static_cast<double>(st.contacts) / o.grains,
+              static_cast<double>(sim.engine().neighbors().pairCount()) / o.grains);
+  std::unique_ptr<DemSimulation> sph = o.shapesOnly ? nullptr : prepareSpheres(o.grains, sim.packingFraction());
   const auto b0 = sim.engine().builds();
   const std::size_t cb0 = sim.engine().shapeForces()->candidates().builds();
-  std::vector<double> shapeWall, shapeCpu, sphereCpu, ratio;
-  double detections = 0.0, iterations = 0.0;
-  for (int r = 0; r < repeats; ++r) {
-    omp_set_num_threads(threads);
-    const Timing shaped = timeSteps(sim, steps);
-    omp_set_num_threads(1);
-    const ShapeLoopStatistics& ss = sim.engine().shapeForces()->shapeStatistics();  // last step's
-    detections += static_cast<double>(ss.detections);
-    iterations += static_cast<double>(ss.newtonIterations);
-    shapeWall.push_back(shaped.nsPerParticleStep);
-    shapeCpu.push_back(shaped.cpuNsPerParticleStep);
-    std::printf("  block %d: shapes %.0f ns per particle-step (CPU %.0f)", r + 1, shaped.nsPerParticleStep,
-                shaped.cpuNsPerParticleStep);
-    if (sph) {
-      const Timing sphere = timeSteps(*sph, steps * 4);
-      sphereCpu.push_back(sphere.cpuNsPerParticleStep);
-      ratio.push_back(shaped.cpuNsPerParticleStep / sphere.cpuNsPerParticleStep);
-      std::printf(", spheres %.0f ns (CPU %.0f), ratio %.2f", sphere.nsPerParticleStep, sphere.cpuNsPerParticleStep,
-                  ratio.back());
-    }
-    std::printf("\n");
-  }
+  const Blocks b = timeBlocks(o, sim, sph.get());
   std::printf("  %d x %ld shear steps on %d thread(s): median %.0f ns per particle-step (CPU %.0f), %llu neighbour "
               "builds, Newton detections per grain %.2f, Newton steps per detection %.2f (at the blocks' last steps), "
               "failures %zu\n"
               "  candidate list (margin %.3g): %.1f pairs per grain, %zu builds\n",
-              repeats, steps, threads, median(shapeWall), median(shapeCpu),
-              static_cast<unsigned long long>(sim.engine().builds() - b0), detections / repeats / grains,
-              detections > 0 ? iterations / detections : 0.0, sim.engine().totalNewtonFailures(), margin,
-              static_cast<double>(sim.engine().shapeForces()->candidates().size()) / grains,
+              o.repeats, o.steps, o.threads, median(b.shapeWall), median(b.shapeCpu),
+              static_cast<unsigned long long>(sim.engine().builds() - b0), b.detections / o.repeats / o.grains,
+              b.detections > 0 ? b.iterations / b.detections : 0.0, sim.engine().totalNewtonFailures(), o.margin,
+              static_cast<double>(sim.engine().shapeForces()->candidates().size()) / o.grains,
               sim.engine().shapeForces()->candidates().builds() - cb0);
   if (!sph) return 0;
   std::printf("spheres, same N and phi %.4f: median %.0f ns per particle-step (CPU)\n", sim.packingFraction(),
-              median(sphereCpu));
+              median(b.sphereCpu));
   std::printf("ratio shape/sphere %.2f (median of %d blocks; target <= 8), absolute %.2f us (median CPU; target <= 3 us; "
               "LIGGGHTS ~18 us)\n",
-              median(ratio), repeats, median(shapeCpu) * 1e-3);
+              median(b.ratio), o.repeats, median(b.shapeCpu) * 1e-3);
   return 0;
 }

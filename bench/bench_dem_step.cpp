@@ -36,8 +36,8 @@ DemConfig denseConfig() {
   c.shear_rate = 0.1;
   c.dt = 5e-4;
   c.compress_rate = 0.05;
-  c.strain_end = 1e9;  // never reached here
-  c.strain_stats = 1e9 - 1;
+  c.strain_end = 1e4;  // never reached (and within the 1e6 time-series rows at sample-strain 0.01)
+  c.strain_stats = 1e4 - 1;
   c.snapshots = 0;
   c.sample_strain = 0.01;
   return c;
