@@ -109,7 +109,7 @@ double DemSimulation::ratesAndTimeStep(const Particles& p, const Vec3& L) {
     for (const Vec3& a : p.semiAxes) s += 2.0 * (2.0 * a.x() + a.z()) / 3.0;
     diameter_ = s / static_cast<double>(p.size());
   } else {
-    diameter_ = 1.0;  // the volume-equivalent convention (docs/model.md §1)
+    diameter_ = 1.0;  // the volume-equivalent convention (docs/model.md §1.3)
   }
   shearRate_ = config_.shear_rate > 0.0 ? config_.shear_rate
                                         : config_.inertial_number / (diameter_ * std::sqrt(1.0 / config_.pressure));

@@ -1,5 +1,5 @@
 #pragma once
-// Fit of the orientational autocorrelation function (docs/model.md §3, SI "Rotational
+// Fit of the orientational autocorrelation function (docs/model.md §3.7, SI "Rotational
 // diffusion", Eq. rot_diffusion_nematic):
 //   C(Δγ) = ⟨(u(γ0 + Δγ)·u(γ0))²⟩ = A∞ + (1 − A∞) e^(−Δγ/γ_r),
 // giving the rotational diffusivity D̃_r = (1 − A∞)/(4 γ_r).

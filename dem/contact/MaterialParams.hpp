@@ -11,7 +11,7 @@ struct MaterialParams {
 
   // Throws ParameterError unless E > 0 (finite) and ν ∈ (−1, 0.5).
   MaterialParams(double youngsModulus, double poissonRatio = 0.3);
-  // E = κ^{3/2} P; κ ≥ 2000 (docs/model.md §1), P > 0.
+  // E = κ^{3/2} P; κ ≥ 2000 (docs/model.md §1.3), P > 0.
   static MaterialParams fromKappa(double kappa, double pressure = 1.0, double poissonRatio = 0.3);
 
   double shearModulus() const { return youngsModulus / (2.0 * (1.0 + poissonRatio)); }

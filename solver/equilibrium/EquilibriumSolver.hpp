@@ -24,7 +24,7 @@
 // covariance of those harmonics under f) has Hessian C⁻¹ − diag(U_l). For uniaxial f, C is
 // block-diagonal in m; each block is tested through I − Lᵀ U L (C = L Lᵀ, same inertia).
 // The m = 1 block has one zero mode (rotation of the director, v_l ∝ S_l √(l(l+1))),
-// excluded. Isotropic: stable iff U_l < 2l + 1 for every l (docs/model.md §4: perturbations
+// excluded. Isotropic: stable iff U_l < 2l + 1 for every l (docs/model.md §4.4: perturbations
 // decay at rate l(l+1) D̃_r (1 − U_l/(2l+1))).
 //
 // Method (every branch, not only the stable one). Let p be the lowest l with U_l != 0
@@ -73,7 +73,7 @@ class EquilibriumSolver {
   // The isotropic–ordered transition along U = λ·shape (equal free energies of the
   // isotropic and the lowest ordered branch), by bisection on "is the global minimum
   // ordered" and gsl_root_fsolver_brent on the free energy of the ordered branch.
-  // For pure P2 (shape = {0, 0, 1}) it is U = 4.5415, S2 = 0.4290 (docs/model.md §4).
+  // For pure P2 (shape = {0, 0, 1}) it is U = 4.5415, S2 = 0.4290 (docs/model.md §4.2).
   // Throws NumericalError if no ordered state becomes the global minimum.
   static Transition transitionPoint(const std::vector<double>& shape);
   static Transition transitionPoint(const std::vector<double>& shape, const Options& options);

@@ -20,9 +20,9 @@
 //     g(θ_2d) = G(θ_2d) / (π H),   H = ∫₀^{π/2} f̄(θ) sin θ dθ,
 // normalised to ∫_{−π/2}^{π/2} g dθ_2d = 1 (per radian) whatever the normalisation of f̄.
 // The paper's 1/π prefactor is this with H = 1, i.e. f normalised as ∫₀^{π/2} f sin θ dθ = 1.
-// The formula was checked against direct sampling of a Maier–Saupe f projected onto a plane
-// containing n (tests/solver/test_projection2d.cpp): it agrees within sampling error; no
-// correction to the formula of docs/model.md §1 was needed.
+// tests/solver/test_projection2d.cpp checks the formula (docs/model.md §1.9) against direct
+// sampling of a Maier–Saupe f projected onto a plane containing n: they agree within the
+// sampling error.
 //
 // Experiments report the in-plane distribution about the flow direction, with the mean
 // in-plane angle set by the measured alignment: densityShifted(θ, mean) = g(θ − mean), the

@@ -16,7 +16,7 @@
 // phase ψ = ψ0 − ω0 γ advancing *uniformly* in strain. Every orbit (whatever its orbit
 // constant) therefore has the same period T = 2π/ω0 = 2π(α + 1/α), and the azimuth
 // ϑ = atan2(u_y, u_x) obeys tan ϑ = tan(ψ)/α, i.e. ϑ̇ = −(cos²ϑ + α² sin²ϑ)/(α²+1)
-// = −½(1 − β cos 2ϑ) for every orbit (docs/model.md §4). Jeffery's orbit constant is
+// = −½(1 − β cos 2ϑ) for every orbit (docs/model.md §4.5). Jeffery's orbit constant is
 //     C = R/|z0| = √(x0²/α² + y0²)/|u0_z|,
 // so that tan θ_z = C α /√(α² sin²ϑ + cos²ϑ) with θ_z the angle from the vorticity axis
 // (C = ∞: tumbling in the flow–gradient plane; C = 0: log-rolling along z).
@@ -52,7 +52,7 @@
 //                        (ω·u)u = −½ u_z u; equals omega_tilde + ⟨u_z²⟩, and 1 at α = 1.
 //   omega_tilde_inplane = 2α/(α²+1): the isolated particle tumbling in the flow–gradient
 //                        plane (C = ∞), which is also −2 × the strain-averaged azimuthal
-//                        rate ⟨dϑ/dγ⟩ of *every* orbit. This is the value of docs/model.md §1
+//                        rate ⟨dϑ/dγ⟩ of *every* orbit. This is the value of docs/model.md §1.5
 //                        ("isolated Jeffery particle") and of the paper's Fig. 2a solid
 //                        lines ("theoretical Jeffery prediction for an isolated particle");
 //                        1 at α = 1.

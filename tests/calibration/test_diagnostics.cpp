@@ -1,5 +1,5 @@
 // Diagnostics (calibration/Diagnostics.hpp) against hand calculations with the worked
-// numbers of docs/model.md §2.1 (spheroids, φ = 0.6, α = 5: U2 = 14.4094, S2eq = 0.933671;
+// numbers of docs/model.md §2.1 and §4.3 (spheroids, φ = 0.6, α = 5: U2 = 14.4094, S2eq = 0.933671;
 // α = 2: isotropic theory, Π undefined) and docs/model.md §2.5.
 #include <gtest/gtest.h>
 

@@ -80,7 +80,7 @@ TEST_F(SolveCliTest, EquilibriumWorkedNumberAndConfigInFile) {
   const nlohmann::json j = nlohmann::json::parse(outLines[0]);
   EXPECT_EQ(j.at("status"), "steady");
   EXPECT_EQ(j.at("L"), 48);
-  // docs/model.md §2.1 worked numbers (self-consistent Maier–Saupe, 6 digits quoted).
+  // docs/model.md §2.1 worked numbers (derived in §4.1, §4.3) (self-consistent Maier–Saupe, 6 digits quoted).
   EXPECT_NEAR(j.at("S2").get<double>(), 0.933671, 1e-6);
   EXPECT_NEAR(j.at("S4").get<double>(), 0.796261, 1e-6);
   EXPECT_NEAR(j.at("U2").get<double>(), 14.4094, 1e-4);

@@ -411,7 +411,7 @@ TEST(RotationStatistics, BurstyBinErrorIsNotBelowTheUncorrelatedError) {
 
 TEST(RotationStatistics, JefferyLikeProfileAndMeanRotation) {
   // ω = u × (M u) + s0 u_z u: the axis rotates with (u × u̇)_z = (1 − u_z²)(c0 + c2 cos 2ϑ)
-  // (docs/model.md §2.3), the spin s0 u_z about the axis adds s0 u_z² to ω_z only.
+  // (docs/model.md §2.3), the spin s0 u_z about the axis (§1.5, §4.6) adds s0 u_z² to ω_z only.
   const double beta = 24.0 / 26.0, c0 = -0.5, c2 = beta / 2, s0 = 0.8;
   Eigen::Matrix3d Mg = Eigen::Matrix3d::Zero();
   Mg(1, 0) = c0 + c2;  // m_yx

@@ -250,7 +250,7 @@ TEST_F(Equilibrium, SharpPureP2) {
   }
 }
 
-// docs/model.md §2.1 worked numbers through the configuration (α = 5, φ = 0.6).
+// docs/model.md §2.1 worked numbers (derived in §4.1, §4.3) through the configuration (α = 5, φ = 0.6).
 TEST_F(Equilibrium, WorkedNumbersSpheroids) {
   granlc::solver::EquilibriumConfig cfg;
   const std::vector<double> U = cfg.stericStrengths();
@@ -460,7 +460,7 @@ TEST(EquilibriumConfig, DescribeAndValidate) {
 }
 
 #ifdef GRANLC_BINARY
-// `granlc equilibrium` end to end: the docs/model.md §2.1 worked numbers in the JSON summary
+// `granlc equilibrium` end to end: the docs/model.md §2.1 worked numbers (derived in §4.1, §4.3) in the JSON summary
 // and in the HDF5 file, and a normalised polar distribution.
 TEST(EquilibriumCommand, WorkedNumbersEndToEnd) {
   const std::filesystem::path dir = std::filesystem::temp_directory_path() /

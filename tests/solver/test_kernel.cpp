@@ -75,7 +75,7 @@ TEST(Kernel, NoneIsZero) {
   for (const double u : k.stericStrengths(0.6)) EXPECT_EQ(u, 0.0);
 }
 
-// docs/model.md §2.1 worked numbers (spheroids, φ = 0.6, F = 2.0625).
+// docs/model.md §2.1 worked numbers (derived in §4.1, §4.3) (spheroids, φ = 0.6, F = 2.0625).
 TEST(Kernel, BernePechukasWorkedNumbers) {
   const ExcludedVolumeKernel k(KernelKind::SpheroidBernePechukas, 5.0, 2);
   EXPECT_NEAR(k.B(2), -6.98636, 5e-6);
