@@ -43,14 +43,10 @@ void ShapePairs::prepare(Particles& p, const LeesEdwardsBox& box, const PairList
 
 namespace {
 
-// One candidate pair through the detection, with its statistics; true when it touches (the
-// history is updated for every outcome: warm start, reset after a failure, erase on
-// separation).
-[[gnu::always_inline]] inline bool detectTouching(const ShapeContact& detector, ContactHistory& hist, std::uint32_t k,
-                                                  const Superellipsoid& A, const Mat3& RA, const Superellipsoid& B,
-                                                  const Mat3& RB, const Vec3& d, ShapeLoopStatistics& ss,
-                                                  ShapeContactResult& res) {
-  res = detector.detectCandidate(A, RA, B, RB, d, hist.warm(k));
+// The statistics of one detection and the history it leaves: warm start, reset after a
+// failure, erase on separation; true when the pair touches.
+[[gnu::always_inline]] inline bool acceptDetection(const ShapeContactResult& res, ContactHistory& hist, std::uint32_t k,
+                                                   ShapeLoopStatistics& ss) {
   if (res.status != ShapeContactStatus::Prefiltered) {
     ++ss.detections;
     ss.newtonIterations += static_cast<std::size_t>(res.iterations);
@@ -119,7 +115,6 @@ void ShapePairs::visitRows(std::size_t rowBegin, std::size_t rowEnd, const Parti
   const GrainView gr{p.x.data(), p.v.data(), p.omega.data(), p.radius.data(), p.mass.data(), p.shape.data(),
                      p.id.data()};
   const Vec3& L = box.lengths();
-  ShapeContactResult res;
   for (std::size_t i = rowBegin; i < rowEnd; ++i) {
     const Vec3 xi = gr.x[i];
     const double ri = gr.r[i];
@@ -141,8 +136,9 @@ void ShapePairs::visitRows(std::size_t rowBegin, std::size_t rowEnd, const Parti
         hist.forget(k);
         continue;
       }
-      if (detectTouching(contact_, hist, k, gr.shape[i], rot[i], gr.shape[j], rot[j], d, ss, res))
-        addContact(law_, box, hist, gr, i, j, k, d, images, res, dt, F, T, fi, ti, s);
+      const ShapeContactResult res =
+          contact_.detectCandidate(gr.shape[i], rot[i], gr.shape[j], rot[j], d, hist.warm(k));
+      if (acceptDetection(res, hist, k, ss)) addContact(law_, box, hist, gr, i, j, k, d, images, res, dt, F, T, fi, ti, s);
     }
     F[i] += fi;
     T[i] += ti;

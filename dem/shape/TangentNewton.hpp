@@ -23,7 +23,7 @@ enum class NewtonOutcome { Converged, NoConvergence, NonFinite };
 
 // Steps 2 and 3: the tangential step (s1, s2) in the basis (e1, e2) for the matrix of
 // (W − φ) and the residual |G_t| = g.
-inline void levenbergTangentStep(double m11, double m22, double m12, double g, double& s1, double& s2) {
+[[gnu::always_inline]] inline void levenbergTangentStep(double m11, double m22, double m12, double g, double& s1, double& s2) {
   const double scale = std::abs(m11) + std::abs(m22) + 1e-300;
   const double tr = 0.5 * (m11 + m22), det = m11 * m22 - m12 * m12;
   const double lmin = tr - std::sqrt(std::max(tr * tr - det, 0.0));
@@ -42,8 +42,9 @@ inline void levenbergTangentStep(double m11, double m22, double m12, double g, d
 
 // Newton from c.n to |G_t| ≤ tolLength (c already evaluated when `evaluated`); adds the
 // steps taken to `iterations`.
+// (Forced inline: the call would cost 3 % of the spheroid solver's instructions.)
 template <class Point, class Evaluate, class TangentMatrix>
-NewtonOutcome solveTangentNewton(Point& c, int maxIterations, double tolLength, int& iterations, bool evaluated,
+[[gnu::always_inline]] inline NewtonOutcome solveTangentNewton(Point& c, int maxIterations, double tolLength, int& iterations, bool evaluated,
                                  const Evaluate& evaluate, const TangentMatrix& tangentMatrix) {
   if (!evaluated) {
     c.n.normalize();
