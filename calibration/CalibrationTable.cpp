@@ -10,6 +10,7 @@
 #include "io/H5Input.hpp"
 #include "io/H5Output.hpp"
 #include "solver/SolveConfig.hpp"
+#include "solver/model/ModelNames.hpp"
 #include "solver/model/TwoStateSwitch.hpp"
 
 namespace granlc::calibration {
@@ -262,8 +263,8 @@ void CalibrationTable::apply(solver::SolveConfig& cfg, bool phiGiven) const {
   }
   const Closures c = closuresAt(cfg.alpha, cfg.mu);
   cfg.friction_switch = true;
-  cfg.drive = "empirical";
-  cfg.diffusivity = "tube";
+  cfg.drive = solver::names::kEmpirical;
+  cfg.diffusivity = solver::names::kTube;
   cfg.mu_t = c.mu_t;
   cfg.k = c.k;
   cfg.c0_low = c.c0_low; cfg.c0_high = c.c0_high;

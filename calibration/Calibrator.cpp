@@ -16,6 +16,7 @@
 #include "calibration/TwoStateFit.hpp"
 #include "core/Error.hpp"
 #include "solver/SmoluchowskiSolver.hpp"
+#include "solver/model/ModelNames.hpp"
 #include "solver/model/TwoStateSwitch.hpp"
 #include "stats/NonlinearLeastSquares.hpp"
 
@@ -125,9 +126,9 @@ CalibrationTable Calibrator::calibrate(const std::vector<RunSummary>& runs) {
     base.alpha = r.alpha;
     base.phi = r.phi;
     base.kernel = options_.kernel;
-    base.diffusivity = "constant";
+    base.diffusivity = solver::names::kConstant;
     base.dr = r.dr;
-    base.drive = "empirical";
+    base.drive = solver::names::kEmpirical;
     base.tail_tol = options_.tailTol;
     base.l_max = options_.lMax;
     base.initial_angle = std::clamp(r.eta_deg, -89.0, 89.0);

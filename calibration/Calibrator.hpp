@@ -38,11 +38,12 @@
 
 #include "calibration/CalibrationTable.hpp"
 #include "calibration/RunSummary.hpp"
+#include "solver/model/ModelNames.hpp"
 
 namespace granlc::calibration {
 
 struct CalibratorOptions {
-  std::string kernel = "auto";   // solver kernel for the drive fits (auto: by shape)
+  std::string kernel{solver::names::kAuto};  // solver kernel for the drive fits (auto: by shape)
   int L = 0;                     // drive-fit truncation (0: from tailTol)
   double tailTol = 1e-6;
   int lMax = 128;

@@ -19,12 +19,13 @@
 #include <string>
 #include <vector>
 
+#include "solver/model/ModelNames.hpp"
 #include "solver/observe/PolarHistogram.hpp"
 
 namespace granlc::calibration {
 
 struct DiagnosticsInput {
-  std::string kernel = "spheroid-bp";  // solver kernel name: spheroid-bp | rod-onsager | gaussian-overlap | none
+  std::string kernel{solver::names::kSpheroidBp};  // a KernelKind name (solver/model/ModelNames.hpp)
   double alpha = 1.0;
   double phi = 0.6;
   double omega_tilde = 0.0;  // ω̃ = −2⟨ω_z⟩/γ̇

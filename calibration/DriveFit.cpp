@@ -12,6 +12,7 @@
 #include "core/Error.hpp"
 #include "solver/model/DriveSensitivity.hpp"
 #include "solver/model/ExcludedVolumeKernel.hpp"
+#include "solver/model/ModelNames.hpp"
 #include "solver/equilibrium/MaierSaupeDistribution.hpp"
 #include "solver/model/RotationalDiffusivity.hpp"
 #include "solver/SmoluchowskiSolver.hpp"
@@ -43,7 +44,7 @@ std::string coeffText(const solver::DriveCoefficients& c) {
 
 DriveFit::DriveFit(solver::SolveConfig base, Options options) : base_(std::move(base)), options_(options) {
   if (base_.L <= 0) throw ParameterError("drive fit L", "a fixed even truncation degree >= 2", std::to_string(base_.L));
-  base_.drive = "empirical";
+  base_.drive = solver::names::kEmpirical;
   base_.friction_switch = false;
   base_.mode = "steady";
   base_.validate();
@@ -124,7 +125,7 @@ solver::DriveCoefficients DriveFit::initialGuess(const Profile& p, const State& 
   const solver::ExcludedVolumeKernel kern(base_.resolvedKernel(), base_.alpha, 4);
   const auto U = kern.stericStrengths(base_.phi);
   const double U2 = U.size() > 2 ? U[2] : 0.0;
-  const double dr = base_.diffusivity == "constant"
+  const double dr = base_.diffusivity == solver::names::kConstant
                         ? base_.dr
                         : solver::RotationalDiffusivity::tube(base_.cd, base_.nu, base_.alpha, base_.phi).value(st.S2);
   const double a = maierSaupeStrength(st.S2);

@@ -28,6 +28,7 @@
 #include "io/H5Input.hpp"
 #include "io/H5Output.hpp"
 #include "io/JsonSummary.hpp"
+#include "solver/model/ModelNames.hpp"
 
 namespace {
 
@@ -77,7 +78,7 @@ class AnalyzeCommand final : public granlc::cli::Command {
 
     // Diagnostics (docs/model.md §2.5) from the measured scalars.
     granlc::calibration::DiagnosticsInput d;
-    d.kernel = shape == "rod" ? "rod-onsager" : "spheroid-bp";
+    d.kernel = granlc::solver::kernelKindName(granlc::solver::autoKernel(shape));
     d.alpha = alpha;
     d.phi = number(ctx.summary, "phi");
     d.S2 = number(ctx.summary, "S2");

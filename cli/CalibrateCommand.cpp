@@ -19,6 +19,7 @@
 #include "core/ParameterSet.hpp"
 #include "io/H5Output.hpp"
 #include "io/JsonSummary.hpp"
+#include "solver/model/ModelNames.hpp"
 
 namespace {
 
@@ -33,7 +34,7 @@ class CalibrateCommand final : public granlc::cli::Command {
   std::string defaultOutput() const override { return "granlc-calibration.h5"; }
   void describe(granlc::ParameterSet& ps) override {
     ps.add("kernel", opt_.kernel, "excluded-volume kernel of the drive fits (auto: by shape)",
-           {"auto", "none", "spheroid-bp", "rod-onsager", "gaussian-overlap"});
+           granlc::solver::choices(granlc::solver::kernelNames()));
     ps.add("L", opt_.L, "1", "truncation of the drive-fit solves (0: from tail-tol)", granlc::Range::closed(0, 512))
         .even_only = true;
     ps.add("tail-tol", opt_.tailTol, "1", "tail tolerance choosing L of the drive fits", granlc::Range::open(0.0, 1.0));

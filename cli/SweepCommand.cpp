@@ -52,6 +52,7 @@
 #include "core/ParameterSet.hpp"
 #include "io/H5Output.hpp"
 #include "io/OutputPath.hpp"
+#include "solver/model/ModelNames.hpp"
 
 extern char** environ;
 
@@ -70,7 +71,7 @@ struct SweepConfig {
   std::string dem_args;       // extra arguments for every `granlc dem` run
   std::string dir = "sweep";  // run files
   bool calibrate = true;
-  std::string kernel = "auto";
+  std::string kernel{granlc::solver::names::kAuto};
   int point = -1;             // run only this grid point (Slurm array task); -1: all
   std::string slurm;          // write a Slurm job-array script instead of running
   std::string slurm_time = "24:00:00";
@@ -88,7 +89,7 @@ struct SweepConfig {
     ps.add("dir", dir, "directory of the run files");
     ps.add("calibrate", calibrate, "calibrate from the finished grid (needs >= 5 mus per alpha)");
     ps.add("kernel", kernel, "excluded-volume kernel of the calibration",
-           {"auto", "none", "spheroid-bp", "rod-onsager", "gaussian-overlap"});
+           granlc::solver::choices(granlc::solver::kernelNames()));
     ps.add("point", point, "1", "run only this grid point (0-based; Slurm array task), -1: all",
            granlc::Range::atLeast(-1));
     ps.add("slurm", slurm, "write a Slurm job-array script to this file instead of running");

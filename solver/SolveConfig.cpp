@@ -6,21 +6,22 @@
 #include "core/Error.hpp"
 #include "core/ParameterSet.hpp"
 #include "solver/model/ExcludedVolumeKernel.hpp"
+#include "solver/model/ModelNames.hpp"
 #include "solver/model/TwoStateSwitch.hpp"
 
 namespace granlc::solver {
 
 void SolveConfig::describe(ParameterSet& ps) {
-  ps.add("shape", shape, "grain shape", {"spheroid", "rod"});
+  ps.add("shape", shape, "grain shape", choices(shapeNames()));
   ps.add("alpha", alpha, "1", "aspect ratio", Range::closed(1.0, kMaxAspectRatio));
   ps.add("phi", phi, "1", "packing fraction", Range::open(0.0, 1.0));
   ps.add("kernel", kernel, "excluded-volume kernel (auto: spheroid-bp for spheroids, rod-onsager for rods)",
-         {"auto", "none", "spheroid-bp", "rod-onsager", "gaussian-overlap"});
-  ps.add("diffusivity", diffusivity, "rotational diffusivity model", {"tube", "constant"});
+         choices(kernelNames()));
+  ps.add("diffusivity", diffusivity, "rotational diffusivity model", choices(diffusivityNames()));
   ps.add("dr", dr, "1", "constant D_r/gamma-dot (diffusivity = constant)", Range::positive());
   ps.add("cd", cd, "1", "tube-model prefactor C_D", Range::positive());
   ps.add("nu", nu, "1", "tube-model exponent nu", Range::positive());
-  ps.add("drive", drive, "driving flux", {"screened-jeffery", "jeffery", "empirical", "none"});
+  ps.add("drive", drive, "driving flux", choices(driveNames()));
   ps.add("eta0", eta0, "deg", "screened Jeffery: in-plane angle of zero rotation", Range::open(-90.0, 90.0));
   ps.add("c0", c0, "1", "empirical drive: omega_z/gamma-dot = c0 + c2 cos 2t + s2 sin 2t");
   ps.add("c2", c2, "1", "empirical drive coefficient c2");
@@ -72,17 +73,14 @@ void SolveConfig::describe(ParameterSet& ps) {
   ps.add("profile-bins", profile_bins, "1", "bins of the in-plane rotation profile omega(vartheta) on [-90, 90) deg", Range::closed(1, 360));
 }
 
-KernelKind SolveConfig::resolvedKernel() const {
-  if (kernel == "auto") return shape == "rod" ? KernelKind::RodOnsager : KernelKind::SpheroidBernePechukas;
-  return parseKernelKind(kernel);
-}
+KernelKind SolveConfig::resolvedKernel() const { return resolveKernel(kernel, shape); }
 
 void SolveConfig::validate() const {
   const KernelKind kk = resolvedKernel();
-  if (shape == "rod" && (kk == KernelKind::SpheroidBernePechukas || kk == KernelKind::GaussianOverlap)) {
+  if (shape == names::kRod && (kk == KernelKind::SpheroidBernePechukas || kk == KernelKind::GaussianOverlap)) {
     throw ParameterError("kernel", "rod-onsager or none for shape = rod", kernel);
   }
-  if (shape == "spheroid" && kk == KernelKind::RodOnsager) {
+  if (shape == names::kSpheroid && kk == KernelKind::RodOnsager) {
     throw ParameterError("kernel", "spheroid-bp, gaussian-overlap or none for shape = spheroid", kernel);
   }
   if (L != 0 && L < 2) throw ParameterError("L", "0 (automatic) or an even integer >= 2", std::to_string(L));
@@ -91,6 +89,8 @@ void SolveConfig::validate() const {
     throw ParameterError("initial-file", "a granlc solve output file when initial = file", "\"\"");
   }
 }
+
+bool SolveConfig::uncalibrated() const { return drive == names::kScreenedJeffery && !friction_switch; }
 
 Symmetry SolveConfig::resolvedSymmetry() const {
   if (symmetry == "full") return Symmetry::Full;
@@ -110,16 +110,16 @@ SmoluchowskiModel SolveConfig::model(int Ltrunc) const {
     cdv = sw.interpolate(cd_low, cd_high, mu);
     nuv = sw.interpolate(nu_low, nu_high, mu);
     m.drive = DrivingFlux::empirical(c);
-  } else if (drive == "screened-jeffery") {
+  } else if (drive == names::kScreenedJeffery) {
     m.drive = DrivingFlux::screenedJeffery(alpha, eta0);
-  } else if (drive == "jeffery") {
+  } else if (drive == names::kJeffery) {
     m.drive = DrivingFlux::jeffery(alpha);
-  } else if (drive == "empirical") {
+  } else if (drive == names::kEmpirical) {
     m.drive = DrivingFlux::empirical(c);
   } else {
     m.drive = DrivingFlux::none();
   }
-  m.diffusivity = diffusivity == "constant" ? RotationalDiffusivity::constant(dr)
+  m.diffusivity = diffusivity == names::kConstant ? RotationalDiffusivity::constant(dr)
                                             : RotationalDiffusivity::tube(cdv, nuv, alpha, phi);
   return m;
 }

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "solver/model/ExcludedVolumeKernel.hpp"
+#include "solver/model/ModelNames.hpp"
 #include "solver/model/SmoluchowskiModel.hpp"
 #include "solver/basis/SphericalHarmonicBasis.hpp"
 
@@ -23,17 +24,17 @@ namespace granlc::solver {
 
 struct SolveConfig {
   // Grains and packing.
-  std::string shape = "spheroid";      // spheroid | rod
+  std::string shape{names::kSpheroid};  // one of shapeNames() (solver/model/ModelNames.hpp)
   double alpha = 5.0;                  // aspect ratio >= 1
   double phi = 0.6;                    // packing fraction in (0, 1)
-  std::string kernel = "auto";         // auto | none | spheroid-bp | rod-onsager | gaussian-overlap
+  std::string kernel{names::kAuto};    // one of kernelNames()
   // Rotational diffusivity.
-  std::string diffusivity = "tube";    // tube | constant
+  std::string diffusivity{names::kTube};  // one of diffusivityNames()
   double dr = 1e-3;                    // constant D̃_r (diffusivity = constant)
   double cd = 1.0;                     // tube prefactor C_D
   double nu = 2.0;                     // tube exponent ν
   // Driving flux.
-  std::string drive = "screened-jeffery";  // screened-jeffery | jeffery | empirical | none
+  std::string drive{names::kScreenedJeffery};  // one of driveNames()
   double eta0 = 12.0;                  // screened Jeffery: angle of zero rotation [deg]
   double c0 = 0.0, c2 = 0.0, s2 = 0.0; // empirical: ω_z/γ̇ = c0 + c2 cos 2ϑ + s2 sin 2ϑ
   // Two-state friction switch.
@@ -77,7 +78,7 @@ struct SolveConfig {
   // The model at truncation L (the Gaussian-overlap kernel is projected up to L).
   SmoluchowskiModel model(int L) const;
   Symmetry resolvedSymmetry() const;
-  bool uncalibrated() const { return drive == "screened-jeffery" && !friction_switch; }
+  bool uncalibrated() const;
 };
 
 }  // namespace granlc::solver

@@ -9,14 +9,15 @@
 #include "core/Error.hpp"
 #include "core/ParameterSet.hpp"
 #include "solver/model/ExcludedVolumeKernel.hpp"
+#include "solver/model/ModelNames.hpp"
 
 namespace granlc::solver {
 
 void EquilibriumConfig::describe(ParameterSet& ps) {
-  ps.add("shape", shape, "grain shape", {"spheroid", "rod"});
+  ps.add("shape", shape, "grain shape", choices(shapeNames()));
   ps.add("kernel", kernel,
          "excluded-volume kernel (auto: spheroid-bp for spheroids, rod-onsager for rods)",
-         {"auto", "none", "spheroid-bp", "rod-onsager", "gaussian-overlap"});
+         choices(kernelNames()));
   ps.add("alpha", alpha, "1", "aspect ratio", Range::closed(1.0, kMaxAspectRatio));
   ps.add("phi", phi, "1", "packing fraction", Range::open(0.0, 1.0));
   ps.add("u", u, "1",
@@ -27,13 +28,10 @@ void EquilibriumConfig::describe(ParameterSet& ps) {
   ps.add("bins", bins, "1", "polar-angle bins on [0, 90] deg for f_bar and f_tilde", Range::closed(1, 10000));
 }
 
-KernelKind EquilibriumConfig::resolvedKernel() const {
-  if (kernel == "auto") return shape == "rod" ? KernelKind::RodOnsager : KernelKind::SpheroidBernePechukas;
-  return parseKernelKind(kernel);
-}
+KernelKind EquilibriumConfig::resolvedKernel() const { return resolveKernel(kernel, shape); }
 
 void EquilibriumConfig::validate() const {
-  if (shape != "spheroid" && shape != "rod") throw ParameterError("shape", "one of spheroid, rod", shape);
+  if (shape != names::kSpheroid && shape != names::kRod) throw ParameterError("shape", "one of spheroid, rod", shape);
   const KernelKind k = resolvedKernel();  // throws for an unknown name
   if (!(alpha >= 1.0 && alpha <= kMaxAspectRatio))
     throw ParameterError("alpha", fmt::format("in [1, {}]", kMaxAspectRatio), fmt::format("{}", alpha));
@@ -45,9 +43,9 @@ void EquilibriumConfig::validate() const {
       throw ParameterError("u", fmt::format("a list of numbers, each in [-{0}, {0}]", kMaxStericStrength),
                            fmt::format("{}", fmt::join(u, ",")));
   if (!directStrengths()) {
-    if (shape == "spheroid" && k == KernelKind::RodOnsager)
+    if (shape == names::kSpheroid && k == KernelKind::RodOnsager)
       throw ParameterError("kernel", "spheroid-bp, gaussian-overlap, none or auto for shape = spheroid", kernel);
-    if (shape == "rod" && (k == KernelKind::SpheroidBernePechukas || k == KernelKind::GaussianOverlap))
+    if (shape == names::kRod && (k == KernelKind::SpheroidBernePechukas || k == KernelKind::GaussianOverlap))
       throw ParameterError("kernel", "rod-onsager, none or auto for shape = rod", kernel);
   }
 }

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "solver/model/ExcludedVolumeKernel.hpp"
+#include "solver/model/ModelNames.hpp"
 
 namespace granlc {
 class ParameterSet;
@@ -23,8 +24,8 @@ class ParameterSet;
 namespace granlc::solver {
 
 struct EquilibriumConfig {
-  std::string shape = "spheroid";  // "spheroid" | "rod"
-  std::string kernel = "auto";     // "auto" | "none" | "spheroid-bp" | "rod-onsager" | "gaussian-overlap"
+  std::string shape{names::kSpheroid};  // one of shapeNames() (solver/model/ModelNames.hpp)
+  std::string kernel{names::kAuto};    // one of kernelNames()
   double alpha = 5.0;              // aspect ratio, >= 1
   double phi = 0.6;                // packing fraction, in (0, 1)
   std::vector<double> u;           // [U2, U4, ...] used directly if non-empty

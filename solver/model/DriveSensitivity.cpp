@@ -9,6 +9,7 @@
 #include "core/Error.hpp"
 #include "solver/observe/Observables.hpp"
 #include "solver/model/SmoluchowskiProblem.hpp"
+#include "solver/model/ModelNames.hpp"
 #include "solver/steady/SparsePreconditioner.hpp"
 #include "stats/NematicTensor.hpp"
 
@@ -41,7 +42,7 @@ std::vector<double> observablesAt(SmoluchowskiProblem& p, const std::vector<doub
 
 DriveSensitivity::DriveSensitivity(const SolveConfig& config, const SolveResult& steady)
     : config_(config), steady_(steady) {
-  if (config_.drive != "empirical")
+  if (config_.drive != names::kEmpirical)
     throw InputError(fmt::format("drive sensitivity: the drive must be empirical (got {})", config_.drive));
   if (steady_.steady.status != "steady")
     throw InputError(fmt::format("drive sensitivity: the state is not steady (status {})", steady_.steady.status));

@@ -23,6 +23,7 @@
 
 #include "core/Error.hpp"
 #include "solver/equilibrium/EquilibriumQuadrature.hpp"
+#include "solver/model/ModelNames.hpp"
 
 namespace granlc::solver {
 
@@ -89,19 +90,22 @@ std::vector<long double> projectGaussianOverlap(double alpha, int lmax, int m) {
 }  // namespace
 
 KernelKind parseKernelKind(const std::string& name) {
-  if (name == "none") return KernelKind::None;
-  if (name == "spheroid-bp") return KernelKind::SpheroidBernePechukas;
-  if (name == "rod-onsager") return KernelKind::RodOnsager;
-  if (name == "gaussian-overlap") return KernelKind::GaussianOverlap;
-  throw ParameterError("kernel", "one of none, spheroid-bp, rod-onsager, gaussian-overlap", name);
+  if (name == names::kKernelNone) return KernelKind::None;
+  if (name == names::kSpheroidBp) return KernelKind::SpheroidBernePechukas;
+  if (name == names::kRodOnsager) return KernelKind::RodOnsager;
+  if (name == names::kGaussianOverlap) return KernelKind::GaussianOverlap;
+  std::string allowed;  // the kernelNames() after "auto"
+  for (const ModelName& n : kernelNames())
+    if (n.name != names::kAuto) allowed += (allowed.empty() ? "" : ", ") + std::string(n.name);
+  throw ParameterError("kernel", "one of " + allowed, name);
 }
 
 std::string kernelKindName(KernelKind kind) {
   switch (kind) {
-    case KernelKind::None: return "none";
-    case KernelKind::SpheroidBernePechukas: return "spheroid-bp";
-    case KernelKind::RodOnsager: return "rod-onsager";
-    case KernelKind::GaussianOverlap: return "gaussian-overlap";
+    case KernelKind::None: return std::string(names::kKernelNone);
+    case KernelKind::SpheroidBernePechukas: return std::string(names::kSpheroidBp);
+    case KernelKind::RodOnsager: return std::string(names::kRodOnsager);
+    case KernelKind::GaussianOverlap: return std::string(names::kGaussianOverlap);
   }
   return "unknown";
 }
