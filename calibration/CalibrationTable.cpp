@@ -108,7 +108,7 @@ void CalibrationTable::write(io::H5Output& out) const {
     const std::string g = fmt::format("{}/runs/{:03d}", kRoot, i);
     out.writeString(g + "/path", runs[i].path);
     out.writeString(g + "/config_toml", runs[i].config_toml);
-    if (!runs[i].model_status.empty()) out.writeString(g + "/model_status", runs[i].model_status);
+    if (runs[i].model_status) out.writeString(g + "/model_status", toString(*runs[i].model_status));
     for (const auto& [k, v] : runs[i].values) out.write(g + "/" + k, v);
     if (runs[i].values.count("Pi"))
       out.attribute(g, "Pi_defined", static_cast<std::int64_t>(std::isfinite(runs[i].values.at("Pi")) ? 1 : 0));
@@ -168,7 +168,7 @@ CalibrationTable CalibrationTable::read(const std::string& path) {
       RunRecord rec;
       rec.path = in.readString(g + "/path");
       rec.config_toml = in.readString(g + "/config_toml");
-      if (in.exists(g + "/model_status")) rec.model_status = in.readString(g + "/model_status");
+      if (in.exists(g + "/model_status")) rec.model_status = solver::steadyStatusFromString(in.readString(g + "/model_status"));
       for (const auto& k : in.children(g))
         if (k != "path" && k != "config_toml" && k != "model_status") rec.values[k] = in.readDouble(g + "/" + k);
       t.runs.push_back(std::move(rec));

@@ -34,8 +34,11 @@
 //       omega_tilde, dr, c0, c2, s2 (+ _err each), S2eq, Pi (NaN where undefined, with
 //       attribute Pi_defined), Pe, relative_deviation, sqrt_jsd_equilibrium
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
+
+#include "solver/steady/SteadyStatus.hpp"
 
 namespace granlc::io {
 class H5Output;
@@ -70,7 +73,7 @@ struct TubeCalibration {
 struct RunRecord {
   std::string path;
   std::string config_toml;
-  std::string model_status;  // status of the calibrated model's solve (compare-model; "" if none)
+  std::optional<solver::SteadyStatus> model_status;  // of the calibrated model's solve (compare-model; none if not solved)
   std::map<std::string, double> values;  // alpha, mu, phi, S2, ..., NaN where undefined
 };
 

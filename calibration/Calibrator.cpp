@@ -378,7 +378,8 @@ CalibrationTable Calibrator::calibrate(const std::vector<RunSummary>& runs) {
       t.runs.back().values["model_omega_tilde"] = sr.observables.omega_tilde;
       t.runs.back().values["model_dr"] = sr.observables.dr;
       t.runs.back().model_status = sr.steady.status;
-      if (sr.steady.status != "steady") warnings.push_back(fmt::format("{}: calibrated model status {}", r.path, sr.steady.status));
+      if (sr.steady.status != solver::SteadyStatus::Steady)
+        warnings.push_back(fmt::format("{}: calibrated model status {}", r.path, toString(sr.steady.status)));
     } else {
       t.runs.push_back({});
     }

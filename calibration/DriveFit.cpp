@@ -78,9 +78,9 @@ std::vector<double> DriveFit::modelProfile(const solver::DriveCoefficients& c) {
   if (!warmValues_.empty()) s.setInitialCoefficients(warmDegree_, warmOrder_, warmValues_);
   const solver::SolveResult r = s.solve();
   ++solves_;
-  if (r.steady.status != "steady") {
+  if (r.steady.status != solver::SteadyStatus::Steady) {
     throw NumericalError(fmt::format("drive fit: the continuum model has no steady state at {} (status {})",
-                                     coeffText(c), r.steady.status));
+                                     coeffText(c), toString(r.steady.status)));
   }
   warmDegree_ = r.degree;
   warmOrder_ = r.order;
@@ -105,7 +105,7 @@ std::vector<double> DriveFit::lastProfile() const {
 }
 
 std::vector<Eigen::Vector3d> DriveFit::modelJacobian(const solver::DriveCoefficients& c) {
-  if (!(last_.steady.status == "steady" && lastAt_.c0 == c.c0 && lastAt_.c2 == c.c2 && lastAt_.s2 == c.s2))
+  if (!(last_.steady.status == solver::SteadyStatus::Steady && lastAt_.c0 == c.c0 && lastAt_.c2 == c.c2 && lastAt_.s2 == c.s2))
     modelProfile(c);  // throws NumericalError if c has no steady state
   solver::SolveConfig cfg = base_;
   cfg.c0 = c.c0;
@@ -210,7 +210,7 @@ FitResult DriveFit::fit(const Profile& p, const solver::DriveCoefficients& start
     const Eigen::VectorXd q = head(qFull);
     if (jac.empty() || jacobianAt.size() != q.size() || jacobianAt != q) {
       const solver::DriveCoefficients c = toC(q);
-      const bool solved = last_.steady.status == "steady" && lastAt_.c0 == c.c0 && lastAt_.c2 == c.c2 &&
+      const bool solved = last_.steady.status == solver::SteadyStatus::Steady && lastAt_.c0 == c.c0 && lastAt_.c2 == c.c2 &&
                           lastAt_.s2 == c.s2;
       jac = modelJacobian(c);  // throws NumericalError if q has no steady state
       if (!solved) {

@@ -118,7 +118,7 @@ void SolveCommand::run(granlc::cli::RunContext& ctx) {
   out.write("/solution/order", std::vector<std::int64_t>(r.order.begin(), r.order.end()));
   out.attribute("/solution", "L", static_cast<std::int64_t>(r.L));
   out.attribute("/solution", "symmetry", std::string(r.symmetry == Symmetry::Full ? "full" : "reflection"));
-  out.attribute("/solution", "status", r.steady.status);
+  out.attribute("/solution", "status", toString(r.steady.status));
   out.attribute("/solution", "method", r.steady.method);
   out.attribute("/solution", "strain", r.steady.strain);
   out.attribute("/solution", "residual", r.steady.residual);
@@ -176,7 +176,7 @@ void SolveCommand::run(granlc::cli::RunContext& ctx) {
   out.attribute("/solver", "warnings", warnings);
 
   auto& s = ctx.summary;
-  s["status"] = r.steady.status;
+  s["status"] = toString(r.steady.status);
   s["L"] = r.L;
   s["S2"] = jsonNumber(o.order.S2);
   s["S4"] = jsonNumber(o.S4);
@@ -201,7 +201,7 @@ void SolveCommand::run(granlc::cli::RunContext& ctx) {
   s["closures"] = closures_;
   s["warnings"] = r.warnings;
 
-  ctx.log << fmt::format("solve: {} (L = {}, {} at strain {:.4g}, {} steps, {} rhs, {:.3f} s)\n", r.steady.status, r.L,
+  ctx.log << fmt::format("solve: {} (L = {}, {} at strain {:.4g}, {} steps, {} rhs, {:.3f} s)\n", toString(r.steady.status), r.L,
                          r.steady.method, r.steady.strain, r.total_steps, r.total_rhs, r.seconds);
   ctx.log << fmt::format("  S2 = {:.6f}  S4 = {:.6f}  eta = {:.3f} deg  r = {:.4g}  omega~ = {:.4g}\n", o.order.S2, o.S4,
                          o.order.eta_deg, o.order.r, o.omega_tilde);

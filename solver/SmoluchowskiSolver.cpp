@@ -125,9 +125,9 @@ SolveResult SmoluchowskiSolver::solve() {
     res.total_rhs += att.rhs_evals;
     if (progress_) {
       progress_(fmt::format("L = {:3d} ({} unknowns): {} at strain {:.4g}, tail {:.2e}, {} steps, {} rhs, {:.2f} s",
-                            L, att.unknowns, att.status, att.strain, att.tail, att.steps, att.rhs_evals, att.seconds));
+                            L, att.unknowns, toString(att.status), att.strain, att.tail, att.steps, att.rhs_evals, att.seconds));
     }
-    const bool aborted = sr.status == "under-resolved";
+    const bool aborted = sr.status == SteadyStatus::UnderResolved;
     const bool resolved = att.tail <= config_.tail_tol;
     if (!aborted && (!automatic || resolved || L >= config_.l_max)) {
       if (sr.method == "kinsol") {
@@ -171,11 +171,11 @@ SolveResult SmoluchowskiSolver::solve() {
   if (o.f_min < -config_.tail_tol * o.f_max) {  // below the truncation level: not meaningful
     res.warnings.push_back(fmt::format("negative f on the grid (min {:.3e}, max {:.3e}): the truncation is under-resolved", o.f_min, o.f_max));
   }
-  if (res.steady.status == "not-converged") {
+  if (res.steady.status == SteadyStatus::NotConverged) {
     res.warnings.push_back(fmt::format("no steady state within max-strain = {:g} (residual {:.2e})", config_.max_strain, res.steady.residual));
   }
-  if (res.steady.status == "tumbling" || res.steady.status == "wagging") {
-    res.warnings.push_back(fmt::format("no steady state: the director is {} with period {:.4g} strain", res.steady.status, res.steady.period));
+  if (res.steady.status == SteadyStatus::Tumbling || res.steady.status == SteadyStatus::Wagging) {
+    res.warnings.push_back(fmt::format("no steady state: the director is {} with period {:.4g} strain", toString(res.steady.status), res.steady.period));
   }
   if (config_.uncalibrated()) res.warnings.push_back("uncalibrated closures: pre-calibration screened-Jeffery drive (docs/model.md §2.3)");
   res.seconds = seconds(t0);

@@ -20,7 +20,7 @@ struct SolveAttempt {
   int L = 0;
   std::size_t unknowns = 0;
   double tail = 0.0;
-  std::string status;
+  SteadyStatus status = SteadyStatus::NotConverged;
   double strain = 0.0;
   long steps = 0, rhs_evals = 0;
   double seconds = 0.0;

@@ -44,8 +44,8 @@ DriveSensitivity::DriveSensitivity(const SolveConfig& config, const SolveResult&
     : config_(config), steady_(steady) {
   if (config_.drive != names::kEmpirical)
     throw InputError(fmt::format("drive sensitivity: the drive must be empirical (got {})", config_.drive));
-  if (steady_.steady.status != "steady")
-    throw InputError(fmt::format("drive sensitivity: the state is not steady (status {})", steady_.steady.status));
+  if (steady_.steady.status != SteadyStatus::Steady)
+    throw InputError(fmt::format("drive sensitivity: the state is not steady (status {})", toString(steady_.steady.status)));
   if (steady_.L <= 0 || steady_.coeffs.empty()) throw InputError("drive sensitivity: no solution coefficients");
   if (config_.profile_bins < 1)
     throw ParameterError("profile-bins", ">= 1", std::to_string(config_.profile_bins));

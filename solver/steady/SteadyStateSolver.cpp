@@ -114,7 +114,7 @@ SteadyResult SteadyStateSolver::runFallback(SmoluchowskiProblem& problem, const 
   loose.steady_tol = std::max(options_.steady_tol, options_.kinsol_start_tol);
   SteadyResult pre = SteadyStateSolver(loose).integrate(problem, y0);
   pre.rejected_unstable = rejected;
-  if (pre.status != "steady") {
+  if (pre.status != SteadyStatus::Steady) {
     pre.method = "cvode";
     return pre;  // under-resolved, tumbling, ...: nothing for Newton to polish
   }
@@ -168,7 +168,7 @@ bool SteadyStateSolver::solveKinsol(SmoluchowskiProblem& problem, std::vector<do
   out.rhs_evals += 1;
   if (!(out.residual <= options_.steady_tol)) return false;
   out.coeffs = y;
-  out.status = "steady";
+  out.status = SteadyStatus::Steady;
   return true;
 }
 
@@ -207,7 +207,7 @@ SteadyResult SteadyStateSolver::integrate(SmoluchowskiProblem& problem, const st
   };
   sample(0.0);
   nextSample = options_.sample_strain;
-  out.status = fixed ? "strain-reached" : "not-converged";
+  out.status = fixed ? SteadyStatus::StrainReached : SteadyStatus::NotConverged;
   for (;;) {
     const bool reached = cv.step(target, t, y);
     if (t >= nextSample || reached) {
@@ -215,34 +215,34 @@ SteadyResult SteadyStateSolver::integrate(SmoluchowskiProblem& problem, const st
       nextSample = t + options_.sample_strain;
     }
     if (options_.tail_abort > 0.0 && !reached && tail() > options_.tail_abort) {
-      out.status = "under-resolved";
+      out.status = SteadyStatus::UnderResolved;
       break;
     }
     if (!fixed) {
       out.residual = relativeRate(problem, y);
       ++checks;
       if (out.residual <= options_.steady_tol) {
-        out.status = "steady";
+        out.status = SteadyStatus::Steady;
         break;
       }
       if (watch.tumbling()) {
-        out.status = "tumbling";
+        out.status = SteadyStatus::Tumbling;
         out.period = watch.period();
         break;
       }
     }
     if (reached) break;
   }
-  if (fixed && out.status != "under-resolved") {
+  if (fixed && out.status != SteadyStatus::UnderResolved) {
     out.residual = relativeRate(problem, y);
     ++checks;
-  } else if (out.status == "under-resolved") {
+  } else if (out.status == SteadyStatus::UnderResolved) {
     out.residual = relativeRate(problem, y);
     ++checks;
-  } else if (out.status == "not-converged") {
+  } else if (out.status == SteadyStatus::NotConverged) {
     double period = 0.0;
     if (wagging(out, period)) {
-      out.status = "wagging";
+      out.status = SteadyStatus::Wagging;
       out.period = period;
     }
   }

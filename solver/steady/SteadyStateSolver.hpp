@@ -12,6 +12,7 @@
 
 #include "solver/steady/CvodeIntegrator.hpp"
 #include "solver/steady/KinsolSolver.hpp"
+#include "solver/steady/SteadyStatus.hpp"
 #include "solver/model/SmoluchowskiProblem.hpp"
 
 namespace granlc::solver {
@@ -33,15 +34,14 @@ struct SteadyOptions {
   double kinsol_start_tol = 1e-3;   // KINSOL: integrate to this relative rate before Newton
   bool pin_director = true;         // KINSOL with J̃ = 0: fix the director (rotations are null modes)
   double sample_strain = 0.05;      // spacing of the (γ, S2, η) history
-  double tail_abort = 0.0;          // > 0: stop with status "under-resolved" as soon as the
+  double tail_abort = 0.0;          // > 0: stop with SteadyStatus::UnderResolved as soon as the
                                     // tail max_m |f_LM|/f_00 exceeds this (raise L and go on)
   double strain_offset = 0.0;       // strain already integrated before y0 (history, fixed strain)
 };
 
 struct SteadyResult {
   std::vector<double> coeffs;
-  std::string status;          // "steady", "strain-reached", "tumbling", "wagging", "not-converged",
-                               // "under-resolved" (tail_abort exceeded)
+  SteadyStatus status = SteadyStatus::NotConverged;  // solver/steady/SteadyStatus.hpp
   std::string method;          // "cvode", "kinsol", "kinsol->cvode"
   double strain = 0.0;         // strain at the end (including strain_offset)
   double residual = 0.0;       // ‖∂f/∂γ‖₂ / (D̃_r ‖f‖₂) at the end

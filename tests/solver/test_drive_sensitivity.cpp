@@ -53,14 +53,14 @@ SolveResult solveAt(SolveConfig c, const SolveResult* warm) {
   granlc::solver::SmoluchowskiSolver s(c);
   if (warm) s.setInitialCoefficients(warm->degree, warm->order, warm->coeffs);
   SolveResult r = s.solve();
-  EXPECT_EQ(r.steady.status, "steady");
+  EXPECT_EQ(r.steady.status, granlc::solver::SteadyStatus::Steady);
   return r;
 }
 
 // max over observables of |implicit − differences| / max|differences| per coefficient.
 void compareWithDifferences(const SolveConfig& c, double h, double tol) {
   const SolveResult r0 = solveAt(c, nullptr);
-  ASSERT_EQ(r0.steady.status, "steady");
+  ASSERT_EQ(r0.steady.status, granlc::solver::SteadyStatus::Steady);
   const auto d = DriveSensitivity(c, r0).derivatives();
   for (int j = 0; j < 3; ++j) {
     SolveConfig up = c, down = c;
@@ -136,7 +136,7 @@ TEST(DriveSensitivity, RejectsStatesItCannotDifferentiate) {
   SolveConfig c = base(-0.30, 0.40, 0.05);
   SolveResult r = solveAt(c, nullptr);
   SolveResult notSteady = r;
-  notSteady.steady.status = "tumbling";
+  notSteady.steady.status = granlc::solver::SteadyStatus::Tumbling;
   EXPECT_THROW(DriveSensitivity(c, notSteady), granlc::InputError);
   SolveConfig jeffery = c;
   jeffery.drive = "jeffery";

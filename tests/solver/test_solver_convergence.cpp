@@ -72,7 +72,7 @@ TEST(SolverConvergence, SteadyStateConvergesGeometricallyToMaierSaupe) {
     const auto y0 = prevBasis ? SphericalHarmonicBasis::convert(*prevBasis, prev.data(), p.basis())
                               : nematicState(p.transform(), 5.0, {1.0, 0.0, 0.0});
     const auto r = SteadyStateSolver(tightOptions()).run(p, y0);
-    ASSERT_EQ(r.status, "steady") << "L = " << L;
+    ASSERT_EQ(r.status, granlc::solver::SteadyStatus::Steady) << "L = " << L;
     const granlc::stats::NematicOrder q = granlc::stats::nematicOrder(p.secondMoment(r.coeffs.data()));
     ASSERT_GT(q.director.x(), 1.0 - 1e-12);  // the director stays along x (symmetry)
     auto& t = p.transform();
@@ -122,7 +122,7 @@ TEST(SolverConvergence, ProjectionMatchesSampling) {
   o.atol = 1e-14;
   o.linear_solver = CvodeOptions::LinearSolver::Gmres;
   const auto r = SteadyStateSolver(o).run(p, nematicState(p.transform(), 5.0, {1.0, 0.0, 0.0}));
-  ASSERT_EQ(r.status, "steady");
+  ASSERT_EQ(r.status, granlc::solver::SteadyStatus::Steady);
   const auto tSample = std::chrono::steady_clock::now();
   const Observables ob = computeObservables(p, r.coeffs, 90, 15);
   ASSERT_EQ(ob.theta2d_deg.size(), 180u);
@@ -244,7 +244,7 @@ TEST(SolverConvergence, ObservablesOfUnderResolvedSolution) {
   o.atol = 1e-14;
   o.linear_solver = CvodeOptions::LinearSolver::Gmres;
   const auto r = SteadyStateSolver(o).run(p, nematicState(p.transform(), 5.0, {1.0, 0.0, 0.0}));
-  ASSERT_EQ(r.status, "steady");
+  ASSERT_EQ(r.status, granlc::solver::SteadyStatus::Steady);
   Observables ob;
   ASSERT_NO_THROW(ob = computeObservables(p, r.coeffs, 90, 15));
   EXPECT_LT(ob.f_min, 0.0);

@@ -199,7 +199,7 @@ TEST(SolverDynamics, TumblingPeriodFromHistoryAndPhysicalBounds) {
   c.max_strain = 400.0;
   const Timed t = solve(c);
   const SteadyResult& s = t.r.steady;
-  ASSERT_EQ(s.status, "tumbling") << "residual " << s.residual << " at strain " << s.strain;
+  ASSERT_EQ(s.status, granlc::solver::SteadyStatus::Tumbling) << "residual " << s.residual << " at strain " << s.strain;
   ASSERT_GT(s.period, 0.0);
   EXPECT_LT(s.strain, c.max_strain);  // classified, not run out
   // The tumbling status is also among the warnings (no steady state).
@@ -212,7 +212,7 @@ TEST(SolverDynamics, TumblingPeriodFromHistoryAndPhysicalBounds) {
   const double pHist = periodFromHistory(s.history_strain, s.history_eta, 5.0, spread, turns);
   std::printf("[ dynamics ] tumbling alpha=5 phi=0.6 Dr=0.1 L=40: status %s, period %.5f (history %.5f, %zu half-turns), "
               "S2 %.5f, stopped at strain %.2f (%.2f s)\n",
-              s.status.c_str(), s.period, pHist, turns, t.r.observables.order.S2, s.strain, t.seconds);
+              toString(s.status).c_str(), s.period, pHist, turns, t.r.observables.order.S2, s.strain, t.seconds);
   ASSERT_GE(turns, 1u);
   EXPECT_NEAR(pHist / s.period, 1.0, 0.01);
   // The director turns with the vorticity (η decreases: clockwise in the x–y plane).
@@ -227,7 +227,7 @@ TEST(SolverDynamics, TumblingPeriodFromHistoryAndPhysicalBounds) {
   lc.strain = 60.0;
   const Timed lt = solve(lc);
   const SteadyResult& ls = lt.r.steady;
-  ASSERT_EQ(ls.status, "strain-reached");
+  ASSERT_EQ(ls.status, granlc::solver::SteadyStatus::StrainReached);
   EXPECT_GT(ls.residual, 1e3 * c.steady_tol);
   const double pLong = periodFromHistory(ls.history_strain, ls.history_eta, 5.0, spread, turns);
   double s2min = 1.0, s2max = 0.0;
@@ -269,7 +269,7 @@ TEST(SolverDynamics, TumblingPeriodApproachesJefferyBoundAsOrderGrows) {
     c.max_strain = 400.0;
     const Timed t = solve(c);
     const SteadyResult& s = t.r.steady;
-    ASSERT_EQ(s.status, "tumbling") << "phi " << k.phi;
+    ASSERT_EQ(s.status, granlc::solver::SteadyStatus::Tumbling) << "phi " << k.phi;
     double spread = 0.0;
     std::size_t turns = 0;
     const double pHist = periodFromHistory(s.history_strain, s.history_eta, 5.0, spread, turns);
@@ -301,10 +301,10 @@ TEST(SolverDynamics, TumblingWaggingAligningSequence) {
     SolveConfig c = jefferyConfig(0.45, 0.1, 32);
     c.max_strain = 300.0;
     const Timed t = solve(c);
-    EXPECT_EQ(t.r.steady.status, "tumbling");
+    EXPECT_EQ(t.r.steady.status, granlc::solver::SteadyStatus::Tumbling);
     EXPECT_GT(t.r.steady.period, rigidRotationHalfTurn());
     EXPECT_LT(t.r.steady.period, jefferyHalfTurn(5.0));
-    std::printf("[ dynamics ] phi 0.45, Dr 0.1: %s, period %.4f (%.2f s)\n", t.r.steady.status.c_str(),
+    std::printf("[ dynamics ] phi 0.45, Dr 0.1: %s, period %.4f (%.2f s)\n", toString(t.r.steady.status).c_str(),
                 t.r.steady.period, t.seconds);
   }
   // Wagging: a limit cycle of η about a mean, without full turns.
@@ -313,7 +313,7 @@ TEST(SolverDynamics, TumblingWaggingAligningSequence) {
     c.max_strain = 150.0;
     const Timed t = solve(c);
     const SteadyResult& s = t.r.steady;
-    ASSERT_EQ(s.status, "wagging");
+    ASSERT_EQ(s.status, granlc::solver::SteadyStatus::Wagging);
     ASSERT_GT(s.period, 0.0);
     const auto u = unwrap(s.history_eta);
     const auto [mn, mx] = std::minmax_element(u.begin(), u.end());
@@ -327,7 +327,7 @@ TEST(SolverDynamics, TumblingWaggingAligningSequence) {
     const auto [minLo, minHi] = std::minmax_element(x.minEta.begin(), x.minEta.end());
     std::printf("[ dynamics ] phi 0.45, Dr 0.05: %s, period %.4f (from %zu maxima %.4f), eta oscillates in "
                 "[%.3f, %.3f] deg (cycle-to-cycle spread of max %.2e, of min %.2e) (%.2f s)\n",
-                s.status.c_str(), s.period, x.maxStrain.size(), pPeaks, *minLo, *maxHi, *maxHi - *maxLo, *minHi - *minLo,
+                toString(s.status).c_str(), s.period, x.maxStrain.size(), pPeaks, *minLo, *maxHi, *maxHi - *maxLo, *minHi - *minLo,
                 t.seconds);
     EXPECT_NEAR(pPeaks / s.period, 1.0, 0.01);
     // Sustained, not damped: the extremes repeat from cycle to cycle.
@@ -341,7 +341,7 @@ TEST(SolverDynamics, TumblingWaggingAligningSequence) {
     c.max_strain = 600.0;
     const Timed t = solve(c);
     const SteadyResult& s = t.r.steady;
-    ASSERT_EQ(s.status, "steady");
+    ASSERT_EQ(s.status, granlc::solver::SteadyStatus::Steady);
     EXPECT_LE(s.residual, c.steady_tol);
     const auto& h = s.history_eta;
     const std::size_t n = h.size();
@@ -350,7 +350,7 @@ TEST(SolverDynamics, TumblingWaggingAligningSequence) {
     for (std::size_t i = n - n / 10; i < n; ++i) spread = std::max(spread, std::abs(h[i] - h.back()));
     std::printf("[ dynamics ] phi 0.45, Dr 0.01: %s at strain %.1f, eta %.6f deg, spread over the last 10%% of the "
                 "history %.2e deg, S2 %.5f (%.2f s)\n",
-                s.status.c_str(), s.strain, t.r.observables.order.eta_deg, spread, t.r.observables.order.S2, t.seconds);
+                toString(s.status).c_str(), s.strain, t.r.observables.order.eta_deg, spread, t.r.observables.order.S2, t.seconds);
     EXPECT_LT(spread, 1e-3);
     EXPECT_NEAR(h.back(), t.r.observables.order.eta_deg, 1e-9);
     EXPECT_LT(std::abs(t.r.observables.order.eta_deg), 45.0);
@@ -370,7 +370,7 @@ TEST(SolverDynamics, ScreenedJefferyIsSteadyAndFlowAligned) {
   c.atol = 1e-14;
   const Timed t = solve(c);
   const SteadyResult& s = t.r.steady;
-  ASSERT_EQ(s.status, "steady") << "residual " << s.residual << " at strain " << s.strain;
+  ASSERT_EQ(s.status, granlc::solver::SteadyStatus::Steady) << "residual " << s.residual << " at strain " << s.strain;
   const auto& h = s.history_eta;
   const std::size_t n = h.size();
   ASSERT_GT(n, 100u);
@@ -378,7 +378,7 @@ TEST(SolverDynamics, ScreenedJefferyIsSteadyAndFlowAligned) {
   for (std::size_t i = n - n / 10; i < n; ++i) spread = std::max(spread, std::abs(h[i] - h.back()));
   const double eta = t.r.observables.order.eta_deg;
   std::printf("[ dynamics ] screened Jeffery, Dr 0.1, L 40: %s at strain %.1f, eta %.5f deg (spread %.2e), S2 %.5f (%.2f s)\n",
-              s.status.c_str(), s.strain, eta, spread, t.r.observables.order.S2, t.seconds);
+              toString(s.status).c_str(), s.strain, eta, spread, t.r.observables.order.S2, t.seconds);
   EXPECT_LT(spread, 1e-3);
   EXPECT_GT(eta, 0.0);
   EXPECT_LT(eta, c.eta0);
@@ -397,8 +397,8 @@ TEST(SolverDynamics, DefaultTolerancesReachTheSteadyState) {
   c.linear_solver = "gmres";
   const Timed t = solve(c);
   std::printf("[ dynamics ] screened Jeffery with default rtol/atol: %s at strain %.1f, residual %.3g (%.2f s)\n",
-              t.r.steady.status.c_str(), t.r.steady.strain, t.r.steady.residual, t.seconds);
-  EXPECT_EQ(t.r.steady.status, "steady");
+              toString(t.r.steady.status).c_str(), t.r.steady.strain, t.r.steady.residual, t.seconds);
+  EXPECT_EQ(t.r.steady.status, granlc::solver::SteadyStatus::Steady);
   EXPECT_LT(t.r.steady.strain, 500.0);
 }
 
@@ -417,8 +417,8 @@ TEST(SolverDynamics, DefaultTolerancesReachTheSteadyStateDiagonalPreconditioner)
   const Timed t = solve(c);
   std::printf("[ dynamics ] screened Jeffery, default rtol/atol, diagonal preconditioner: %s at strain %.1f, residual "
               "%.3g (%.2f s)\n",
-              t.r.steady.status.c_str(), t.r.steady.strain, t.r.steady.residual, t.seconds);
-  EXPECT_EQ(t.r.steady.status, "steady");
+              toString(t.r.steady.status).c_str(), t.r.steady.strain, t.r.steady.residual, t.seconds);
+  EXPECT_EQ(t.r.steady.status, granlc::solver::SteadyStatus::Steady);
 }
 
 // Regression test (fixed): a damped oscillation on its way to a steady state is classified as
@@ -437,8 +437,8 @@ TEST(SolverDynamics, DampedOscillationIsNotWagging) {
   for (std::size_t i = 1; i < std::min(x.maxEta.size(), x.minEta.size()); ++i)
     ASSERT_LT(x.maxEta[i] - x.minEta[i], x.maxEta[i - 1] - x.minEta[i - 1]);
   std::printf("[ dynamics ] damped oscillation, phi 0.45, Dr 0.03, max-strain 100: status %s (period %.3f)\n",
-              s.status.c_str(), s.period);
-  EXPECT_NE(s.status, "wagging");
+              toString(s.status).c_str(), s.period);
+  EXPECT_NE(s.status, granlc::solver::SteadyStatus::Wagging);
 }
 
 // A steady state found by time integration is an attractor: the spectrum of the Jacobian
@@ -453,7 +453,7 @@ TEST(SolverDynamics, CvodeSteadyStateIsLinearlyStable) {
   c.rtol = 1e-9;
   c.atol = 1e-14;
   const Timed t = solve(c);
-  ASSERT_EQ(t.r.steady.status, "steady");
+  ASSERT_EQ(t.r.steady.status, granlc::solver::SteadyStatus::Steady);
   SmoluchowskiProblem p(c.model(c.L), c.L, c.resolvedSymmetry());
   const double re = rightmostEigenvalue(p, t.r.coeffs);
   std::printf("[ dynamics ] screened Jeffery (cvode): eta %.4f deg, S2 %.5f, rightmost eigenvalue %.4e (%.2f s)\n",
@@ -481,9 +481,9 @@ TEST(SolverDynamics, KinsolSteadyStatesAreStable) {
     SmoluchowskiProblem p(c.model(c.L), c.L, c.resolvedSymmetry());
     const double re = rightmostEigenvalue(p, t.r.coeffs);
     std::printf("[ dynamics ] %s (kinsol): %s by %s, eta %.4f deg, S2 %.5f, rightmost eigenvalue %.4e\n",
-                c.drive.c_str(), t.r.steady.status.c_str(), t.r.steady.method.c_str(), t.r.observables.order.eta_deg,
+                c.drive.c_str(), toString(t.r.steady.status).c_str(), t.r.steady.method.c_str(), t.r.observables.order.eta_deg,
                 t.r.observables.order.S2, re);
-    if (t.r.steady.status == "steady") {
+    if (t.r.steady.status == granlc::solver::SteadyStatus::Steady) {
       EXPECT_LT(re, 0.0);
     }
   }
@@ -491,5 +491,5 @@ TEST(SolverDynamics, KinsolSteadyStatesAreStable) {
   SolveConfig d = jefferyConfig(0.6, 0.1, 32);
   d.method = "kinsol";
   d.max_strain = 400.0;
-  EXPECT_EQ(solve(d).r.steady.status, "tumbling");
+  EXPECT_EQ(solve(d).r.steady.status, granlc::solver::SteadyStatus::Tumbling);
 }

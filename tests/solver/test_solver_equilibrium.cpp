@@ -111,12 +111,12 @@ EquilibriumBranch equilibrium(const Case& c) {
 void report(const Case& c, const char* what, const Outcome& o, const EquilibriumBranch& eq) {
   std::printf("[ equil   ] %-13s %-26s %-13s %-8s S2 %.12f (dS2 %+.1e) S4 %.12f (dS4 %+.1e) |df|/max f %.1e tail %.1e "
               "strain %.2g, %.2f s\n",
-              c.name.c_str(), what, o.result.method.c_str(), o.result.status.c_str(), o.S2, o.S2 - eq.S2(), o.S4,
+              c.name.c_str(), what, o.result.method.c_str(), toString(o.result.status).c_str(), o.S2, o.S2 - eq.S2(), o.S4,
               o.S4 - eq.S4(), o.pointwise, o.tail, o.result.strain, o.seconds);
 }
 
 void expectEquilibrium(const Case& c, const Outcome& o, const EquilibriumBranch& eq, double angleDeg) {
-  EXPECT_EQ(o.result.status, "steady");
+  EXPECT_EQ(o.result.status, granlc::solver::SteadyStatus::Steady);
   EXPECT_LE(o.tail, 1e-12) << "L = " << c.L << " does not resolve f";
   EXPECT_NEAR(o.S2, eq.S2(), 1e-9);
   EXPECT_NEAR(o.S4, eq.S4(), 1e-9);

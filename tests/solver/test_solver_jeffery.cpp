@@ -272,7 +272,7 @@ TEST(SolverJeffery, DiluteCvodeSteadyStateMatchesDirectSolve) {
     o.atol = 1e-14;
     o.linear_solver = CvodeOptions::LinearSolver::Dense;
     const auto r = SteadyStateSolver(o).run(p, isotropicState(p.basis()));
-    ASSERT_EQ(r.status, "steady") << "Pe = " << 1.0 / c.dr;
+    ASSERT_EQ(r.status, granlc::solver::SteadyStatus::Steady) << "Pe = " << 1.0 / c.dr;
     double d = 0.0;
     for (std::size_t k = 0; k < direct.size(); ++k) d = std::max(d, std::abs(direct[k] - r.coeffs[k]));
     const double S2c = granlc::stats::nematicOrder(p.secondMoment(r.coeffs.data())).S2;
@@ -316,7 +316,7 @@ TEST(SolverJeffery, WeakFlowFirstOrderPerturbation) {
   o.rtol = 1e-12;
   o.atol = 1e-16;
   const auto r = SteadyStateSolver(o).run(p, isotropicState(p.basis()));
-  ASSERT_EQ(r.status, "steady");
+  ASSERT_EQ(r.status, granlc::solver::SteadyStatus::Steady);
   const Eigen::Matrix3d uu = p.secondMoment(r.coeffs.data());
   const double first = beta / (30.0 * dr);
   EXPECT_NEAR(uu(0, 1) / first, 1.0, 1e-3);

@@ -159,7 +159,7 @@ TEST(SolverLinear, PureP2NematicBranchAtTransition) {
   o.atol = 1e-14;
   o.linear_solver = CvodeOptions::LinearSolver::Gmres;
   const auto r = SteadyStateSolver(o).run(p, y0);
-  ASSERT_EQ(r.status, "steady");
+  ASSERT_EQ(r.status, granlc::solver::SteadyStatus::Steady);
   const double S2 = S2of(p, r.coeffs);
   const double tail = degreeSpectrum(p.basis(), r.coeffs).back();
   std::printf("[ linear  ] pure P2 at U = 4.5415: S2 = %.8f (strain %.3g, tail %.2e)\n", S2, r.strain, tail);
@@ -178,7 +178,7 @@ TEST(SolverLinear, PureP2MetastableBetweenFoldAndTransition) {
   o.atol = 1e-14;
   o.linear_solver = CvodeOptions::LinearSolver::Gmres;
   const auto nem = SteadyStateSolver(o).run(p, nematicState(p.transform(), 5.0, {1.0, 0.0, 0.0}));
-  ASSERT_EQ(nem.status, "steady");
+  ASSERT_EQ(nem.status, granlc::solver::SteadyStatus::Steady);
   const double S2n = S2of(p, nem.coeffs);
   // The stable nematic branch of the mean field (not the global minimum here).
   const auto branches = EquilibriumSolver::solve({0.0, 0.0, U});
@@ -193,7 +193,7 @@ TEST(SolverLinear, PureP2MetastableBetweenFoldAndTransition) {
   EXPECT_FALSE(nematicIsGlobal) << "below the transition the isotropic state is the global minimum";
   EXPECT_NEAR(S2n, S2branch, 1e-8);
   const auto iso = SteadyStateSolver(o).run(p, perturbedState(p.basis(), 0.05, 0.0));
-  ASSERT_EQ(iso.status, "steady");
+  ASSERT_EQ(iso.status, granlc::solver::SteadyStatus::Steady);
   EXPECT_LT(S2of(p, iso.coeffs), 1e-9);
   std::printf("[ linear  ] pure P2 at U = %.2f: nematic start S2 = %.8f (branch %.8f), perturbed start S2 = %.2e\n", U, S2n,
               S2branch, S2of(p, iso.coeffs));
@@ -211,7 +211,7 @@ TEST(SolverLinear, PureP2IsotropicStabilityLimits) {
     const double U = 5.2;
     SmoluchowskiProblem p(pureModel(2, U, 1.0), 24, Symmetry::Reflection);
     const auto r = SteadyStateSolver(o).run(p, perturbedState(p.basis(), 1e-3, 0.0));
-    ASSERT_EQ(r.status, "steady");
+    ASSERT_EQ(r.status, granlc::solver::SteadyStatus::Steady);
     const auto branches = EquilibriumSolver::solve({0.0, 0.0, U});
     const double S2eq = branches[EquilibriumSolver::globalMinimum(branches)].S2();
     ASSERT_GT(S2eq, 0.5);
@@ -224,11 +224,11 @@ TEST(SolverLinear, PureP2IsotropicStabilityLimits) {
     SmoluchowskiProblem p(pureModel(2, U, 1.0), 24, Symmetry::Reflection);
     for (double strength : {5.0, 20.0}) {
       const auto r = SteadyStateSolver(o).run(p, nematicState(p.transform(), strength, {1.0, 0.0, 0.0}));
-      ASSERT_EQ(r.status, "steady");
+      ASSERT_EQ(r.status, granlc::solver::SteadyStatus::Steady);
       EXPECT_LT(S2of(p, r.coeffs), 1e-9) << "nematic start, strength " << strength;
     }
     const auto r = SteadyStateSolver(o).run(p, perturbedState(p.basis(), 0.5, 30.0));
-    ASSERT_EQ(r.status, "steady");
+    ASSERT_EQ(r.status, granlc::solver::SteadyStatus::Steady);
     EXPECT_LT(S2of(p, r.coeffs), 1e-9);
   }
 }
@@ -248,7 +248,7 @@ TEST(SolverLinear, NormalisationConservedWithDrift) {
   o.atol = 1e-14;
   o.linear_solver = CvodeOptions::LinearSolver::Gmres;
   const auto r = SteadyStateSolver(o).run(p, y0);
-  EXPECT_EQ(r.status, "strain-reached");
+  EXPECT_EQ(r.status, granlc::solver::SteadyStatus::StrainReached);
   EXPECT_NEAR(r.strain, 20.0, 1e-9);
   EXPECT_LE(std::abs(r.coeffs[0] - y0[0]), 1e-12 * y0[0]);
   std::vector<double> g(p.transform().gridSize());
