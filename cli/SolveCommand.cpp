@@ -4,10 +4,9 @@
 // Output (HDF5):
 //   /solution/coefficients, degree, order   f_lm with their (l, m) (SphericalHarmonicBasis.hpp);
 //                                           attributes L, symmetry, status, method, strain
-//   /observables/*                          S2, S4, eta_deg, r, Q, eigenvalues, director,
-//                                           omega_tilde, omega_tilde_total, dr, U2, U4, S2eq,
-//                                           Pi (NaN where undefined; attribute Pi_defined),
-//                                           Pe, tail, f_min, normalisation, spectrum
+//   /observables/*                          the scalars of scalarObservables() below (Pi NaN
+//                                           where undefined; attribute Pi_defined), Q,
+//                                           eigenvalues, director, spectrum
 //   /distribution/theta_deg, f_bar, f_tilde polar distribution about the director
 //   /projection2d/theta2d_deg, g            2D projection on the plane containing n [1/rad]
 //   /profile/theta_deg, omega_tilde         ω̃(ϑ) from the total current
@@ -43,6 +42,123 @@ std::vector<double> flat(const Eigen::Matrix3d& m) {
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) v.push_back(m(i, j));
   return v;
+}
+
+// The scalar observables of a solve, each with its one name: written to /observables/<name>,
+// and, when `summary`, to the JSON summary under the same name (NaN there: null).
+struct ScalarObservable {
+  const char* name;
+  double value;
+  bool summary;
+};
+
+std::vector<ScalarObservable> scalarObservables(const granlc::solver::Observables& o) {
+  return {{"S2", o.order.S2, true},
+          {"S4", o.S4, true},
+          {"eta_deg", o.order.eta_deg, true},
+          {"r", o.order.r, true},
+          {"omega_tilde", o.omega_tilde, true},
+          {"omega_tilde_total", o.omega_tilde_total, false},
+          {"dr", o.dr, true},
+          {"U2", o.U2, true},
+          {"U4", o.U4, true},
+          {"S2eq", o.S2eq, true},
+          {"Pi", o.Pi ? *o.Pi : std::nan(""), true},
+          {"Pe", o.Pe, true},
+          {"tail", o.tail, true},
+          {"f_min", o.f_min, true},
+          {"f_max", o.f_max, true},
+          {"normalisation", o.normalisation, false}};
+}
+
+// /solution: the coefficients with their (l, m) and how the solve ended.
+void writeSolution(granlc::io::H5Output& out, const granlc::solver::SolveResult& r, const std::string& closures) {
+  using granlc::solver::Symmetry;
+  out.write("/solution/coefficients", r.coeffs);
+  out.write("/solution/degree", std::vector<std::int64_t>(r.degree.begin(), r.degree.end()));
+  out.write("/solution/order", std::vector<std::int64_t>(r.order.begin(), r.order.end()));
+  out.attribute("/solution", "L", static_cast<std::int64_t>(r.L));
+  out.attribute("/solution", "symmetry", std::string(r.symmetry == Symmetry::Full ? "full" : "reflection"));
+  out.attribute("/solution", "status", toString(r.steady.status));
+  out.attribute("/solution", "method", r.steady.method);
+  out.attribute("/solution", "strain", r.steady.strain);
+  out.attribute("/solution", "residual", r.steady.residual);
+  out.attribute("/solution", "period", r.steady.period);
+  out.attribute("/solution", "stability_growth", r.steady.stability_growth);
+  out.attribute("/solution", "rejected_unstable", static_cast<std::int64_t>(r.steady.rejected_unstable));
+  out.attribute("/solution", "closures", closures);
+}
+
+// /observables: the scalars of scalarObservables, the tensors and the degree spectrum.
+void writeObservables(granlc::io::H5Output& out, const granlc::solver::Observables& o) {
+  const std::string g = "/observables";
+  for (const ScalarObservable& v : scalarObservables(o)) out.write(g + "/" + v.name, v.value);
+  out.attribute(g, "Pi_defined", static_cast<std::int64_t>(o.Pi ? 1 : 0));
+  out.write(g + "/Q", flat(o.order.Q), {3, 3});
+  out.write(g + "/eigenvalues", std::vector<double>(o.order.eigenvalues.data(), o.order.eigenvalues.data() + 3));
+  out.write(g + "/director", std::vector<double>(o.order.director.data(), o.order.director.data() + 3));
+  out.write(g + "/spectrum", o.spectrum);
+}
+
+// /distribution, /projection2d, /profile and /history.
+void writeProfilesAndHistory(granlc::io::H5Output& out, const granlc::solver::SolveResult& r) {
+  const granlc::solver::Observables& o = r.observables;
+  out.write("/distribution/theta_deg", o.theta_deg);
+  out.write("/distribution/f_bar", o.f_bar);
+  out.write("/distribution/f_tilde", o.f_tilde);
+  out.write("/projection2d/theta2d_deg", o.theta2d_deg);
+  out.write("/projection2d/g", o.g2d);
+  out.write("/profile/theta_deg", o.profile_deg);
+  out.write("/profile/omega_tilde", o.profile_omega);
+  out.write("/history/strain", r.steady.history_strain);
+  out.write("/history/S2", r.steady.history_S2);
+  out.write("/history/eta_deg", r.steady.history_eta);
+}
+
+// /solver: the attempts per L, the work done and the warnings.
+void writeSolverStatistics(granlc::io::H5Output& out, const granlc::solver::SolveResult& r) {
+  std::vector<double> aL, aTail, aSec;
+  for (const auto& a : r.attempts) {
+    aL.push_back(a.L);
+    aTail.push_back(a.tail);
+    aSec.push_back(a.seconds);
+  }
+  out.write("/solver/attempt_L", aL);
+  out.write("/solver/attempt_tail", aTail);
+  out.write("/solver/attempt_seconds", aSec);
+  out.write("/solver/steps", static_cast<std::int64_t>(r.total_steps));
+  out.write("/solver/rhs_evals", static_cast<std::int64_t>(r.total_rhs));
+  out.write("/solver/wall_seconds", r.seconds);
+  std::string warnings;
+  for (const auto& w : r.warnings) warnings += w + "\n";
+  out.attribute("/solver", "warnings", warnings);
+}
+
+// The JSON summary: status, L, the summary scalars of scalarObservables, the dynamics and the work.
+void summarise(nlohmann::json& s, const granlc::solver::SolveResult& r, const std::string& closures) {
+  s["status"] = toString(r.steady.status);
+  s["L"] = r.L;
+  for (const ScalarObservable& v : scalarObservables(r.observables))
+    if (v.summary) s[v.name] = jsonNumber(v.value);
+  s["period"] = r.steady.period > 0 ? jsonNumber(r.steady.period) : nlohmann::json(nullptr);
+  s["stability_growth"] = r.steady.stability_growth > 0 ? jsonNumber(r.steady.stability_growth) : nlohmann::json(nullptr);
+  s["rejected_unstable"] = r.steady.rejected_unstable;
+  s["steps"] = r.total_steps;
+  s["rhs_evals"] = r.total_rhs;
+  s["wall_seconds"] = jsonNumber(r.seconds);
+  s["closures"] = closures;
+  s["warnings"] = r.warnings;
+}
+
+void logResult(std::ostream& log, const granlc::solver::SolveResult& r) {
+  const granlc::solver::Observables& o = r.observables;
+  log << fmt::format("solve: {} (L = {}, {} at strain {:.4g}, {} steps, {} rhs, {:.3f} s)\n", toString(r.steady.status), r.L,
+                     r.steady.method, r.steady.strain, r.total_steps, r.total_rhs, r.seconds);
+  log << fmt::format("  S2 = {:.6f}  S4 = {:.6f}  eta = {:.3f} deg  r = {:.4g}  omega~ = {:.4g}\n", o.order.S2, o.S4,
+                     o.order.eta_deg, o.order.r, o.omega_tilde);
+  log << fmt::format("  D_r~ = {:.4g}  U2 = {:.5g}  U4 = {:.5g}  S2eq = {:.6f}  Pi = {}  Pe = {:.4g}\n", o.dr, o.U2,
+                     o.U4, o.S2eq, o.Pi ? fmt::format("{:.4g}", *o.Pi) : std::string("undefined"), o.Pe);
+  log << fmt::format("  tail = {:.2e}  min f = {:.3e}\n", o.tail, o.f_min);
 }
 
 class SolveCommand final : public granlc::cli::Command {
@@ -110,104 +226,12 @@ void SolveCommand::run(granlc::cli::RunContext& ctx) {
   }
   const SolveResult r = solver.solve();
   progress.finish();
-  const Observables& o = r.observables;
-  auto& out = ctx.out;
-
-  out.write("/solution/coefficients", r.coeffs);
-  out.write("/solution/degree", std::vector<std::int64_t>(r.degree.begin(), r.degree.end()));
-  out.write("/solution/order", std::vector<std::int64_t>(r.order.begin(), r.order.end()));
-  out.attribute("/solution", "L", static_cast<std::int64_t>(r.L));
-  out.attribute("/solution", "symmetry", std::string(r.symmetry == Symmetry::Full ? "full" : "reflection"));
-  out.attribute("/solution", "status", toString(r.steady.status));
-  out.attribute("/solution", "method", r.steady.method);
-  out.attribute("/solution", "strain", r.steady.strain);
-  out.attribute("/solution", "residual", r.steady.residual);
-  out.attribute("/solution", "period", r.steady.period);
-  out.attribute("/solution", "stability_growth", r.steady.stability_growth);
-  out.attribute("/solution", "rejected_unstable", static_cast<std::int64_t>(r.steady.rejected_unstable));
-  out.attribute("/solution", "closures", closures_);
-
-  const std::string g = "/observables";
-  out.write(g + "/S2", o.order.S2);
-  out.write(g + "/S4", o.S4);
-  out.write(g + "/eta_deg", o.order.eta_deg);
-  out.write(g + "/r", o.order.r);
-  out.write(g + "/Q", flat(o.order.Q), {3, 3});
-  out.write(g + "/eigenvalues", std::vector<double>(o.order.eigenvalues.data(), o.order.eigenvalues.data() + 3));
-  out.write(g + "/director", std::vector<double>(o.order.director.data(), o.order.director.data() + 3));
-  out.write(g + "/omega_tilde", o.omega_tilde);
-  out.write(g + "/omega_tilde_total", o.omega_tilde_total);
-  out.write(g + "/dr", o.dr);
-  out.write(g + "/U2", o.U2);
-  out.write(g + "/U4", o.U4);
-  out.write(g + "/S2eq", o.S2eq);
-  out.write(g + "/Pi", o.Pi ? *o.Pi : std::nan(""));
-  out.attribute(g, "Pi_defined", static_cast<std::int64_t>(o.Pi ? 1 : 0));
-  out.write(g + "/Pe", o.Pe);
-  out.write(g + "/tail", o.tail);
-  out.write(g + "/f_min", o.f_min);
-  out.write(g + "/f_max", o.f_max);
-  out.write(g + "/normalisation", o.normalisation);
-  out.write(g + "/spectrum", o.spectrum);
-  out.write("/distribution/theta_deg", o.theta_deg);
-  out.write("/distribution/f_bar", o.f_bar);
-  out.write("/distribution/f_tilde", o.f_tilde);
-  out.write("/projection2d/theta2d_deg", o.theta2d_deg);
-  out.write("/projection2d/g", o.g2d);
-  out.write("/profile/theta_deg", o.profile_deg);
-  out.write("/profile/omega_tilde", o.profile_omega);
-  out.write("/history/strain", r.steady.history_strain);
-  out.write("/history/S2", r.steady.history_S2);
-  out.write("/history/eta_deg", r.steady.history_eta);
-  std::vector<double> aL, aTail, aSec;
-  for (const auto& a : r.attempts) {
-    aL.push_back(a.L);
-    aTail.push_back(a.tail);
-    aSec.push_back(a.seconds);
-  }
-  out.write("/solver/attempt_L", aL);
-  out.write("/solver/attempt_tail", aTail);
-  out.write("/solver/attempt_seconds", aSec);
-  out.write("/solver/steps", static_cast<std::int64_t>(r.total_steps));
-  out.write("/solver/rhs_evals", static_cast<std::int64_t>(r.total_rhs));
-  out.write("/solver/wall_seconds", r.seconds);
-  std::string warnings;
-  for (const auto& w : r.warnings) warnings += w + "\n";
-  out.attribute("/solver", "warnings", warnings);
-
-  auto& s = ctx.summary;
-  s["status"] = toString(r.steady.status);
-  s["L"] = r.L;
-  s["S2"] = jsonNumber(o.order.S2);
-  s["S4"] = jsonNumber(o.S4);
-  s["eta_deg"] = jsonNumber(o.order.eta_deg);
-  s["r"] = jsonNumber(o.order.r);
-  s["omega_tilde"] = jsonNumber(o.omega_tilde);
-  s["dr"] = jsonNumber(o.dr);
-  s["U2"] = jsonNumber(o.U2);
-  s["U4"] = jsonNumber(o.U4);
-  s["S2eq"] = jsonNumber(o.S2eq);
-  s["Pi"] = o.Pi ? jsonNumber(*o.Pi) : nlohmann::json(nullptr);
-  s["Pe"] = jsonNumber(o.Pe);
-  s["tail"] = jsonNumber(o.tail);
-  s["f_min"] = jsonNumber(o.f_min);
-  s["f_max"] = jsonNumber(o.f_max);
-  s["period"] = r.steady.period > 0 ? jsonNumber(r.steady.period) : nlohmann::json(nullptr);
-  s["stability_growth"] = r.steady.stability_growth > 0 ? jsonNumber(r.steady.stability_growth) : nlohmann::json(nullptr);
-  s["rejected_unstable"] = r.steady.rejected_unstable;
-  s["steps"] = r.total_steps;
-  s["rhs_evals"] = r.total_rhs;
-  s["wall_seconds"] = jsonNumber(r.seconds);
-  s["closures"] = closures_;
-  s["warnings"] = r.warnings;
-
-  ctx.log << fmt::format("solve: {} (L = {}, {} at strain {:.4g}, {} steps, {} rhs, {:.3f} s)\n", toString(r.steady.status), r.L,
-                         r.steady.method, r.steady.strain, r.total_steps, r.total_rhs, r.seconds);
-  ctx.log << fmt::format("  S2 = {:.6f}  S4 = {:.6f}  eta = {:.3f} deg  r = {:.4g}  omega~ = {:.4g}\n", o.order.S2, o.S4,
-                         o.order.eta_deg, o.order.r, o.omega_tilde);
-  ctx.log << fmt::format("  D_r~ = {:.4g}  U2 = {:.5g}  U4 = {:.5g}  S2eq = {:.6f}  Pi = {}  Pe = {:.4g}\n", o.dr, o.U2,
-                         o.U4, o.S2eq, o.Pi ? fmt::format("{:.4g}", *o.Pi) : std::string("undefined"), o.Pe);
-  ctx.log << fmt::format("  tail = {:.2e}  min f = {:.3e}\n", o.tail, o.f_min);
+  writeSolution(ctx.out, r, closures_);
+  writeObservables(ctx.out, r.observables);
+  writeProfilesAndHistory(ctx.out, r);
+  writeSolverStatistics(ctx.out, r);
+  summarise(ctx.summary, r, closures_);
+  logResult(ctx.log, r);
   // Warnings are printed once by the front end (from summary["warnings"]), even with --quiet.
 }
 
