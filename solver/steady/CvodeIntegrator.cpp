@@ -3,9 +3,6 @@
 #include <cvode/cvode.h>
 #include <cvode/cvode_ls.h>
 #include <nvector/nvector_serial.h>
-#include <sundials/sundials_iterative.h>
-#include <sunlinsol/sunlinsol_dense.h>
-#include <sunlinsol/sunlinsol_spgmr.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include <algorithm>
@@ -16,6 +13,7 @@
 #include <utility>
 
 #include "core/Error.hpp"
+#include "solver/steady/SundialsLinearSolver.hpp"
 
 namespace granlc::solver {
 
@@ -92,8 +90,7 @@ struct CvodeIntegrator::Impl {
   bool use_jac = false;
 
   N_Vector y = nullptr;  // output buffer; holds the state at time t
-  SUNMatrix A = nullptr;
-  SUNLinearSolver LS = nullptr;
+  SundialsLinearSolver ls;
   void* mem = nullptr;
 
   double t = 0.0;
@@ -105,8 +102,7 @@ struct CvodeIntegrator::Impl {
 
   ~Impl() {
     if (mem != nullptr) CVodeFree(&mem);
-    if (LS != nullptr) SUNLinSolFree(LS);
-    if (A != nullptr) SUNMatDestroy(A);
+    ls.reset();
     if (y != nullptr) N_VDestroy(y);
   }
 
@@ -254,24 +250,20 @@ CvodeIntegrator::CvodeIntegrator(OdeProblem& problem, double t0, std::span<const
     im.ls_kind = im.n <= options.dense_max ? LinearSolver::Dense : LinearSolver::Gmres;
   }
   if (im.ls_kind == LinearSolver::Dense) {
-    im.A = SUNDenseMatrix(nn, nn, sunctx);
-    checkNotNull(im.A, "SUNDenseMatrix");
-    im.LS = SUNLinSol_Dense(im.y, im.A, sunctx);
-    checkNotNull(im.LS, "SUNLinSol_Dense");
-    check(CVodeSetLinearSolver(im.mem, im.LS, im.A), "CVodeSetLinearSolver");
+    im.ls = SundialsLinearSolver::dense(im.y, im.n, sunctx);
+    check(CVodeSetLinearSolver(im.mem, im.ls.solver(), im.ls.matrix()), "CVodeSetLinearSolver");
     im.use_jac = options.use_problem_jacobian && problem.hasDenseJacobian();
     if (im.use_jac) check(CVodeSetJacFn(im.mem, &Impl::jac), "CVodeSetJacFn");
   } else {
     im.use_prec = options.use_preconditioner && problem.hasPreconditioner();
-    im.LS = SUNLinSol_SPGMR(im.y, im.use_prec ? SUN_PREC_LEFT : SUN_PREC_NONE, options.krylov_dim,
-                            sunctx);
-    checkNotNull(im.LS, "SUNLinSol_SPGMR");
-    const bool mgs = options.gram_schmidt == CvodeOptions::GramSchmidt::Modified;
-    const int gs = mgs ? SUN_MODIFIED_GS : SUN_CLASSICAL_GS;
-    check(SUNLinSol_SPGMRSetGSType(im.LS, gs), "SUNLinSol_SPGMRSetGSType");
-    check(SUNLinSol_SPGMRSetMaxRestarts(im.LS, options.max_restarts),
-          "SUNLinSol_SPGMRSetMaxRestarts");
-    check(CVodeSetLinearSolver(im.mem, im.LS, nullptr), "CVodeSetLinearSolver");
+    SundialsLinearSolver::GmresSettings gmres;
+    gmres.preconditioning =
+        im.use_prec ? SundialsLinearSolver::Preconditioning::Left : SundialsLinearSolver::Preconditioning::None;
+    gmres.krylov_dim = options.krylov_dim;
+    gmres.max_restarts = options.max_restarts;
+    gmres.modified_gram_schmidt = options.gram_schmidt == CvodeOptions::GramSchmidt::Modified;
+    im.ls = SundialsLinearSolver::gmres(im.y, gmres, sunctx);
+    check(CVodeSetLinearSolver(im.mem, im.ls.solver(), nullptr), "CVodeSetLinearSolver");
     check(CVodeSetEpsLin(im.mem, options.eps_lin), "CVodeSetEpsLin");
     if (im.use_prec) {
       check(CVodeSetPreconditioner(im.mem, &Impl::psetup, &Impl::psolve), "CVodeSetPreconditioner");

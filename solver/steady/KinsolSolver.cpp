@@ -3,9 +3,6 @@
 #include <kinsol/kinsol.h>
 #include <kinsol/kinsol_ls.h>
 #include <nvector/nvector_serial.h>
-#include <sundials/sundials_iterative.h>
-#include <sunlinsol/sunlinsol_dense.h>
-#include <sunlinsol/sunlinsol_spgmr.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include <algorithm>
@@ -16,6 +13,7 @@
 #include <utility>
 
 #include "core/Error.hpp"
+#include "solver/steady/SundialsLinearSolver.hpp"
 
 namespace granlc::solver {
 
@@ -112,8 +110,7 @@ struct KinsolSolver::Impl {
   N_Vector u = nullptr;
   N_Vector uscale = nullptr;
   N_Vector fscale = nullptr;
-  SUNMatrix A = nullptr;
-  SUNLinearSolver LS = nullptr;
+  SundialsLinearSolver ls;
   void* mem = nullptr;
 
   std::vector<double> work;  // right-hand side copy for the in-place preconditioner solve
@@ -122,8 +119,7 @@ struct KinsolSolver::Impl {
 
   ~Impl() {
     if (mem != nullptr) KINFree(&mem);
-    if (LS != nullptr) SUNLinSolFree(LS);
-    if (A != nullptr) SUNMatDestroy(A);
+    ls.reset();
     if (fscale != nullptr) N_VDestroy(fscale);
     if (uscale != nullptr) N_VDestroy(uscale);
     if (u != nullptr) N_VDestroy(u);
@@ -254,24 +250,20 @@ KinsolSolver::KinsolSolver(NonlinearProblem& problem, const KinsolOptions& optio
     im.ls_kind = im.n <= options.dense_max ? LinearSolver::Dense : LinearSolver::Gmres;
   }
   if (im.ls_kind == LinearSolver::Dense) {
-    im.A = SUNDenseMatrix(nn, nn, sunctx);
-    checkNotNull(im.A, "SUNDenseMatrix");
-    im.LS = SUNLinSol_Dense(im.u, im.A, sunctx);
-    checkNotNull(im.LS, "SUNLinSol_Dense");
-    check(KINSetLinearSolver(im.mem, im.LS, im.A), "KINSetLinearSolver");
+    im.ls = SundialsLinearSolver::dense(im.u, im.n, sunctx);
+    check(KINSetLinearSolver(im.mem, im.ls.solver(), im.ls.matrix()), "KINSetLinearSolver");
     im.use_jac = options.use_problem_jacobian && problem.hasDenseJacobian();
     if (im.use_jac) check(KINSetJacFn(im.mem, &Impl::jac), "KINSetJacFn");
   } else {
     im.use_prec = options.use_preconditioner && problem.hasPreconditioner();
-    im.LS = SUNLinSol_SPGMR(im.u, im.use_prec ? SUN_PREC_RIGHT : SUN_PREC_NONE, options.krylov_dim,
-                            sunctx);
-    checkNotNull(im.LS, "SUNLinSol_SPGMR");
-    const bool mgs = options.gram_schmidt == KinsolOptions::GramSchmidt::Modified;
-    const int gs = mgs ? SUN_MODIFIED_GS : SUN_CLASSICAL_GS;
-    check(SUNLinSol_SPGMRSetGSType(im.LS, gs), "SUNLinSol_SPGMRSetGSType");
-    check(SUNLinSol_SPGMRSetMaxRestarts(im.LS, options.max_restarts),
-          "SUNLinSol_SPGMRSetMaxRestarts");
-    check(KINSetLinearSolver(im.mem, im.LS, nullptr), "KINSetLinearSolver");
+    SundialsLinearSolver::GmresSettings gmres;
+    gmres.preconditioning =
+        im.use_prec ? SundialsLinearSolver::Preconditioning::Right : SundialsLinearSolver::Preconditioning::None;
+    gmres.krylov_dim = options.krylov_dim;
+    gmres.max_restarts = options.max_restarts;
+    gmres.modified_gram_schmidt = options.gram_schmidt == KinsolOptions::GramSchmidt::Modified;
+    im.ls = SundialsLinearSolver::gmres(im.u, gmres, sunctx);
+    check(KINSetLinearSolver(im.mem, im.ls.solver(), nullptr), "KINSetLinearSolver");
     if (im.use_prec) {
       check(KINSetPreconditioner(im.mem, &Impl::psetup, &Impl::psolve), "KINSetPreconditioner");
     }
