@@ -102,25 +102,37 @@ void Calibrator::check(const std::vector<RunSummary>& runs) {
   }
 }
 
-CalibrationTable Calibrator::calibrate(const std::vector<RunSummary>& runs) {
-  check(runs);
-  if (options_.driveStates != "anchored" && options_.driveStates != "switch" && options_.driveStates != "joint")
-    throw ParameterError("drive-states", "one of anchored, switch, joint", options_.driveStates);
-  if (!(options_.fitMaxStrain > 0.0))
-    throw ParameterError("fit-max-strain", "> 0", fmt::format("{}", options_.fitMaxStrain));
-  if (!(options_.identifiedRatio > 0.0))
-    throw ParameterError("identified-ratio", "> 0", fmt::format("{}", options_.identifiedRatio));
-  auto log = [&](const std::string& s) { if (progress_) progress_(s); };
-  CalibrationTable t;
-  t.shape = runs.front().shape;
-  const std::size_t n = runs.size();
-  std::vector<FitResult> drive(n);
-  std::vector<int> driveL(n, 0);
-  std::vector<DriveFit::Profile> profiles(n);
+namespace {
 
-  // 2. Drive coefficients per run.
-  for (std::size_t i = 0; i < n; ++i) {
-    const RunSummary& r = runs[i];
+// The steps 2–5 of Calibrator::calibrate (calibration/Calibrator.hpp), with the per-run
+// results that later steps read: the drive fits (step 2), whether each run identifies its
+// drive, and the switch weight S(μp) of its aspect ratio (step 3).
+class CalibrationSteps {
+ public:
+  CalibrationSteps(const std::vector<RunSummary>& runs, const CalibratorOptions& options,
+                   const Calibrator::Progress& progress, std::vector<std::string>& warnings)
+      : runs_(runs), options_(options), progress_(progress), warnings_(warnings), n_(runs.size()),
+        drive_(n_), driveL_(n_, 0), profiles_(n_), S_(n_, 0.0), identified_(n_) {}
+
+  CalibrationTable run() {
+    t_.shape = runs_.front().shape;
+    for (std::size_t i = 0; i < n_; ++i) fitDrive(i);
+    markIdentified();
+    for (const auto& [alpha, idx] : byAlpha(runs_)) t_.entries.push_back(fitSwitch(alpha, idx));
+    fitTubeModels();
+    if (options_.driveStates != "switch")
+      for (auto& a : t_.entries) fitJointDrive(a);
+    for (std::size_t i = 0; i < n_; ++i) recordRun(i);
+    return std::move(t_);
+  }
+
+ private:
+  void log(const std::string& s) const {
+    if (progress_) progress_(s);
+  }
+
+  // Step 2: the run's own closures (constant D̃_r = its measured one) for its drive fit.
+  solver::SolveConfig driveFitBase(const RunSummary& r) const {
     solver::SolveConfig base;
     base.shape = r.solverShape();
     base.alpha = r.alpha;
@@ -133,6 +145,11 @@ CalibrationTable Calibrator::calibrate(const std::vector<RunSummary>& runs) {
     base.l_max = options_.lMax;
     base.initial_angle = std::clamp(r.eta_deg, -89.0, 89.0);
     base.max_strain = options_.fitMaxStrain;
+    return base;
+  }
+
+  // Step 2: the data a drive fit matches: ω̃(ϑ), and S2 and η as two further residuals.
+  DriveFit::Profile driveFitProfile(const RunSummary& r) const {
     DriveFit::Profile p{r.profile_theta_deg, r.profile_omega, r.profile_err};
     if (options_.fitDirector) {  // S2 and η as two further residuals (DriveFit::Profile)
       p.S2 = r.S2;
@@ -140,22 +157,33 @@ CalibrationTable Calibrator::calibrate(const std::vector<RunSummary>& runs) {
       p.eta_deg = r.eta_deg;
       p.eta_err = std::max(r.eta_err, options_.directorEtaErrorFloor);
     }
+    return p;
+  }
+
+  // Step 2: the fit's truncation: options.L, or an automatic solve at the initial guess.
+  int driveFitL(solver::SolveConfig base, const DriveFit::Profile& p, const DriveFit::State& st) const {
+    if (options_.L > 0) return options_.L;
+    base.L = 2;  // placeholder for the guess (no solve)
+    const auto g = DriveFit(base).initialGuess(p, st);
+    solver::SolveConfig probe = base;
+    probe.L = 0;
+    probe.c0 = g.c0;
+    probe.c2 = g.c2;
+    probe.s2 = g.s2;
+    return solver::SmoluchowskiSolver(probe).solve().L;
+  }
+
+  // Step 2: the drive coefficients of run i; errors name the run's file.
+  void fitDrive(std::size_t i) {
+    const RunSummary& r = runs_[i];
+    solver::SolveConfig base = driveFitBase(r);
+    const DriveFit::Profile p = driveFitProfile(r);
     const DriveFit::State st{r.S2, r.eta_deg};
     try {
-      int L = options_.L;
-      if (L <= 0) {
-        base.L = 2;  // placeholder for the guess (no solve)
-        const auto g = DriveFit(base).initialGuess(p, st);
-        solver::SolveConfig probe = base;
-        probe.L = 0;
-        probe.c0 = g.c0;
-        probe.c2 = g.c2;
-        probe.s2 = g.s2;
-        L = solver::SmoluchowskiSolver(probe).solve().L;
-      }
+      const int L = driveFitL(base, p, st);
       base.L = L;
-      driveL[i] = L;
-      profiles[i] = p;
+      driveL_[i] = L;
+      profiles_[i] = p;
       DriveFit::Options fo;
       fo.profileOffset = options_.profileOffset;
       DriveFit fit(base, fo);
@@ -166,16 +194,16 @@ CalibrationTable Calibrator::calibrate(const std::vector<RunSummary>& runs) {
         start.c0 += u(rng);
         start.c2 += u(rng);
         start.s2 += u(rng);
-        drive[i] = fit.fit(p, start);
+        drive_[i] = fit.fit(p, start);
       } else {
-        drive[i] = fit.fit(p, st);
+        drive_[i] = fit.fit(p, st);
       }
+      const FitResult& d = drive_[i];
       log(fmt::format("{}: alpha {:g}, mu {:g}: c0 = {:.4f} +- {:.4f}, c2 = {:.4f} +- {:.4f}, s2 = {:.4f} +- {:.4f} "
                       "(L = {}, chi2/dof = {:.3g}, {} solves)",
-                      r.path, r.alpha, r.mu, drive[i].value("c0"), drive[i].error("c0"), drive[i].value("c2"),
-                      drive[i].error("c2"), drive[i].value("s2"), drive[i].error("s2"), L, drive[i].reducedChi2(),
-                      fit.solves()));
-      if (!drive[i].converged) warnings.push_back(r.path + ": the drive fit did not converge");
+                      r.path, r.alpha, r.mu, d.value("c0"), d.error("c0"), d.value("c2"), d.error("c2"),
+                      d.value("s2"), d.error("s2"), L, d.reducedChi2(), fit.solves()));
+      if (!d.converged) warnings_.push_back(r.path + ": the drive fit did not converge");
     } catch (const InputError& e) {
       throw InputError(r.path + ": " + e.what());
     } catch (const NumericalError& e) {
@@ -183,27 +211,30 @@ CalibrationTable Calibrator::calibrate(const std::vector<RunSummary>& runs) {
     }
   }
 
-  // 3. Two-state fit and the switch per aspect ratio.
-  std::vector<double> S(n, 0.0);
-  std::vector<bool> identified(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    // a fit that did not converge anchors nothing: its covariance is not that of a minimum
-    identified[i] = drive[i].converged && DriveSwitchFit::identified(drive[i], options_.identifiedRatio);
-    if (!identified[i])
-      log(fmt::format("{}: drive not identified by the run alone (|c| = {:.3g} within {:g} of its largest standard "
-                      "error)",
-                      runs[i].path, DriveSwitchFit::coefficients(drive[i]).norm(), options_.identifiedRatio));
+  // Step 3: which runs identify their drive alone (DriveSwitchFit::identified).
+  void markIdentified() {
+    for (std::size_t i = 0; i < n_; ++i) {
+      // a fit that did not converge anchors nothing: its covariance is not that of a minimum
+      identified_[i] = drive_[i].converged && DriveSwitchFit::identified(drive_[i], options_.identifiedRatio);
+      if (!identified_[i])
+        log(fmt::format("{}: drive not identified by the run alone (|c| = {:.3g} within {:g} of its largest standard "
+                        "error)",
+                        runs_[i].path, DriveSwitchFit::coefficients(drive_[i]).norm(), options_.identifiedRatio));
+    }
   }
-  for (const auto& [alpha, idx] : byAlpha(runs)) {
+
+  // Step 3: the two-state fit of ω̃(μp) at one aspect ratio (runs idx).
+  AspectRatioCalibration fitTwoState(double alpha, const std::vector<std::size_t>& idx) {
     std::vector<double> mu, om, sig;
     bool haveSigma = true;
     for (auto i : idx) {
-      mu.push_back(runs[i].mu);
-      om.push_back(runs[i].omega_tilde);
-      sig.push_back(runs[i].omega_tilde_err);
-      haveSigma = haveSigma && std::isfinite(runs[i].omega_tilde_err) && runs[i].omega_tilde_err > 0;
+      mu.push_back(runs_[i].mu);
+      om.push_back(runs_[i].omega_tilde);
+      sig.push_back(runs_[i].omega_tilde_err);
+      haveSigma = haveSigma && std::isfinite(runs_[i].omega_tilde_err) && runs_[i].omega_tilde_err > 0;
     }
-    if (!haveSigma) warnings.push_back(fmt::format("alpha = {:g}: omega_tilde_err missing; two-state errors from residuals", alpha));
+    if (!haveSigma)
+      warnings_.push_back(fmt::format("alpha = {:g}: omega_tilde_err missing; two-state errors from residuals", alpha));
     const FitResult ts = TwoStateFit::fit(mu, om, haveSigma ? sig : std::vector<double>{});
     AspectRatioCalibration a;
     a.alpha = alpha;
@@ -214,58 +245,68 @@ CalibrationTable Calibrator::calibrate(const std::vector<RunSummary>& runs) {
     log(fmt::format("alpha {:g}: two-state omega~: omega_0 = {:.4f}, omega_inf = {:.4f}, mu_t = {:.4g} +- {:.2g}, "
                     "k = {:.3f} +- {:.3f}",
                     alpha, a.omega0.value, a.omegaInf.value, a.muT.value, a.muT.error, a.k.value, a.k.error));
-    const solver::TwoStateSwitch sw{a.muT.value, a.k.value};
-    for (auto i : idx) S[i] = sw.weight(runs[i].mu);
-    // The switch applied to the drive coefficients (calibration/DriveSwitchFit.hpp); with
-    // anchored drive states, of the identified runs only when at least two are.
+    return a;
+  }
+
+  // Step 3: the runs of idx whose coefficients enter the switch fit; with anchored drive
+  // states, the identified ones when at least two are.
+  std::vector<std::size_t> switchFitRuns(double alpha, const std::vector<std::size_t>& idx) {
     std::vector<std::size_t> used;
     if (options_.driveStates == "anchored") {
       for (auto i : idx)
-        if (identified[i]) used.push_back(i);
+        if (identified_[i]) used.push_back(i);
       if (used.size() == idx.size()) {
         log(fmt::format("alpha {:g}: every run's drive is identified; the switch fit of its coefficients stands", alpha));
       } else if (used.size() < 2) {
-        warnings.push_back(fmt::format("alpha = {:g}: only {} of {} runs have an identified drive; the anchored fit "
-                                       "starts from the switch fit of all runs' coefficients",
-                                       alpha, used.size(), idx.size()));
+        warnings_.push_back(fmt::format("alpha = {:g}: only {} of {} runs have an identified drive; the anchored fit "
+                                        "starts from the switch fit of all runs' coefficients",
+                                        alpha, used.size(), idx.size()));
         used = idx;
       }
     }
     if (used.empty()) used = idx;
+    return used;
+  }
+
+  // Step 3 at one aspect ratio: the two-state switch, then the switch applied to the drive
+  // coefficients (calibration/DriveSwitchFit.hpp).
+  AspectRatioCalibration fitSwitch(double alpha, const std::vector<std::size_t>& idx) {
+    AspectRatioCalibration a = fitTwoState(alpha, idx);
+    const solver::TwoStateSwitch sw{a.muT.value, a.k.value};
+    for (auto i : idx) S_[i] = sw.weight(runs_[i].mu);
+    const std::vector<std::size_t> used = switchFitRuns(alpha, idx);
     std::vector<double> Si;
     std::vector<FitResult> di;
     for (auto i : used) {
-      Si.push_back(S[i]);
-      di.push_back(drive[i]);
+      Si.push_back(S_[i]);
+      di.push_back(drive_[i]);
     }
     const DriveSwitchFit::Result sf = DriveSwitchFit::fit(Si, di, fmt::format("alpha = {:g}", alpha));
     for (std::size_t r : sf.diagonalFallback)
-      warnings.push_back(runs[used[r]].path + ": drive-fit covariance unusable; the switch fit uses its standard "
-                                              "errors only");
+      warnings_.push_back(runs_[used[r]].path + ": drive-fit covariance unusable; the switch fit uses its standard "
+                                                "errors only");
     for (const std::string c : {"c0", "c2", "s2"}) {
       a.low[c] = estimateOf(sf.fit, c + "_low");
       a.high[c] = estimateOf(sf.fit, c + "_high");
     }
     // joint covariance in the table's order (names of sf.fit: c0_low, c2_low, s2_low, c0_high, ...)
-    {
-      const std::vector<std::string> order = {"c0_low", "c2_low", "s2_low", "c0_high", "c2_high", "s2_high"};
-      std::vector<Eigen::Index> at;
-      for (const auto& name : order) at.push_back(static_cast<Eigen::Index>(sf.fit.index(name)));
-      a.driveCovariance.resize(36);
-      for (std::size_t r = 0; r < 6; ++r)
-        for (std::size_t c = 0; c < 6; ++c) a.driveCovariance[6 * r + c] = sf.fit.covariance(at[r], at[c]);
-    }
-    t.entries.push_back(a);
+    const std::vector<std::string> order = {"c0_low", "c2_low", "s2_low", "c0_high", "c2_high", "s2_high"};
+    std::vector<Eigen::Index> at;
+    for (const auto& name : order) at.push_back(static_cast<Eigen::Index>(sf.fit.index(name)));
+    a.driveCovariance.resize(36);
+    for (std::size_t r = 0; r < 6; ++r)
+      for (std::size_t c = 0; c < 6; ++c) a.driveCovariance[6 * r + c] = sf.fit.covariance(at[r], at[c]);
+    return a;
   }
 
-  // 4. Tube model at low and high friction.
-  for (const bool high : {false, true}) {
+  // Step 4: the tube model on the runs at low (S < 1/2) or high friction.
+  void fitTubeModel(bool high) {
     std::vector<TubeModelFit::Point> pts;
     bool sigma = true;
-    for (std::size_t i = 0; i < n; ++i)
-      if ((S[i] >= 0.5) == high) {
-        pts.push_back({runs[i].alpha, runs[i].phi, runs[i].S2, runs[i].dr, runs[i].dr_err});
-        sigma = sigma && std::isfinite(runs[i].dr_err) && runs[i].dr_err > 0;
+    for (std::size_t i = 0; i < n_; ++i)
+      if ((S_[i] >= 0.5) == high) {
+        pts.push_back({runs_[i].alpha, runs_[i].phi, runs_[i].S2, runs_[i].dr, runs_[i].dr_err});
+        sigma = sigma && std::isfinite(runs_[i].dr_err) && runs_[i].dr_err > 0;
       }
     const std::string which = high ? "high" : "low";
     if (pts.size() < 3)
@@ -275,116 +316,128 @@ CalibrationTable Calibrator::calibrate(const std::vector<RunSummary>& runs) {
     if (!sigma)
       for (auto& p : pts) p.sigma.reset();
     const FitResult tf = TubeModelFit::fit(pts);
-    TubeCalibration& tc = high ? t.tubeHigh : t.tubeLow;
+    TubeCalibration& tc = high ? t_.tubeHigh : t_.tubeLow;
     tc.cd = estimateOf(tf, "C_D");
     tc.nu = estimateOf(tf, "nu");
     tc.points = static_cast<int>(pts.size());
     log(fmt::format("tube model at {} friction ({} runs): C_D = {:.4g} [{:.4g}, {:.4g}], nu = {:.4f} [{:.4f}, {:.4f}]",
                     which, pts.size(), tc.cd.value, tc.cd.lo, tc.cd.hi, tc.nu.value, tc.nu.lo, tc.nu.hi));
   }
-  for (auto& a : t.entries) {
-    a.low["cd"] = t.tubeLow.cd;
-    a.high["cd"] = t.tubeHigh.cd;
-    a.low["nu"] = t.tubeLow.nu;
-    a.high["nu"] = t.tubeHigh.nu;
+
+  // Step 4: both tube fits; their C_D, ν are every aspect ratio's cd/nu low/high.
+  void fitTubeModels() {
+    for (const bool high : {false, true}) fitTubeModel(high);
+    for (auto& a : t_.entries) {
+      a.low["cd"] = t_.tubeLow.cd;
+      a.high["cd"] = t_.tubeHigh.cd;
+      a.low["nu"] = t_.tubeLow.nu;
+      a.high["nu"] = t_.tubeHigh.nu;
+    }
   }
 
-  // 4b. The drive states per aspect ratio by JointDriveFit (calibration/JointDriveFit.hpp),
+  // Step 4b at one aspect ratio: the runs fitted by their data (jr) and, with anchored
+  // drive states, the identified ones by their coefficients (anchors).
+  void jointDriveFitInputs(const AspectRatioCalibration& a, bool anchored, std::vector<JointDriveFit::Run>& jr,
+                           std::vector<JointDriveFit::Anchor>& anchors) const {
+    for (std::size_t i = 0; i < n_; ++i) {
+      if (!sameAlpha(runs_[i].alpha, a.alpha)) continue;
+      const RunSummary& r = runs_[i];
+      const auto w = DriveSwitchFit::whitening(drive_[i]);
+      if (anchored && identified_[i] && w) {
+        anchors.push_back({r.path, DriveSwitchFit::coefficients(drive_[i]), *w, S_[i]});
+        continue;
+      }
+      JointDriveFit::Run run;
+      run.name = r.path;
+      // closures at (α, μp): switched C_D, ν; the drive is the fit's
+      run.base = modelAtRun(r, t_, options_, options_.lMax);
+      run.base.friction_switch = false;
+      run.base.L = driveL_[i];
+      run.profile = profiles_[i];
+      run.S = S_[i];
+      jr.push_back(std::move(run));
+    }
+  }
+
+  // Step 4b: the drive states of one aspect ratio by JointDriveFit (calibration/JointDriveFit.hpp),
   // from step 3, each model run with its calibrated closures (tube D̃_r of step 4).
-  if (options_.driveStates != "switch") {
+  void fitJointDrive(AspectRatioCalibration& a) {
     const bool anchored = options_.driveStates == "anchored";
-    for (auto& a : t.entries) {
-      std::vector<JointDriveFit::Run> jr;
-      std::vector<JointDriveFit::Anchor> anchors;
-      for (std::size_t i = 0; i < n; ++i) {
-        if (!sameAlpha(runs[i].alpha, a.alpha)) continue;
-        const RunSummary& r = runs[i];
-        const auto w = DriveSwitchFit::whitening(drive[i]);
-        if (anchored && identified[i] && w) {
-          anchors.push_back({r.path, DriveSwitchFit::coefficients(drive[i]), *w, S[i]});
-          continue;
-        }
-        JointDriveFit::Run run;
-        run.name = r.path;
-        // closures at (α, μp): switched C_D, ν; the drive is the fit's
-        run.base = modelAtRun(r, t, options_, options_.lMax);
-        run.base.friction_switch = false;
-        run.base.L = driveL[i];
-        run.profile = profiles[i];
-        run.S = S[i];
-        jr.push_back(std::move(run));
+    std::vector<JointDriveFit::Run> jr;
+    std::vector<JointDriveFit::Anchor> anchors;
+    jointDriveFitInputs(a, anchored, jr, anchors);
+    if (anchored && jr.empty()) return;  // every run identified: step 3 stands
+    Eigen::Matrix<double, 6, 1> start;
+    start << a.low["c0"].value, a.low["c2"].value, a.low["s2"].value, a.high["c0"].value, a.high["c2"].value,
+        a.high["s2"].value;
+    const std::string method = anchored ? "anchored drive fit" : "joint drive fit";
+    JointDriveFit::Options jointOptions;
+    jointOptions.maxStrain = options_.fitMaxStrain;
+    try {
+      const JointDriveFit::Result jf =
+          JointDriveFit::fit(jr, anchors, start, fmt::format("alpha = {:g}", a.alpha), jointOptions);
+      for (const std::string c : {"c0", "c2", "s2"}) {
+        a.low[c] = estimateOf(jf.fit, c + "_low");
+        a.high[c] = estimateOf(jf.fit, c + "_high");
       }
-      if (anchored && jr.empty()) continue;  // every run identified: step 3 stands
-      Eigen::Matrix<double, 6, 1> start;
-      start << a.low["c0"].value, a.low["c2"].value, a.low["s2"].value, a.high["c0"].value, a.high["c2"].value,
-          a.high["s2"].value;
-      const std::string method = anchored ? "anchored drive fit" : "joint drive fit";
-      JointDriveFit::Options jointOptions;
-      jointOptions.maxStrain = options_.fitMaxStrain;
-      try {
-        const JointDriveFit::Result jf =
-            JointDriveFit::fit(jr, anchors, start, fmt::format("alpha = {:g}", a.alpha), jointOptions);
-        for (const std::string c : {"c0", "c2", "s2"}) {
-          a.low[c] = estimateOf(jf.fit, c + "_low");
-          a.high[c] = estimateOf(jf.fit, c + "_high");
-        }
-        for (std::size_t r = 0; r < 6; ++r)
-          for (std::size_t c = 0; c < 6; ++c)
-            a.driveCovariance[6 * r + c] =
-                jf.fit.covariance(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c));
-        log(fmt::format("alpha {:g}: {}: low (c0, c2, s2) = ({:.4f}, {:.4f}, {:.4f}), high = ({:.4f}, {:.4f}, "
-                        "{:.4f}), chi2/dof = {:.3g} ({} of {} runs by their data, {} by their coefficients, {} "
-                        "pass(es), {} solves)",
-                        a.alpha, method, a.low["c0"].value, a.low["c2"].value, a.low["s2"].value, a.high["c0"].value,
-                        a.high["c2"].value, a.high["s2"].value, jf.fit.reducedChi2(), jr.size() - jf.excluded.size(),
-                        jr.size(), anchors.size(), jf.passes, jf.solves));
-        for (std::size_t r : jf.excluded)
-          warnings.push_back(fmt::format("{}: left out of the {} of alpha = {:g} (no steady state at its start)",
-                                         jr[r].name, method, a.alpha));
-        if (!jf.fit.converged) warnings.push_back(fmt::format("alpha = {:g}: the {} did not converge", a.alpha, method));
-      } catch (const NumericalError& e) {
-        warnings.push_back(fmt::format("alpha = {:g}: {} not possible ({}); the table keeps the switch fit of the "
-                                       "{}per-run coefficients",
-                                       a.alpha, method, e.what(), anchored ? "identified " : ""));
-      }
+      for (std::size_t r = 0; r < 6; ++r)
+        for (std::size_t c = 0; c < 6; ++c)
+          a.driveCovariance[6 * r + c] = jf.fit.covariance(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c));
+      log(fmt::format("alpha {:g}: {}: low (c0, c2, s2) = ({:.4f}, {:.4f}, {:.4f}), high = ({:.4f}, {:.4f}, "
+                      "{:.4f}), chi2/dof = {:.3g} ({} of {} runs by their data, {} by their coefficients, {} "
+                      "pass(es), {} solves)",
+                      a.alpha, method, a.low["c0"].value, a.low["c2"].value, a.low["s2"].value, a.high["c0"].value,
+                      a.high["c2"].value, a.high["s2"].value, jf.fit.reducedChi2(), jr.size() - jf.excluded.size(),
+                      jr.size(), anchors.size(), jf.passes, jf.solves));
+      for (std::size_t r : jf.excluded)
+        warnings_.push_back(fmt::format("{}: left out of the {} of alpha = {:g} (no steady state at its start)",
+                                        jr[r].name, method, a.alpha));
+      if (!jf.fit.converged) warnings_.push_back(fmt::format("alpha = {:g}: the {} did not converge", a.alpha, method));
+    } catch (const NumericalError& e) {
+      warnings_.push_back(fmt::format("alpha = {:g}: {} not possible ({}); the table keeps the switch fit of the "
+                                      "{}per-run coefficients",
+                                      a.alpha, method, e.what(), anchored ? "identified " : ""));
     }
   }
 
-  // 5. φ table, run records, diagnostics.
-  for (std::size_t i = 0; i < n; ++i) {
-    const RunSummary& r = runs[i];
-    t.phiTable.push_back({r.alpha, r.mu, r.phi, r.phi_err});
+  // Step 5: the diagnostics' input of a run (the solver kernel resolved by its shape).
+  DiagnosticsInput diagnosticsInput(const RunSummary& r) const {
     DiagnosticsInput din;
-    {
-      solver::SolveConfig k;
-      k.shape = r.solverShape();
-      k.kernel = options_.kernel;
-      din.kernel = solver::kernelKindName(k.resolvedKernel());
-    }
+    din.kernel = solver::kernelKindName(solver::resolveKernel(options_.kernel, r.solverShape()));
     din.alpha = r.alpha;
     din.phi = r.phi;
     din.omega_tilde = r.omega_tilde;
     din.dr = r.dr;
     din.S2 = r.S2;
     din.f_tilde = r.f_tilde;
-    if (options_.compareModel) {
-      solver::SolveConfig m = modelAtRun(r, t, options_, std::max(options_.lMax, 24));
-      m.bins = static_cast<int>(r.f_tilde.bins());
-      const auto sr = solver::SmoluchowskiSolver(m).solve();
-      din.f_tilde_model = solver::PolarDistribution{solver::uniformPolarEdges(m.bins), sr.observables.f_tilde};
-      t.runs.push_back({});
-      t.runs.back().values["model_S2"] = sr.observables.order.S2;
-      t.runs.back().values["model_eta_deg"] = sr.observables.order.eta_deg;
-      t.runs.back().values["model_omega_tilde"] = sr.observables.omega_tilde;
-      t.runs.back().values["model_dr"] = sr.observables.dr;
-      t.runs.back().model_status = sr.steady.status;
-      if (sr.steady.status != solver::SteadyStatus::Steady)
-        warnings.push_back(fmt::format("{}: calibrated model status {}", r.path, toString(sr.steady.status)));
-    } else {
-      t.runs.push_back({});
-    }
+    return din;
+  }
+
+  // Step 5, compare-model: the calibrated continuum solution at the run, into its record
+  // and the diagnostics' model f̃(θ).
+  void compareModel(const RunSummary& r, DiagnosticsInput& din, RunRecord& rec) {
+    solver::SolveConfig m = modelAtRun(r, t_, options_, std::max(options_.lMax, 24));
+    m.bins = static_cast<int>(r.f_tilde.bins());
+    const auto sr = solver::SmoluchowskiSolver(m).solve();
+    din.f_tilde_model = solver::PolarDistribution{solver::uniformPolarEdges(m.bins), sr.observables.f_tilde};
+    rec.values["model_S2"] = sr.observables.order.S2;
+    rec.values["model_eta_deg"] = sr.observables.order.eta_deg;
+    rec.values["model_omega_tilde"] = sr.observables.omega_tilde;
+    rec.values["model_dr"] = sr.observables.dr;
+    rec.model_status = sr.steady.status;
+    if (sr.steady.status != solver::SteadyStatus::Steady)
+      warnings_.push_back(fmt::format("{}: calibrated model status {}", r.path, toString(sr.steady.status)));
+  }
+
+  // Step 5: run i's φ-table entry and record (measured values, fits, diagnostics).
+  void recordRun(std::size_t i) {
+    const RunSummary& r = runs_[i];
+    t_.phiTable.push_back({r.alpha, r.mu, r.phi, r.phi_err});
+    DiagnosticsInput din = diagnosticsInput(r);
+    t_.runs.push_back({});
+    RunRecord& rec = t_.runs.back();
+    if (options_.compareModel) compareModel(r, din, rec);
     const DiagnosticsResult d = Diagnostics::compute(din);
-    RunRecord& rec = t.runs.back();
     rec.path = r.path;
     rec.config_toml = r.config_toml;
     auto& v = rec.values;
@@ -400,16 +453,16 @@ CalibrationTable Calibrator::calibrate(const std::vector<RunSummary>& runs) {
     v["omega_tilde_err"] = r.omega_tilde_err;
     v["dr"] = r.dr;
     v["dr_err"] = r.dr_err;
-    v["switch_S"] = S[i];
+    v["switch_S"] = S_[i];
     for (const std::string c : {"c0", "c2", "s2"}) {
-      v[c] = drive[i].value(c);
-      v[c + "_err"] = drive[i].error(c);
+      v[c] = drive_[i].value(c);
+      v[c + "_err"] = drive_[i].error(c);
     }
-    v["drive_chi2_dof"] = drive[i].reducedChi2();
-    v["drive_identified"] = identified[i] ? 1.0 : 0.0;  // DriveSwitchFit::identified
+    v["drive_chi2_dof"] = drive_[i].reducedChi2();
+    v["drive_identified"] = identified_[i] ? 1.0 : 0.0;  // DriveSwitchFit::identified
     if (options_.profileOffset) {
-      v["omega_offset"] = drive[i].value("offset");
-      v["omega_offset_err"] = drive[i].error("offset");
+      v["omega_offset"] = drive_[i].value("offset");
+      v["omega_offset_err"] = drive_[i].error("offset");
     }
     v["S2eq"] = d.S2eq;
     v["Pi"] = d.Pi ? *d.Pi : NAN;
@@ -418,7 +471,31 @@ CalibrationTable Calibrator::calibrate(const std::vector<RunSummary>& runs) {
     v["sqrt_jsd_equilibrium"] = d.sqrt_jsd_equilibrium ? *d.sqrt_jsd_equilibrium : NAN;
     v["sqrt_jsd_model"] = d.sqrt_jsd_model ? *d.sqrt_jsd_model : NAN;
   }
-  return t;
+
+  const std::vector<RunSummary>& runs_;
+  const CalibratorOptions& options_;
+  const Calibrator::Progress& progress_;
+  std::vector<std::string>& warnings_;
+  const std::size_t n_;
+  CalibrationTable t_;
+  std::vector<FitResult> drive_;            // step 2, per run
+  std::vector<int> driveL_;                 // step 2: the truncation of each drive fit
+  std::vector<DriveFit::Profile> profiles_;  // step 2: the data each drive fit matched
+  std::vector<double> S_;                   // step 3: switch weight S(μp) of each run
+  std::vector<bool> identified_;            // step 3: DriveSwitchFit::identified
+};
+
+}  // namespace
+
+CalibrationTable Calibrator::calibrate(const std::vector<RunSummary>& runs) {
+  check(runs);
+  if (options_.driveStates != "anchored" && options_.driveStates != "switch" && options_.driveStates != "joint")
+    throw ParameterError("drive-states", "one of anchored, switch, joint", options_.driveStates);
+  if (!(options_.fitMaxStrain > 0.0))
+    throw ParameterError("fit-max-strain", "> 0", fmt::format("{}", options_.fitMaxStrain));
+  if (!(options_.identifiedRatio > 0.0))
+    throw ParameterError("identified-ratio", "> 0", fmt::format("{}", options_.identifiedRatio));
+  return CalibrationSteps(runs, options_, progress_, warnings).run();
 }
 
 }  // namespace granlc::calibration
