@@ -184,6 +184,33 @@ class SweepCommand final : public granlc::cli::Command {
     enum class Action { Run, Resume, Skip } action;
     std::string checkpoint;  // <file>.checkpoint.h5
   };
+  // This process among the MPI ranks (one rank of one without mpirun).
+  struct MpiWorld {
+    bool mpi = false;
+    int rank = 0, size = 1;
+  };
+  // Points of this rank run, skipped (finished earlier), failed, refused by granlc dem (exit 2).
+  struct Counts {
+    long ran = 0, skipped = 0, failed = 0, refused = 0;
+    std::string failures;  // "<file> (exit <status>: <first error>); " per failed point
+  };
+  // MPI initialised under mpirun; checks that exactly rank 0 writes --out.
+  static MpiWorld joinMpi(const granlc::io::H5Output* out);
+  // The tasks of this rank's points (`mine`); plan warnings reported now and in the summary.
+  std::vector<Task> tasksOfRank(granlc::cli::CommandContext& ctx, const granlc::calibration::SweepPlan& plan,
+                                const std::vector<granlc::cli::sweep::PointConfig>& configs,
+                                const std::vector<granlc::calibration::SweepPoint>& mine, int rank) const;
+  // Runs (or skips) every task in turn with the progress line; Interrupted on SIGINT/SIGTERM.
+  Counts runTasks(granlc::cli::CommandContext& ctx, const std::vector<Task>& tasks, std::size_t points,
+                  const MpiWorld& world) const;
+  // One `granlc dem` run of a task, its stderr in <file>.log (removed when empty); its exit status.
+  int runPoint(const Task& t) const;
+  // The record of the whole grid: the summary, /sweep and the log line.
+  static void writeSweepRecord(granlc::cli::CommandContext& ctx, granlc::io::H5Output& out,
+                               const granlc::calibration::SweepPlan& plan, int ranks, const long totals[4]);
+  // The calibration of the finished grid into --out (warnings into the summary).
+  void calibrateGrid(granlc::cli::CommandContext& ctx, granlc::io::H5Output& out,
+                     const granlc::calibration::SweepPlan& plan, nlohmann::json& warnings) const;
   granlc::cli::sweep::PointConfig pointConfig(const granlc::calibration::SweepPoint& p) const;
   // `configs[i]`: the configuration of grid point i (pointConfig).
   std::vector<Task> tasksOf(const std::vector<granlc::calibration::SweepPoint>& points,
@@ -302,6 +329,162 @@ void SweepCommand::writeSlurm(granlc::cli::CommandContext& ctx, const granlc::ca
                          plan.points().size(), toml);
 }
 
+SweepCommand::MpiWorld SweepCommand::joinMpi(const granlc::io::H5Output* out) {
+  MpiWorld w;
+  w.mpi = underMpirun();
+  if (w.mpi) {
+    int inited = 0;
+    MPI_Initialized(&inited);
+    if (!inited) MPI_Init(nullptr, nullptr);
+    MPI_Comm_rank(MPI_COMM_WORLD, &w.rank);
+    MPI_Comm_size(MPI_COMM_WORLD, &w.size);
+  }
+  if ((out != nullptr) != (w.rank == 0)) {
+    if (w.mpi) MPI_Abort(MPI_COMM_WORLD, 4);
+    throw std::logic_error(fmt::format("sweep: MPI rank {} differs from the launcher's rank {}", w.rank, launcherRank()));
+  }
+  return w;
+}
+
+std::vector<SweepCommand::Task> SweepCommand::tasksOfRank(
+    granlc::cli::CommandContext& ctx, const granlc::calibration::SweepPlan& plan,
+    const std::vector<granlc::cli::sweep::PointConfig>& configs,
+    const std::vector<granlc::calibration::SweepPoint>& mine, int rank) const {
+  // Every rank judges every point, so that a conflict stops all ranks alike (no rank left
+  // waiting for another at the reduction); each then runs its own points.
+  std::vector<std::string> planWarnings;
+  std::vector<Task> tasks;
+  for (Task& t : tasksOf(plan.points(), configs, planWarnings))
+    for (const granlc::calibration::SweepPoint& m : mine)
+      if (m.index == t.point.index) tasks.push_back(std::move(t));
+  for (const std::string& w : planWarnings)  // now, not only in a summary at the end
+    if (rank == 0 && ctx.progressStream != nullptr) *ctx.progressStream << "granlc sweep: warning: " << w << std::endl;
+  ctx.summary["plan_warnings"] = planWarnings;
+  return tasks;
+}
+
+int SweepCommand::runPoint(const Task& t) const {
+  const std::string log = t.point.file + ".log";  // the point's stderr (warnings, errors)
+  granlc::io::checkOutput(log, "dir");
+  const int st = spawnAndWait(demCommand(t), log);
+  std::error_code logEc;
+  if (fs::is_regular_file(log, logEc) && fs::file_size(log, logEc) == 0) fs::remove(log, logEc);
+  return st;
+}
+
+// The sweep stops on request: the progress line ended, the other ranks aborted.
+[[noreturn]] void stopSweep(granlc::cli::ProgressLine& progress, bool mpi, const std::string& message) {
+  progress.finish();
+  if (mpi) MPI_Abort(MPI_COMM_WORLD, 130);
+  throw granlc::cli::Interrupted(message);
+}
+
+SweepCommand::Counts SweepCommand::runTasks(granlc::cli::CommandContext& ctx, const std::vector<Task>& tasks,
+                                            std::size_t points, const MpiWorld& world) const {
+  using granlc::calibration::SweepPoint;
+  Counts n;
+  // On a terminal the progress line replaces the per-point log lines (rank 0 only).
+  granlc::cli::ProgressLine progress(ctx.progressStream, ctx.progress && world.rank == 0);
+  const bool logPoints = !ctx.quiet && !progress.enabled();
+  double runSeconds = 0.0;
+  std::size_t handled = 0;
+  // SIGINT/SIGTERM during the runs: passed on to the running point (spawnAndWait), which
+  // writes its checkpoint; then the sweep stops (Interrupted). Released after the loop.
+  auto signals = std::make_unique<granlc::cli::StopSignals>();
+  for (const Task& t : tasks) {
+    const SweepPoint& p = t.point;
+    if (granlc::cli::StopSignals::received() != 0)
+      stopSweep(progress, world.mpi,
+                fmt::format("sweep stopped before point {} ({}); run the same sweep command again to continue",
+                            p.index, p.file));
+    if (t.action == Task::Action::Skip) {
+      ++n.skipped;
+      ++handled;
+      if (logPoints) ctx.log << fmt::format("[rank {}] point {}: {} finished, skipped\n", world.rank, p.index, p.file);
+      continue;
+    }
+    if (logPoints)
+      ctx.log << fmt::format("[rank {}] point {}: alpha {:g}, mu {:g} -> {}{}\n", world.rank, p.index, p.alpha, p.mu,
+                             p.file, t.action == Task::Action::Resume ? " (resumed from " + t.checkpoint + ")" : "")
+              << std::flush;
+    const double perPoint = n.ran + n.failed > 0 ? runSeconds / static_cast<double>(n.ran + n.failed) : -1.0;
+    progress.update("sweep: point", handled, points, fmt::format("(now alpha {:g}, mu {:g})", p.alpha, p.mu),
+                    perPoint >= 0.0 ? perPoint * static_cast<double>(points - handled) : -1.0);
+    const double t0 = progress.elapsedSeconds();
+    const int st = runPoint(t);
+    runSeconds += progress.elapsedSeconds() - t0;
+    ++handled;
+    if (granlc::cli::StopSignals::received() != 0 || st == 130)
+      stopSweep(progress, world.mpi,
+                fmt::format("sweep stopped at point {} ({}); its checkpoint {} is kept; run the same sweep command "
+                            "again to continue (finished points are skipped, this one resumes)",
+                            p.index, p.file, t.checkpoint));
+    if (st == 0 && granlc::calibration::SweepPlan::finished(p.file)) {
+      ++n.ran;
+    } else {
+      ++n.failed;
+      if (st == 2) ++n.refused;
+      const std::string why = firstError(p.file + ".log");
+      n.failures += fmt::format("{} (exit {}{}); ", p.file, st, why.empty() ? std::string() : ": " + why);
+    }
+  }
+  signals.reset();  // a signal from here on (reduction, calibration) ends the process as usual
+  if (progress.enabled()) {
+    progress.update("sweep: point", handled, points, "done", 0.0);
+    progress.finish();
+  }
+  return n;
+}
+
+void SweepCommand::writeSweepRecord(granlc::cli::CommandContext& ctx, granlc::io::H5Output& out,
+                                    const granlc::calibration::SweepPlan& plan, int ranks, const long totals[4]) {
+  ctx.summary["points"] = plan.points().size();
+  ctx.summary["ranks"] = ranks;
+  ctx.summary["ran"] = totals[0];
+  ctx.summary["skipped"] = totals[1];
+  ctx.summary["failed"] = totals[2];
+  out.attribute("/sweep", "points", static_cast<std::int64_t>(plan.points().size()));
+  out.attribute("/sweep", "ranks", static_cast<std::int64_t>(ranks));
+  out.attribute("/sweep", "ran", static_cast<std::int64_t>(totals[0]));
+  out.attribute("/sweep", "skipped", static_cast<std::int64_t>(totals[1]));
+  std::vector<double> pa, pm, done;
+  std::string files;
+  for (const auto& p : plan.points()) {
+    pa.push_back(p.alpha);
+    pm.push_back(p.mu);
+    done.push_back(granlc::calibration::SweepPlan::finished(p.file) ? 1.0 : 0.0);
+    files += p.file + "\n";
+  }
+  out.write("/sweep/alpha", pa);
+  out.write("/sweep/mu", pm);
+  out.write("/sweep/finished", done);
+  out.attribute("/sweep", "files", files);
+  ctx.log << fmt::format("sweep: {} points on {} rank(s): {} run, {} skipped (finished earlier), {} failed\n",
+                         plan.points().size(), ranks, totals[0], totals[1], totals[2]);
+}
+
+void SweepCommand::calibrateGrid(granlc::cli::CommandContext& ctx, granlc::io::H5Output& out,
+                                 const granlc::calibration::SweepPlan& plan, nlohmann::json& warnings) const {
+  using namespace granlc::calibration;
+  std::vector<RunSummary> runs;
+  for (const auto& p : plan.points()) runs.push_back(RunSummary::read(p.file));
+  try {
+    Calibrator::check(runs);
+  } catch (const granlc::InputError& e) {
+    warnings.push_back(std::string("not calibrated: ") + e.what());
+    return;
+  }
+  CalibratorOptions o;
+  o.kernel = cfg_.kernel;
+  Calibrator cal(o, [&](const std::string& s) {
+    if (!ctx.quiet) ctx.log << "  " << s << std::endl;
+  });
+  const CalibrationTable t = cal.calibrate(runs);
+  t.write(out);
+  ctx.summary["calibrated"] = true;
+  for (const auto& w : cal.warnings) warnings.push_back(w);
+}
+
 void SweepCommand::sweep(granlc::cli::CommandContext& ctx, granlc::io::H5Output* out) {
   using namespace granlc::calibration;
   const SweepPlan plan(cfg_.alphas, cfg_.mus, cfg_.dir);
@@ -318,163 +501,41 @@ void SweepCommand::sweep(granlc::cli::CommandContext& ctx, granlc::io::H5Output*
   fs::create_directories(cfg_.dir, ec);
   if (ec) throw granlc::InputError("dir: cannot create " + cfg_.dir + ": " + ec.message());
 
-  int rank = 0, size = 1;
-  const bool mpi = underMpirun();
-  if (mpi) {
-    int inited = 0;
-    MPI_Initialized(&inited);
-    if (!inited) MPI_Init(nullptr, nullptr);
-    MPI_Comm_rank(MPI_COMM_WORLD, &rank);
-    MPI_Comm_size(MPI_COMM_WORLD, &size);
-  }
-  if ((out != nullptr) != (rank == 0)) {
-    if (mpi) MPI_Abort(MPI_COMM_WORLD, 4);
-    throw std::logic_error(fmt::format("sweep: MPI rank {} differs from the launcher's rank {}", rank, launcherRank()));
-  }
+  const MpiWorld world = joinMpi(out);
   std::vector<SweepPoint> mine;
   if (cfg_.point >= 0) mine = {plan.points()[static_cast<std::size_t>(cfg_.point)]};
-  else mine = plan.pointsOfRank(rank, size);
-  // Every rank judges every point, so that a conflict stops all ranks alike (no rank left
-  // waiting for another at the reduction below); each then runs its own points.
-  std::vector<std::string> planWarnings;
-  std::vector<Task> tasks;
-  for (Task& t : tasksOf(plan.points(), configs, planWarnings))
-    for (const SweepPoint& m : mine)
-      if (m.index == t.point.index) tasks.push_back(std::move(t));
-  for (const std::string& w : planWarnings)  // now, not only in a summary at the end
-    if (rank == 0 && ctx.progressStream != nullptr) *ctx.progressStream << "granlc sweep: warning: " << w << std::endl;
-  ctx.summary["plan_warnings"] = planWarnings;
-  long ran = 0, skipped = 0, failed = 0, refused = 0;
-  std::string failures;
-  // On a terminal the progress line replaces the per-point log lines (rank 0 only).
-  granlc::cli::ProgressLine progress(ctx.progressStream, ctx.progress && rank == 0);
-  const bool logPoints = !ctx.quiet && !progress.enabled();
-  double runSeconds = 0.0;
-  std::size_t handled = 0;
-  // SIGINT/SIGTERM during the runs: passed on to the running point (spawnAndWait), which
-  // writes its checkpoint; then the sweep stops (Interrupted). Released after the loop.
-  auto signals = std::make_unique<granlc::cli::StopSignals>();
-  for (const Task& t : tasks) {
-    if (granlc::cli::StopSignals::received() != 0) {
-      progress.finish();
-      if (mpi) MPI_Abort(MPI_COMM_WORLD, 130);
-      throw granlc::cli::Interrupted(fmt::format(
-          "sweep stopped before point {} ({}); run the same sweep command again to continue", t.point.index,
-          t.point.file));
-    }
-    const SweepPoint& p = t.point;
-    if (t.action == Task::Action::Skip) {
-      ++skipped;
-      ++handled;
-      if (logPoints) ctx.log << fmt::format("[rank {}] point {}: {} finished, skipped\n", rank, p.index, p.file);
-      continue;
-    }
-    if (logPoints)
-      ctx.log << fmt::format("[rank {}] point {}: alpha {:g}, mu {:g} -> {}{}\n", rank, p.index, p.alpha, p.mu, p.file,
-                             t.action == Task::Action::Resume ? " (resumed from " + t.checkpoint + ")" : "")
-              << std::flush;
-    const double perPoint = ran + failed > 0 ? runSeconds / static_cast<double>(ran + failed) : -1.0;
-    progress.update("sweep: point", handled, mine.size(), fmt::format("(now alpha {:g}, mu {:g})", p.alpha, p.mu),
-                    perPoint >= 0.0 ? perPoint * static_cast<double>(mine.size() - handled) : -1.0);
-    const double t0 = progress.elapsedSeconds();
-    const std::string log = p.file + ".log";  // the point's stderr (warnings, errors)
-    granlc::io::checkOutput(log, "dir");
-    const int st = spawnAndWait(demCommand(t), log);
-    std::error_code logEc;
-    if (fs::is_regular_file(log, logEc) && fs::file_size(log, logEc) == 0) fs::remove(log, logEc);
-    runSeconds += progress.elapsedSeconds() - t0;
-    ++handled;
-    if (granlc::cli::StopSignals::received() != 0 || st == 130) {
-      progress.finish();
-      if (mpi) MPI_Abort(MPI_COMM_WORLD, 130);
-      throw granlc::cli::Interrupted(fmt::format(
-          "sweep stopped at point {} ({}); its checkpoint {} is kept; run the same sweep command again to continue "
-          "(finished points are skipped, this one resumes)",
-          p.index, p.file, t.checkpoint));
-    }
-    if (st == 0 && SweepPlan::finished(p.file)) {
-      ++ran;
-    } else {
-      ++failed;
-      if (st == 2) ++refused;
-      const std::string why = firstError(log);
-      failures += fmt::format("{} (exit {}{}); ", p.file, st, why.empty() ? std::string() : ": " + why);
-    }
-  }
-  signals.reset();  // a signal from here on (reduction, calibration) ends the process as usual
-  if (progress.enabled()) {
-    progress.update("sweep: point", handled, mine.size(), "done", 0.0);
-    progress.finish();
-  }
-  long totals[4] = {ran, skipped, failed, refused};
-  if (mpi) {
-    long local[4] = {ran, skipped, failed, refused};
+  else mine = plan.pointsOfRank(world.rank, world.size);
+  const std::vector<Task> tasks = tasksOfRank(ctx, plan, configs, mine, world.rank);
+  const Counts n = runTasks(ctx, tasks, mine.size(), world);
+  long totals[4] = {n.ran, n.skipped, n.failed, n.refused};
+  if (world.mpi) {
+    long local[4] = {n.ran, n.skipped, n.failed, n.refused};
     MPI_Allreduce(local, totals, 4, MPI_LONG, MPI_SUM, MPI_COMM_WORLD);
-    if (rank != 0) {
+    if (world.rank != 0) {
       // Only rank 0 writes --out; this rank reports its own points and finishes.
       MPI_Finalize();
-      ctx.summary["rank"] = rank;
-      ctx.summary["ran"] = ran;
-      ctx.summary["skipped"] = skipped;
-      ctx.summary["failed"] = failed;
-      if (failed > 0)
-        throw granlc::NumericalError(fmt::format("sweep (rank {}): {} point(s) failed: {}", rank, failed, failures));
+      ctx.summary["rank"] = world.rank;
+      ctx.summary["ran"] = n.ran;
+      ctx.summary["skipped"] = n.skipped;
+      ctx.summary["failed"] = n.failed;
+      if (n.failed > 0)
+        throw granlc::NumericalError(fmt::format("sweep (rank {}): {} point(s) failed: {}", world.rank, n.failed,
+                                                 n.failures));
       return;
     }
   }
-  ctx.summary["points"] = plan.points().size();
-  ctx.summary["ranks"] = size;
-  ctx.summary["ran"] = totals[0];
-  ctx.summary["skipped"] = totals[1];
-  ctx.summary["failed"] = totals[2];
-  out->attribute("/sweep", "points", static_cast<std::int64_t>(plan.points().size()));
-  out->attribute("/sweep", "ranks", static_cast<std::int64_t>(size));
-  out->attribute("/sweep", "ran", static_cast<std::int64_t>(totals[0]));
-  out->attribute("/sweep", "skipped", static_cast<std::int64_t>(totals[1]));
-  std::vector<double> pa, pm, done;
-  std::string files;
-  for (const auto& p : plan.points()) {
-    pa.push_back(p.alpha);
-    pm.push_back(p.mu);
-    done.push_back(SweepPlan::finished(p.file) ? 1.0 : 0.0);
-    files += p.file + "\n";
-  }
-  out->write("/sweep/alpha", pa);
-  out->write("/sweep/mu", pm);
-  out->write("/sweep/finished", done);
-  out->attribute("/sweep", "files", files);
-  ctx.log << fmt::format("sweep: {} points on {} rank(s): {} run, {} skipped (finished earlier), {} failed\n",
-                         plan.points().size(), size, totals[0], totals[1], totals[2]);
+  writeSweepRecord(ctx, *out, plan, world.size, totals);
   nlohmann::json warnings = nlohmann::json::array();
-  if (mpi) MPI_Finalize();
+  if (world.mpi) MPI_Finalize();
   if (totals[2] > 0) {
     // A point refused by granlc dem (exit 2) is an input error of the sweep; any other
     // failure a numerical one.
     const std::string what = fmt::format("sweep: {} point(s) failed{}", totals[2],
-                                         failures.empty() ? std::string() : ": " + failures);
+                                         n.failures.empty() ? std::string() : ": " + n.failures);
     if (totals[3] == totals[2]) throw granlc::InputError(what);
     throw granlc::NumericalError(what);
   }
-  if (cfg_.calibrate && cfg_.point < 0) {
-    std::vector<RunSummary> runs;
-    for (const auto& p : plan.points()) runs.push_back(RunSummary::read(p.file));
-    try {
-      Calibrator::check(runs);
-    } catch (const granlc::InputError& e) {
-      warnings.push_back(std::string("not calibrated: ") + e.what());
-      ctx.summary["warnings"] = warnings;
-      return;
-    }
-    CalibratorOptions o;
-    o.kernel = cfg_.kernel;
-    Calibrator cal(o, [&](const std::string& s) {
-      if (!ctx.quiet) ctx.log << "  " << s << std::endl;
-    });
-    const CalibrationTable t = cal.calibrate(runs);
-    t.write(*out);
-    ctx.summary["calibrated"] = true;
-    for (const auto& w : cal.warnings) warnings.push_back(w);
-  }
+  if (cfg_.calibrate && cfg_.point < 0) calibrateGrid(ctx, *out, plan, warnings);
   ctx.summary["warnings"] = warnings;
 }
 
