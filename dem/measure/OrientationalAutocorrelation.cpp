@@ -32,6 +32,174 @@ Fit fitC(const std::vector<double>& x, const std::vector<double>& c, const std::
   return f;
 }
 
+// The lags ℓ = 1 .. L, or maxLags of them uniformly spaced in [1, L] when L > maxLags.
+std::vector<std::size_t> lagsOf(std::size_t L, std::size_t maxLags) {
+  std::vector<std::size_t> lags;
+  if (L <= maxLags) {
+    for (std::size_t l = 1; l <= L; ++l) lags.push_back(l);
+  } else {
+    for (std::size_t j = 1; j <= maxLags; ++j) {
+      const auto l = static_cast<std::size_t>(
+          std::llround(static_cast<double>(j) * static_cast<double>(L) / static_cast<double>(maxLags)));
+      if (l >= 1 && (lags.empty() || l != lags.back())) lags.push_back(l);
+    }
+  }
+  return lags;
+}
+
+// Origins: 0 .. frames − 1 − L, strided to at most maxOrigins.
+std::vector<std::size_t> originsOf(std::size_t frames, std::size_t L, std::size_t maxOrigins) {
+  const std::size_t originRange = frames - L;  // ≥ 1
+  const std::size_t stride = (originRange + maxOrigins - 1) / maxOrigins;
+  std::vector<std::size_t> origins;
+  for (std::size_t o = 0; o < originRange; o += stride) origins.push_back(o);
+  return origins;
+}
+
+// The orientations of frames [first, last), normalised in the frames that are used (an
+// origin or an origin plus a lag; float, the norm in double).
+std::vector<float> unitOrientations(const SnapshotSeries& s, std::size_t first, std::size_t last,
+                                    const std::vector<std::size_t>& lags, const std::vector<std::size_t>& origins) {
+  const std::size_t frames = last - first;
+  const std::size_t N = s.grains;
+  std::vector<char> used(frames, 0);
+  for (std::size_t o : origins) {
+    used[o] = 1;
+    for (std::size_t l : lags) used[o + l] = 1;
+  }
+  std::vector<float> unit(s.orientation.begin() + static_cast<std::ptrdiff_t>(first * N * 3),
+                          s.orientation.begin() + static_cast<std::ptrdiff_t>(last * N * 3));
+  for (std::size_t f = 0; f < frames; ++f) {
+    if (!used[f]) continue;
+    for (std::size_t i = 0; i < N; ++i) {
+      float* p = &unit[(f * N + i) * 3];
+      const double n = std::sqrt(double(p[0]) * p[0] + double(p[1]) * p[1] + double(p[2]) * p[2]);
+      if (!std::isfinite(n) || n == 0.0)
+        throw InputError("orientational autocorrelation: orientation of grain " + std::to_string(i) +
+                         " in frame " + std::to_string(first + f) + " is zero or not finite");
+      for (int c = 0; c < 3; ++c) p[c] = static_cast<float>(p[c] / n);
+    }
+  }
+  return unit;
+}
+
+// Per-origin values c[ℓ][o] = (1/N) Σ_i (u_i(o)·u_i(o + ℓ))², row-major (lag, origin).
+std::vector<double> perOriginValues(const std::vector<float>& unit, std::size_t N, const std::vector<std::size_t>& lags,
+                                    const std::vector<std::size_t>& origins) {
+  const std::size_t nl = lags.size(), no = origins.size();
+  std::vector<double> perOrigin(nl * no);
+  for (std::size_t a = 0; a < nl; ++a)
+    for (std::size_t b = 0; b < no; ++b) {
+      const float* u0 = &unit[origins[b] * N * 3];
+      const float* u1 = &unit[(origins[b] + lags[a]) * N * 3];
+      double acc = 0.0;
+      for (std::size_t i = 0; i < N; ++i) {
+        const float d = u0[3 * i] * u1[3 * i] + u0[3 * i + 1] * u1[3 * i + 1] + u0[3 * i + 2] * u1[3 * i + 2];
+        acc += static_cast<double>(d * d);
+      }
+      perOrigin[a * no + b] = acc / static_cast<double>(N);
+    }
+  return perOrigin;
+}
+
+// The points the fit sees (lag 0 excepted): mean strain lag x, C and its block error sigma
+// (sigmaOk: every error positive and finite).
+struct Curve {
+  std::vector<double> x, c, sigma;
+  bool sigmaOk = true;
+};
+
+// C(Δγ) averaged over the origins with block-average errors, into res (lag 0 first) and
+// the returned fit points.
+Curve averageOverOrigins(const SnapshotSeries& s, std::size_t first, const std::vector<std::size_t>& lags,
+                         const std::vector<std::size_t>& origins, const std::vector<double>& perOrigin,
+                         AutocorrelationResult& res) {
+  const std::size_t nl = lags.size(), no = origins.size();
+  res.dgamma.push_back(0.0);
+  res.C.push_back(1.0);
+  res.C_err.push_back(0.0);
+  res.lagFrames.push_back(0);
+  Curve curve;
+  for (std::size_t a = 0; a < nl; ++a) {
+    double dg = 0.0;
+    for (std::size_t o : origins) dg += s.strain[first + o + lags[a]] - s.strain[first + o];
+    dg /= static_cast<double>(no);
+    const std::vector<double> series(perOrigin.begin() + static_cast<std::ptrdiff_t>(a * no),
+                                     perOrigin.begin() + static_cast<std::ptrdiff_t>((a + 1) * no));
+    const auto ba = stats::BlockAverage::compute(series);
+    res.dgamma.push_back(dg);
+    res.C.push_back(ba.mean);
+    res.C_err.push_back(ba.error);
+    res.lagFrames.push_back(lags[a]);
+    curve.x.push_back(dg);
+    curve.c.push_back(ba.mean);
+    curve.sigma.push_back(ba.error);
+    if (!(ba.error > 0.0) || !std::isfinite(ba.error)) curve.sigmaOk = false;
+  }
+  return curve;
+}
+
+// The main fit's parameters, fitted curve, rms residual and reduced χ² into res.
+void storeFit(const Fit& main, bool sigmaOk, std::size_t nl, AutocorrelationResult& res) {
+  res.fitted = true;
+  res.converged = main.r.converged;
+  res.A_inf = main.r.value("A_inf");
+  res.gamma_r = main.r.value("gamma_r");
+  res.dr = main.r.value("D_r");
+  res.A_inf_fit_err = main.r.error("A_inf");
+  res.gamma_r_fit_err = main.r.error("gamma_r");
+  res.dr_fit_err = main.r.error("D_r");
+  double ss = 0.0, chi2 = 0.0;
+  for (std::size_t k = 0; k < res.C.size(); ++k) {
+    res.C_fit[k] = stats::AutocorrelationFit::model(res.dgamma[k], res.A_inf, res.gamma_r);
+    if (k == 0) continue;
+    const double d = res.C[k] - res.C_fit[k];
+    ss += d * d;
+    if (res.C_err[k] > 0.0) chi2 += d * d / (res.C_err[k] * res.C_err[k]);
+  }
+  res.rms_residual = std::sqrt(ss / static_cast<double>(nl));
+  res.reduced_chi2 = sigmaOk ? chi2 / static_cast<double>(nl - 2) : kNaN;
+}
+
+// Jackknife standard error sqrt((k − 1)/k Σ (q − mean)²) of k replicates.
+double jackknifeError(const std::vector<double>& v) {
+  double m = 0.0;
+  for (double q : v) m += q;
+  m /= static_cast<double>(v.size());
+  double s2 = 0.0;
+  for (double q : v) s2 += (q - m) * (q - m);
+  const double k = static_cast<double>(v.size());
+  return std::sqrt((k - 1.0) / k * s2);
+}
+
+// Delete-one-block jackknife over K contiguous blocks of origins: the errors of A∞, γ_r
+// and D̃_r into res when at least two replicate fits succeed.
+void jackknife(const Curve& curve, const std::vector<double>& perOrigin, std::size_t nl, std::size_t no,
+               std::size_t K, AutocorrelationResult& res) {
+  std::vector<double> jA, jG, jD;
+  for (std::size_t g = 0; g < K; ++g) {
+    const std::size_t lo = g * no / K, hi = (g + 1) * no / K;
+    std::vector<double> cj(nl);
+    for (std::size_t a = 0; a < nl; ++a) {
+      double acc = 0.0;
+      for (std::size_t b = 0; b < no; ++b)
+        if (b < lo || b >= hi) acc += perOrigin[a * no + b];
+      cj[a] = acc / static_cast<double>(no - (hi - lo));
+    }
+    const Fit f = fitC(curve.x, cj, curve.sigma);
+    if (!f.ok) continue;
+    jA.push_back(f.r.value("A_inf"));
+    jG.push_back(f.r.value("gamma_r"));
+    jD.push_back(f.r.value("D_r"));
+  }
+  res.jackknifeReplicates = jD.size();
+  if (jD.size() >= 2) {
+    res.A_inf_err = jackknifeError(jA);
+    res.gamma_r_err = jackknifeError(jG);
+    res.dr_err = jackknifeError(jD);
+  }
+}
+
 }  // namespace
 
 void OrientationalAutocorrelation::validate(const AutocorrelationOptions& o) {
@@ -55,149 +223,30 @@ AutocorrelationResult OrientationalAutocorrelation::compute(const SnapshotSeries
   res.reduced_chi2 = res.rms_residual = kNaN;
 
   const std::size_t frames = last - first;
-  const std::size_t N = s.grains;
   const auto L = static_cast<std::size_t>(std::floor(opt.maxLagFraction * static_cast<double>(frames - 1)));
-  // Lags.
-  std::vector<std::size_t> lags;
-  if (L <= opt.maxLags) {
-    for (std::size_t l = 1; l <= L; ++l) lags.push_back(l);
-  } else {
-    for (std::size_t j = 1; j <= opt.maxLags; ++j) {
-      const auto l = static_cast<std::size_t>(
-          std::llround(static_cast<double>(j) * static_cast<double>(L) / static_cast<double>(opt.maxLags)));
-      if (l >= 1 && (lags.empty() || l != lags.back())) lags.push_back(l);
-    }
-  }
-  // Origins: 0 .. frames − 1 − L, strided.
-  const std::size_t originRange = frames - L;  // ≥ 1
-  const std::size_t stride = (originRange + opt.maxOrigins - 1) / opt.maxOrigins;
-  std::vector<std::size_t> origins;
-  for (std::size_t o = 0; o < originRange; o += stride) origins.push_back(o);
+  const std::vector<std::size_t> lags = lagsOf(L, opt.maxLags);
+  const std::vector<std::size_t> origins = originsOf(frames, L, opt.maxOrigins);
   res.origins = origins.size();
+  const std::vector<float> unit = unitOrientations(s, first, last, lags, origins);
+  const std::vector<double> perOrigin = perOriginValues(unit, s.grains, lags, origins);
+  Curve curve = averageOverOrigins(s, first, lags, origins, perOrigin, res);
 
-  // Normalised orientations of the frames that are used (float, accumulated in double).
-  std::vector<char> used(frames, 0);
-  for (std::size_t o : origins) {
-    used[o] = 1;
-    for (std::size_t l : lags) used[o + l] = 1;
-  }
-  std::vector<float> unit(s.orientation.begin() + static_cast<std::ptrdiff_t>(first * N * 3),
-                          s.orientation.begin() + static_cast<std::ptrdiff_t>(last * N * 3));
-  for (std::size_t f = 0; f < frames; ++f) {
-    if (!used[f]) continue;
-    for (std::size_t i = 0; i < N; ++i) {
-      float* p = &unit[(f * N + i) * 3];
-      const double n = std::sqrt(double(p[0]) * p[0] + double(p[1]) * p[1] + double(p[2]) * p[2]);
-      if (!std::isfinite(n) || n == 0.0)
-        throw InputError("orientational autocorrelation: orientation of grain " + std::to_string(i) +
-                         " in frame " + std::to_string(first + f) + " is zero or not finite");
-      for (int c = 0; c < 3; ++c) p[c] = static_cast<float>(p[c] / n);
-    }
-  }
-
-  // Per-origin values c[l][o].
   const std::size_t nl = lags.size(), no = origins.size();
-  std::vector<double> perOrigin(nl * no);
-  for (std::size_t a = 0; a < nl; ++a)
-    for (std::size_t b = 0; b < no; ++b) {
-      const float* u0 = &unit[origins[b] * N * 3];
-      const float* u1 = &unit[(origins[b] + lags[a]) * N * 3];
-      double acc = 0.0;
-      for (std::size_t i = 0; i < N; ++i) {
-        const float d = u0[3 * i] * u1[3 * i] + u0[3 * i + 1] * u1[3 * i + 1] + u0[3 * i + 2] * u1[3 * i + 2];
-        acc += static_cast<double>(d * d);
-      }
-      perOrigin[a * no + b] = acc / static_cast<double>(N);
-    }
-
-  res.dgamma.push_back(0.0);
-  res.C.push_back(1.0);
-  res.C_err.push_back(0.0);
-  res.lagFrames.push_back(0);
-  std::vector<double> x, c, sigma;
-  bool sigmaOk = true;
-  for (std::size_t a = 0; a < nl; ++a) {
-    double dg = 0.0;
-    for (std::size_t o : origins) dg += s.strain[first + o + lags[a]] - s.strain[first + o];
-    dg /= static_cast<double>(no);
-    const std::vector<double> series(perOrigin.begin() + static_cast<std::ptrdiff_t>(a * no),
-                                     perOrigin.begin() + static_cast<std::ptrdiff_t>((a + 1) * no));
-    const auto ba = stats::BlockAverage::compute(series);
-    res.dgamma.push_back(dg);
-    res.C.push_back(ba.mean);
-    res.C_err.push_back(ba.error);
-    res.lagFrames.push_back(lags[a]);
-    x.push_back(dg);
-    c.push_back(ba.mean);
-    sigma.push_back(ba.error);
-    if (!(ba.error > 0.0) || !std::isfinite(ba.error)) sigmaOk = false;
-  }
   res.C_fit.assign(res.C.size(), kNaN);
   if (nl < 4) {
     res.message = "window too short for the autocorrelation fit (" + std::to_string(nl) +
                   " lags; need at least 4: more frames or a larger acf-max-lag-fraction)";
     return res;
   }
-  if (!sigmaOk) sigma.clear();
-  const Fit main = fitC(x, c, sigma);
+  if (!curve.sigmaOk) curve.sigma.clear();
+  const Fit main = fitC(curve.x, curve.c, curve.sigma);
   if (!main.ok) {
     res.message = main.message;
     return res;
   }
-  res.fitted = true;
-  res.converged = main.r.converged;
-  res.A_inf = main.r.value("A_inf");
-  res.gamma_r = main.r.value("gamma_r");
-  res.dr = main.r.value("D_r");
-  res.A_inf_fit_err = main.r.error("A_inf");
-  res.gamma_r_fit_err = main.r.error("gamma_r");
-  res.dr_fit_err = main.r.error("D_r");
-  double ss = 0.0, chi2 = 0.0;
-  for (std::size_t k = 0; k < res.C.size(); ++k) {
-    res.C_fit[k] = stats::AutocorrelationFit::model(res.dgamma[k], res.A_inf, res.gamma_r);
-    if (k == 0) continue;
-    const double d = res.C[k] - res.C_fit[k];
-    ss += d * d;
-    if (res.C_err[k] > 0.0) chi2 += d * d / (res.C_err[k] * res.C_err[k]);
-  }
-  res.rms_residual = std::sqrt(ss / static_cast<double>(nl));
-  res.reduced_chi2 = sigmaOk ? chi2 / static_cast<double>(nl - 2) : kNaN;
-
-  // Delete-one-block jackknife over contiguous blocks of origins.
+  storeFit(main, curve.sigmaOk, nl, res);
   const std::size_t K = std::min(opt.jackknifeBlocks, no);
-  if (K >= 2) {
-    std::vector<double> jA, jG, jD;
-    for (std::size_t g = 0; g < K; ++g) {
-      const std::size_t lo = g * no / K, hi = (g + 1) * no / K;
-      std::vector<double> cj(nl);
-      for (std::size_t a = 0; a < nl; ++a) {
-        double acc = 0.0;
-        for (std::size_t b = 0; b < no; ++b)
-          if (b < lo || b >= hi) acc += perOrigin[a * no + b];
-        cj[a] = acc / static_cast<double>(no - (hi - lo));
-      }
-      const Fit f = fitC(x, cj, sigma);
-      if (!f.ok) continue;
-      jA.push_back(f.r.value("A_inf"));
-      jG.push_back(f.r.value("gamma_r"));
-      jD.push_back(f.r.value("D_r"));
-    }
-    res.jackknifeReplicates = jD.size();
-    if (jD.size() >= 2) {
-      auto jk = [](const std::vector<double>& v) {
-        double m = 0.0;
-        for (double q : v) m += q;
-        m /= static_cast<double>(v.size());
-        double s2 = 0.0;
-        for (double q : v) s2 += (q - m) * (q - m);
-        const double k = static_cast<double>(v.size());
-        return std::sqrt((k - 1.0) / k * s2);
-      };
-      res.A_inf_err = jk(jA);
-      res.gamma_r_err = jk(jG);
-      res.dr_err = jk(jD);
-    }
-  }
+  if (K >= 2) jackknife(curve, perOrigin, nl, no, K, res);
   if (!(res.dr_err >= 0.0)) {
     res.A_inf_err = res.A_inf_fit_err;
     res.gamma_r_err = res.gamma_r_fit_err;
