@@ -123,13 +123,18 @@ void NonlinearLeastSquares::requirePositive(const std::vector<double>& v, const 
       throw InputError(context + ": " + name + "[" + std::to_string(i) + "] must be > 0, got " + fmtValue(v[i]));
 }
 
-FitResult NonlinearLeastSquares::fit(const std::vector<double>& x, const std::vector<double>& y,
-                                     const std::vector<double>& sigma, const Eigen::VectorXd& p0) const {
-  const std::string& ctx = options_.context;
+namespace {
+
+// Throws InputError for data a fit cannot use (lengths, too few points, non-finite values,
+// σ ≤ 0); the message names the fit (options.context) and the column.
+void checkFitInputs(const NonlinearLeastSquares::Options& options, const std::vector<std::string>& names,
+                    const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& sigma,
+                    const Eigen::VectorXd& p0) {
+  const std::string& ctx = options.context;
   const std::size_t n = x.size();
-  const std::size_t np = names_.size();
+  const std::size_t np = names.size();
   if (y.size() != n)
-    throw InputError(ctx + ": " + options_.xName + " and " + options_.yName + " have different lengths (" +
+    throw InputError(ctx + ": " + options.xName + " and " + options.yName + " have different lengths (" +
                      std::to_string(n) + " and " + std::to_string(y.size()) + ")");
   if (!sigma.empty() && sigma.size() != n)
     throw InputError(ctx + ": sigma has " + std::to_string(sigma.size()) + " entries for " + std::to_string(n) +
@@ -140,12 +145,79 @@ FitResult NonlinearLeastSquares::fit(const std::vector<double>& x, const std::ve
   if (static_cast<std::size_t>(p0.size()) != np)
     throw InputError(ctx + ": initial guess has " + std::to_string(p0.size()) + " entries for " +
                      std::to_string(np) + " parameters");
-  requireFinite(x, ctx, options_.xName);
-  requireFinite(y, ctx, options_.yName);
-  if (!sigma.empty()) requirePositive(sigma, ctx, "sigma");
+  NonlinearLeastSquares::requireFinite(x, ctx, options.xName);
+  NonlinearLeastSquares::requireFinite(y, ctx, options.yName);
+  if (!sigma.empty()) NonlinearLeastSquares::requirePositive(sigma, ctx, "sigma");
   for (std::size_t j = 0; j < np; ++j)
     if (!std::isfinite(p0(static_cast<Eigen::Index>(j))))
-      throw InputError(ctx + ": initial guess for " + names_[j] + " is not finite");
+      throw InputError(ctx + ": initial guess for " + names[j] + " is not finite");
+}
+
+// The workspace started at `start`, with weights 1/σ² when σ is given; the GSL status.
+int initialise(gsl_multifit_nlinear_workspace* w, gsl_multifit_nlinear_fdf& fdf, const gsl_vector* start,
+               const std::vector<double>& sigma) {
+  if (sigma.empty()) return gsl_multifit_nlinear_init(start, &fdf, w);
+  VectorPtr wts = allocVector(sigma.size());
+  for (std::size_t i = 0; i < sigma.size(); ++i) gsl_vector_set(wts.get(), i, 1.0 / (sigma[i] * sigma[i]));
+  return gsl_multifit_nlinear_winit(start, wts.get(), &fdf, w);
+}
+
+// GSL's gradient test at the current iterate, for a driver that made no acceptable step
+// (GSL returns GSL_EMAXITER with info = GSL_ENOPROG when this happens on the first
+// iteration): happens when the start already is the minimum (exact data, a linear model
+// started at its solution). max_j |g_j| max(|p_j|, 1) / max(½ fᵀf, 1) ≤ √ε, g = Jᵀ √W f.
+bool gradientTestHolds(gsl_multifit_nlinear_workspace* w, std::size_t n, std::size_t np) {
+  const gsl_matrix* J = gsl_multifit_nlinear_jac(w);
+  const gsl_vector* fw = gsl_multifit_nlinear_residual(w);
+  const gsl_vector* pos = gsl_multifit_nlinear_position(w);
+  double ff = 0.0;
+  gsl_blas_ddot(fw, fw, &ff);
+  double worst = 0.0;
+  for (std::size_t j = 0; j < np; ++j) {
+    double g = 0.0;
+    for (std::size_t i = 0; i < n; ++i) g += gsl_matrix_get(J, i, j) * gsl_vector_get(fw, i);
+    worst = std::max(worst, std::abs(g) * std::max(std::abs(gsl_vector_get(pos, j)), 1.0));
+  }
+  return worst / std::max(0.5 * ff, 1.0) <= 1.4901161193847656e-08;
+}
+
+// The solution into r: values, χ² (of the weighted residual √w_i r_i), covariance (scaled
+// by χ²/dof when r.errorsScaled) and errors.
+void storeSolution(gsl_multifit_nlinear_workspace* w, std::size_t np, const std::string& ctx, FitResult& r) {
+  const gsl_vector* best = gsl_multifit_nlinear_position(w);
+  r.values.resize(static_cast<Eigen::Index>(np));
+  for (std::size_t j = 0; j < np; ++j) r.values(static_cast<Eigen::Index>(j)) = gsl_vector_get(best, j);
+
+  // The stored residual is the weighted one, √w_i r_i.
+  const gsl_vector* f = gsl_multifit_nlinear_residual(w);
+  double chi2 = 0.0;
+  const int dstatus = gsl_blas_ddot(f, f, &chi2);
+  if (dstatus != GSL_SUCCESS || !std::isfinite(chi2))
+    throw NumericalError(ctx + ": non-finite chi-square at the solution");
+  r.chi2 = chi2;
+
+  MatrixPtr covar = allocMatrix(np, np);
+  const int status = gsl_multifit_nlinear_covar(gsl_multifit_nlinear_jac(w), 0.0, covar.get());
+  if (status != GSL_SUCCESS)
+    throw NumericalError(ctx + ": cannot compute the parameter covariance (" + std::string(gsl_strerror(status)) +
+                         ")");
+  const double scale = r.errorsScaled ? chi2 / r.dof : 1.0;
+  r.covariance.resize(static_cast<Eigen::Index>(np), static_cast<Eigen::Index>(np));
+  for (std::size_t a = 0; a < np; ++a)
+    for (std::size_t b = 0; b < np; ++b)
+      r.covariance(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b)) = scale * gsl_matrix_get(covar.get(), a, b);
+  r.errors = r.covariance.diagonal().cwiseMax(0.0).cwiseSqrt();
+  if (!r.errors.allFinite()) throw NumericalError(ctx + ": non-finite parameter errors (degenerate fit)");
+}
+
+}  // namespace
+
+FitResult NonlinearLeastSquares::fit(const std::vector<double>& x, const std::vector<double>& y,
+                                     const std::vector<double>& sigma, const Eigen::VectorXd& p0) const {
+  const std::string& ctx = options_.context;
+  const std::size_t n = x.size();
+  const std::size_t np = names_.size();
+  checkFitInputs(options_, names_, x, y, sigma, p0);
 
   gsl_set_error_handler_off();
 
@@ -167,15 +239,7 @@ FitResult NonlinearLeastSquares::fit(const std::vector<double>& x, const std::ve
 
   VectorPtr start = allocVector(np);
   for (std::size_t j = 0; j < np; ++j) gsl_vector_set(start.get(), j, p0(static_cast<Eigen::Index>(j)));
-
-  int status;
-  if (sigma.empty()) {
-    status = gsl_multifit_nlinear_init(start.get(), &fdf, w.get());
-  } else {
-    VectorPtr wts = allocVector(n);
-    for (std::size_t i = 0; i < n; ++i) gsl_vector_set(wts.get(), i, 1.0 / (sigma[i] * sigma[i]));
-    status = gsl_multifit_nlinear_winit(start.get(), wts.get(), &fdf, w.get());
-  }
+  int status = initialise(w.get(), fdf, start.get(), sigma);
   if (status != GSL_SUCCESS)
     throw NumericalError(ctx + ": cannot evaluate the model at the initial guess (" +
                          std::string(gsl_strerror(status)) + ")");
@@ -189,53 +253,12 @@ FitResult NonlinearLeastSquares::fit(const std::vector<double>& x, const std::ve
 
   FitResult r;
   r.names = names_;
-  r.converged = status == GSL_SUCCESS;
-  if (status != GSL_SUCCESS) {
-    // No acceptable step (GSL returns GSL_EMAXITER with info = GSL_ENOPROG when this happens
-    // on the first iteration): happens when the start already is the minimum (exact data, a
-    // linear model started at its solution). Converged if GSL's gradient test holds there:
-    // max_j |g_j| max(|p_j|, 1) / max(½ fᵀf, 1) ≤ √ε, g = Jᵀ √W f.
-    const gsl_matrix* J = gsl_multifit_nlinear_jac(w.get());
-    const gsl_vector* fw = gsl_multifit_nlinear_residual(w.get());
-    const gsl_vector* pos = gsl_multifit_nlinear_position(w.get());
-    double ff = 0.0;
-    gsl_blas_ddot(fw, fw, &ff);
-    double worst = 0.0;
-    for (std::size_t j = 0; j < np; ++j) {
-      double g = 0.0;
-      for (std::size_t i = 0; i < n; ++i) g += gsl_matrix_get(J, i, j) * gsl_vector_get(fw, i);
-      worst = std::max(worst, std::abs(g) * std::max(std::abs(gsl_vector_get(pos, j)), 1.0));
-    }
-    r.converged = worst / std::max(0.5 * ff, 1.0) <= 1.4901161193847656e-08;
-  }
+  // Without an acceptable step, converged if GSL's gradient test holds at the start.
+  r.converged = status == GSL_SUCCESS || gradientTestHolds(w.get(), n, np);
   r.iterations = static_cast<int>(gsl_multifit_nlinear_niter(w.get()));
   r.dof = static_cast<int>(n - np);
   r.errorsScaled = sigma.empty();
-
-  const gsl_vector* best = gsl_multifit_nlinear_position(w.get());
-  r.values.resize(static_cast<Eigen::Index>(np));
-  for (std::size_t j = 0; j < np; ++j) r.values(static_cast<Eigen::Index>(j)) = gsl_vector_get(best, j);
-
-  // The stored residual is the weighted one, √w_i r_i.
-  const gsl_vector* f = gsl_multifit_nlinear_residual(w.get());
-  double chi2 = 0.0;
-  const int dstatus = gsl_blas_ddot(f, f, &chi2);
-  if (dstatus != GSL_SUCCESS || !std::isfinite(chi2))
-    throw NumericalError(ctx + ": non-finite chi-square at the solution");
-  r.chi2 = chi2;
-
-  MatrixPtr covar = allocMatrix(np, np);
-  status = gsl_multifit_nlinear_covar(gsl_multifit_nlinear_jac(w.get()), 0.0, covar.get());
-  if (status != GSL_SUCCESS)
-    throw NumericalError(ctx + ": cannot compute the parameter covariance (" + std::string(gsl_strerror(status)) +
-                         ")");
-  const double scale = r.errorsScaled ? chi2 / r.dof : 1.0;
-  r.covariance.resize(static_cast<Eigen::Index>(np), static_cast<Eigen::Index>(np));
-  for (std::size_t a = 0; a < np; ++a)
-    for (std::size_t b = 0; b < np; ++b)
-      r.covariance(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b)) = scale * gsl_matrix_get(covar.get(), a, b);
-  r.errors = r.covariance.diagonal().cwiseMax(0.0).cwiseSqrt();
-  if (!r.errors.allFinite()) throw NumericalError(ctx + ": non-finite parameter errors (degenerate fit)");
+  storeSolution(w.get(), np, ctx, r);
   return r;
 }
 
