@@ -118,37 +118,13 @@ SolveResult SmoluchowskiSolver::solve() {
     so.check_stability = false;
     SteadyResult sr = SteadyStateSolver(so).run(*problem, y0);
     const auto spectrum = degreeSpectrum(problem->basis(), sr.coeffs);
-    SolveAttempt att{L, problem->size(), spectrum.back(), sr.status, sr.strain,
-                     sr.cvode.steps, sr.rhs_evals, seconds(ta)};
-    res.attempts.push_back(att);
-    res.total_steps += att.steps;
-    res.total_rhs += att.rhs_evals;
-    if (progress_) {
-      progress_(fmt::format("L = {:3d} ({} unknowns): {} at strain {:.4g}, tail {:.2e}, {} steps, {} rhs, {:.2f} s",
-                            L, att.unknowns, toString(att.status), att.strain, att.tail, att.steps, att.rhs_evals, att.seconds));
-    }
+    const SolveAttempt att{L, problem->size(), spectrum.back(), sr.status, sr.strain,
+                           sr.cvode.steps, sr.rhs_evals, seconds(ta)};
+    recordAttempt(att, res);
     const bool aborted = sr.status == SteadyStatus::UnderResolved;
     const bool resolved = att.tail <= config_.tail_tol;
     if (!aborted && (!automatic || resolved || L >= config_.l_max)) {
-      if (sr.method == "kinsol") {
-        const StabilityReport rep = checkStability(*problem, sr.coeffs);
-        sr.stability_growth = rep.growth;
-        if (!rep.stable) {
-          // Newton found an unstable stationary state: continue this truncation on the
-          // fallback path (time integration, then stability-checked Newton).
-          if (progress_) progress_(fmt::format("L = {:3d}: Newton's state is unstable (growth {:.4f}); integrating in time", L, rep.growth));
-          so.check_stability = true;
-          sr = SteadyStateSolver(so).runFallback(*problem, y0, 1);
-        }
-      }
-      res.L = L;
-      res.steady = std::move(sr);
-      res.coeffs = res.steady.coeffs;
-      res.observables = computeObservables(*problem, res.coeffs, config_.bins, config_.profile_bins);
-      for (std::size_t i = 0; i < res.coeffs.size(); ++i) {
-        res.degree.push_back(problem->basis().degreeOf(i));
-        res.order.push_back(problem->basis().orderOf(i));
-      }
+      accept(*problem, y0, so, std::move(sr), L, res);
       break;
     }
     if (aborted || !fixedStrain) {
@@ -163,6 +139,46 @@ SolveResult SmoluchowskiSolver::solve() {
     }
     L = estimateL(spectrum, L, config_.tail_tol, config_.l_max);
   }
+  addWarnings(res);
+  res.seconds = seconds(t0);
+  return res;
+}
+
+void SmoluchowskiSolver::recordAttempt(const SolveAttempt& att, SolveResult& res) const {
+  res.attempts.push_back(att);
+  res.total_steps += att.steps;
+  res.total_rhs += att.rhs_evals;
+  if (progress_) {
+    progress_(fmt::format("L = {:3d} ({} unknowns): {} at strain {:.4g}, tail {:.2e}, {} steps, {} rhs, {:.2f} s",
+                          att.L, att.unknowns, toString(att.status), att.strain, att.tail, att.steps, att.rhs_evals,
+                          att.seconds));
+  }
+}
+
+void SmoluchowskiSolver::accept(SmoluchowskiProblem& problem, const std::vector<double>& y0, SteadyOptions so,
+                                SteadyResult sr, int L, SolveResult& res) const {
+  if (sr.method == "kinsol") {
+    const StabilityReport rep = checkStability(problem, sr.coeffs);
+    sr.stability_growth = rep.growth;
+    if (!rep.stable) {
+      // Newton found an unstable stationary state: continue this truncation on the
+      // fallback path (time integration, then stability-checked Newton).
+      if (progress_) progress_(fmt::format("L = {:3d}: Newton's state is unstable (growth {:.4f}); integrating in time", L, rep.growth));
+      so.check_stability = true;
+      sr = SteadyStateSolver(so).runFallback(problem, y0, 1);
+    }
+  }
+  res.L = L;
+  res.steady = std::move(sr);
+  res.coeffs = res.steady.coeffs;
+  res.observables = computeObservables(problem, res.coeffs, config_.bins, config_.profile_bins);
+  for (std::size_t i = 0; i < res.coeffs.size(); ++i) {
+    res.degree.push_back(problem.basis().degreeOf(i));
+    res.order.push_back(problem.basis().orderOf(i));
+  }
+}
+
+void SmoluchowskiSolver::addWarnings(SolveResult& res) const {
   const Observables& o = res.observables;
   if (o.tail > config_.tail_tol) {
     res.warnings.push_back(fmt::format("under-resolved: tail {:.2e} at L = {} exceeds tail-tol {:.1e}", o.tail, res.L, config_.tail_tol));
@@ -178,8 +194,6 @@ SolveResult SmoluchowskiSolver::solve() {
     res.warnings.push_back(fmt::format("no steady state: the director is {} with period {:.4g} strain", toString(res.steady.status), res.steady.period));
   }
   if (config_.uncalibrated()) res.warnings.push_back("uncalibrated closures: pre-calibration screened-Jeffery drive (docs/model.md §2.3)");
-  res.seconds = seconds(t0);
-  return res;
 }
 
 }  // namespace granlc::solver

@@ -52,6 +52,15 @@ class SmoluchowskiSolver {
 
  private:
   SteadyOptions steadyOptions() const;
+  // One truncation's attempt into res (attempts, totals) and the progress line.
+  void recordAttempt(const SolveAttempt& att, SolveResult& res) const;
+  // The accepted truncation L: a Newton answer is checked for stability (an unstable one is
+  // redone on the fallback path from y0 with options so), then the result and its
+  // observables go into res.
+  void accept(SmoluchowskiProblem& problem, const std::vector<double>& y0, SteadyOptions so, SteadyResult sr, int L,
+              SolveResult& res) const;
+  // The warnings of the final result (truncation, negative f, no steady state, closures).
+  void addWarnings(SolveResult& res) const;
   SolveConfig config_;
   Progress progress_;
   std::vector<int> initDegree_, initOrder_;
