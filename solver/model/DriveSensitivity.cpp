@@ -51,6 +51,85 @@ DriveSensitivity::DriveSensitivity(const SolveConfig& config, const SolveResult&
     throw ParameterError("profile-bins", ">= 1", std::to_string(config_.profile_bins));
 }
 
+namespace {
+
+// b = −∂F/∂c_j at the steady state f: rhs(f; c + e_j) − rhs(f; c) (exact: rhs is linear in
+// c); row 0 (the normalisation) zero. F0 = rhs(f; c).
+std::vector<double> driveForcing(const SolveConfig& config, const SolveResult& steady, int j,
+                                 const std::vector<double>& F0) {
+  const std::vector<double>& f = steady.coeffs;
+  const std::size_t n = f.size();
+  std::vector<double> rp(n), b(n);
+  SmoluchowskiProblem up(withDrive(config, j, 1.0).model(steady.L), steady.L, steady.symmetry);
+  up.rhs(0.0, f.data(), rp.data());
+  for (std::size_t i = 0; i < n; ++i) b[i] = -(rp[i] - F0[i]);
+  b[0] = 0.0;
+  return b;
+}
+
+// t = A⁻¹ b by iterative refinement on the preconditioner's solve, with the exact action
+// applyA(t, out) of A; counts the refinements. NumericalError when it does not converge.
+template <class ApplyA>
+std::vector<double> refinedSolve(SmoluchowskiPreconditioner& pc, ApplyA&& applyA, std::vector<double>& b, int j,
+                                 int& refinements) {
+  const std::size_t n = b.size();
+  std::vector<double> t(n), r(n), dt(n), At(n);
+  pc.solve(b.data(), t.data());
+  bool converged = false;
+  double lastCorrection = 0.0;
+  for (int it = 0; it < 30; ++it) {
+    applyA(t, At);
+    for (std::size_t i = 0; i < n; ++i) r[i] = b[i] - At[i];
+    pc.solve(r.data(), dt.data());
+    for (std::size_t i = 0; i < n; ++i) t[i] += dt[i];
+    ++refinements;
+    lastCorrection = maxAbs(dt) / std::max(maxAbs(t), 1e-300);
+    if (!std::isfinite(lastCorrection)) break;
+    if (lastCorrection <= 1e-8) {
+      converged = true;
+      break;
+    }
+  }
+  // The exact action carries round-off ~1e-12 ‖A‖‖t‖, amplified near a soft mode by the
+  // condition number of A: a refinement stalled at that noise level (≤ 1e-5) is accepted.
+  if (!converged && !(lastCorrection <= 1e-5))
+    throw NumericalError(fmt::format("drive sensitivity: the linear solve for d f/d c{} did not converge (last "
+                                     "relative correction {:.2e}); the Jacobian is singular at this state",
+                                     j == 0 ? "0" : j == 1 ? "2" : "s2", lastCorrection));
+  return t;
+}
+
+// The derivatives of the observables (profile, S2, η) along (t_j, e_j), by central
+// differences, into d.
+void observablesAlong(const SolveConfig& config, const SolveResult& steady, int j, const std::vector<double>& t,
+                      DriveDerivatives& d) {
+  const std::vector<double>& f = steady.coeffs;
+  const std::size_t n = f.size();
+  const int bins = config.profile_bins;
+  const double eps = 1e-5 * std::abs(f[0]) / std::max(maxAbs(t), 1e-300);
+  SmoluchowskiProblem up(withDrive(config, j, eps).model(steady.L), steady.L, steady.symmetry);
+  SmoluchowskiProblem down(withDrive(config, j, -eps).model(steady.L), steady.L, steady.symmetry);
+  std::vector<double> fp(n), fm(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    fp[i] = f[i] + eps * t[i];
+    fm[i] = f[i] - eps * t[i];
+  }
+  const std::vector<double> op = observablesAt(up, fp, bins), om = observablesAt(down, fm, bins);
+  const auto jj = static_cast<std::size_t>(j);
+  d.profile[jj].resize(static_cast<std::size_t>(bins));
+  for (int i = 0; i < bins; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    d.profile[jj][k] = (op[k] - om[k]) / (2.0 * eps);
+  }
+  const auto kS2 = static_cast<std::size_t>(bins);
+  d.S2[jj] = (op[kS2] - om[kS2]) / (2.0 * eps);
+  double deta = op[kS2 + 1] - om[kS2 + 1];  // η is defined modulo 180°
+  deta -= 180.0 * std::round(deta / 180.0);
+  d.eta_deg[jj] = deta / (2.0 * eps);
+}
+
+}  // namespace
+
 DriveDerivatives DriveSensitivity::derivatives() const {
   const int L = steady_.L;
   const std::vector<double>& f = steady_.coeffs;
@@ -76,60 +155,12 @@ DriveDerivatives DriveSensitivity::derivatives() const {
   };
 
   DriveDerivatives d;
-  const int bins = config_.profile_bins;
-  std::vector<double> b(n), r(n), dt(n), At(n), F0(n);
+  std::vector<double> F0(n);
   base.rhs(0.0, f.data(), F0.data());
   for (int j = 0; j < 3; ++j) {
-    // ∂F/∂c_j = rhs(f*; c + e_j) − rhs(f*; c) (exact: rhs is linear in c), b = −∂F/∂c_j.
-    {
-      SmoluchowskiProblem up(withDrive(config_, j, 1.0).model(L), L, steady_.symmetry);
-      up.rhs(0.0, f.data(), rp.data());
-      for (std::size_t i = 0; i < n; ++i) b[i] = -(rp[i] - F0[i]);
-      b[0] = 0.0;
-    }
-    std::vector<double> t(n);
-    pc.solve(b.data(), t.data());
-    bool converged = false;
-    double lastCorrection = 0.0;
-    for (int it = 0; it < 30; ++it) {
-      applyA(t, At);
-      for (std::size_t i = 0; i < n; ++i) r[i] = b[i] - At[i];
-      pc.solve(r.data(), dt.data());
-      for (std::size_t i = 0; i < n; ++i) t[i] += dt[i];
-      ++d.refinements;
-      lastCorrection = maxAbs(dt) / std::max(maxAbs(t), 1e-300);
-      if (!std::isfinite(lastCorrection)) break;
-      if (lastCorrection <= 1e-8) {
-        converged = true;
-        break;
-      }
-    }
-    // The exact action carries round-off ~1e-12 ‖A‖‖t‖, amplified near a soft mode by the
-    // condition number of A: a refinement stalled at that noise level (≤ 1e-5) is accepted.
-    if (!converged && !(lastCorrection <= 1e-5))
-      throw NumericalError(fmt::format("drive sensitivity: the linear solve for d f/d c{} did not converge (last "
-                                       "relative correction {:.2e}); the Jacobian is singular at this state",
-                                       j == 0 ? "0" : j == 1 ? "2" : "s2", lastCorrection));
-
-    // Observables along (t_j, e_j).
-    const double eps = 1e-5 * std::abs(f[0]) / std::max(maxAbs(t), 1e-300);
-    SmoluchowskiProblem up(withDrive(config_, j, eps).model(L), L, steady_.symmetry);
-    SmoluchowskiProblem down(withDrive(config_, j, -eps).model(L), L, steady_.symmetry);
-    for (std::size_t i = 0; i < n; ++i) {
-      fp[i] = f[i] + eps * t[i];
-      fm[i] = f[i] - eps * t[i];
-    }
-    const std::vector<double> op = observablesAt(up, fp, bins), om = observablesAt(down, fm, bins);
-    d.profile[static_cast<std::size_t>(j)].resize(static_cast<std::size_t>(bins));
-    for (int i = 0; i < bins; ++i) {
-      const auto k = static_cast<std::size_t>(i);
-      d.profile[static_cast<std::size_t>(j)][k] = (op[k] - om[k]) / (2.0 * eps);
-    }
-    const auto kS2 = static_cast<std::size_t>(bins);
-    d.S2[static_cast<std::size_t>(j)] = (op[kS2] - om[kS2]) / (2.0 * eps);
-    double deta = op[kS2 + 1] - om[kS2 + 1];  // η is defined modulo 180°
-    deta -= 180.0 * std::round(deta / 180.0);
-    d.eta_deg[static_cast<std::size_t>(j)] = deta / (2.0 * eps);
+    std::vector<double> b = driveForcing(config_, steady_, j, F0);
+    std::vector<double> t = refinedSolve(pc, applyA, b, j, d.refinements);
+    observablesAlong(config_, steady_, j, t, d);
     d.tangent[static_cast<std::size_t>(j)] = std::move(t);
   }
   return d;
