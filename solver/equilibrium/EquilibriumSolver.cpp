@@ -253,27 +253,95 @@ struct Stability {
   double goldstone = kNaN;
 };
 
+// The quadrature of the stability blocks: weights w_i f(x_i) / Σ and, per node, the table
+// of √(4π/(2l+1)) Y_l^m(x_i) normalisations c_l^m(x_i) = √((l−m)!/(l+m)!) P_l^m(x_i)
+// (gsl_sf_legendre_array, GSL_SF_LEGENDRE_SPHARM) up to lmax.
+struct HarmonicTable {
+  std::size_t n = 0, nlm = 0;
+  std::vector<double> wf, table;  // table[i * nlm + index(l, m)]
+  double at(std::size_t i, int l, int m) const {
+    return table[i * nlm + gsl_sf_legendre_array_index(static_cast<size_t>(l), static_cast<size_t>(m))];
+  }
+};
+
+HarmonicTable harmonicTable(const MaierSaupeDistribution& dist, int lmax) {
+  const auto rule = eqdetail::GaussLegendre01::get(dist.quadratureNodes(2 * lmax));
+  HarmonicTable h;
+  h.n = static_cast<std::size_t>(rule->size());
+  h.wf.resize(h.n);
+  double z = 0.0;
+  for (std::size_t i = 0; i < h.n; ++i) {
+    h.wf[i] = static_cast<double>(rule->weights()[i]) * dist.value(static_cast<double>(rule->nodes()[i]));
+    z += h.wf[i];
+  }
+  h.nlm = gsl_sf_legendre_array_n(static_cast<size_t>(lmax));
+  h.table.resize(h.n * h.nlm);
+  for (std::size_t i = 0; i < h.n; ++i) {
+    h.wf[i] /= z;
+    const int status = gsl_sf_legendre_array_e(GSL_SF_LEGENDRE_SPHARM, static_cast<size_t>(lmax),
+                                               static_cast<double>(rule->nodes()[i]), -1.0, &h.table[i * h.nlm]);
+    if (status != GSL_SUCCESS) throw NumericalError(std::string("gsl_sf_legendre_array_e: ") + gsl_strerror(status));
+  }
+  return h;
+}
+
+// The covariance C under f of the harmonics of order m and the degrees a.l[idx] (for
+// m = 0 about their means).
+Eigen::MatrixXd covarianceBlock(const Active& a, const HarmonicTable& h, int m, const std::vector<std::size_t>& idx) {
+  using Mat = Eigen::MatrixXd;
+  using Vec = Eigen::VectorXd;
+  const auto k = static_cast<Eigen::Index>(idx.size());
+  Mat C = Mat::Zero(k, k);
+  Vec mean = Vec::Zero(k);
+  Vec c(k);
+  for (std::size_t i = 0; i < h.n; ++i) {
+    for (Eigen::Index j = 0; j < k; ++j) {
+      const int l = a.l[idx[static_cast<std::size_t>(j)]];
+      c[j] = std::sqrt(4.0 * std::numbers::pi / (2.0 * l + 1.0)) * h.at(i, l, m);
+    }
+    C.noalias() += h.wf[i] * c * c.transpose();
+    mean += h.wf[i] * c;
+  }
+  if (m == 0) C -= mean * mean.transpose();
+  return C;
+}
+
+// The block's stability matrix M = I − C^{1/2} U C^{1/2} (Cholesky factor, or the symmetric
+// square root of a numerically singular C); for m = 1 also the director-rotation direction
+// in M's coordinates (empty without the Cholesky factor).
+Eigen::MatrixXd stabilityMatrix(const Active& a, const std::vector<std::size_t>& idx, const Eigen::MatrixXd& C,
+                                const std::vector<double>& S, int m, Eigen::VectorXd& goldstoneDir) {
+  using Mat = Eigen::MatrixXd;
+  using Vec = Eigen::VectorXd;
+  const auto k = static_cast<Eigen::Index>(idx.size());
+  Vec u(k);
+  for (Eigen::Index j = 0; j < k; ++j) u[j] = a.u[idx[static_cast<std::size_t>(j)]];
+  Eigen::LLT<Mat> llt(C);
+  if (llt.info() == Eigen::Success) {
+    const Mat L = llt.matrixL();
+    Mat M = Mat::Identity(k, k) - L.transpose() * u.asDiagonal() * L;
+    if (m == 1) {
+      Vec v(k);
+      for (Eigen::Index j = 0; j < k; ++j) {
+        const int l = a.l[idx[static_cast<std::size_t>(j)]];
+        v[j] = S[static_cast<std::size_t>(l)] * std::sqrt(l * (l + 1.0));
+      }
+      goldstoneDir = llt.matrixL().solve(v);
+    }
+    return M;
+  }
+  // numerically singular covariance: symmetric square root
+  Eigen::SelfAdjointEigenSolver<Mat> es(C);
+  const Vec root = es.eigenvalues().cwiseMax(0.0).cwiseSqrt();
+  const Mat R = es.eigenvectors() * root.asDiagonal() * es.eigenvectors().transpose();
+  return Mat::Identity(k, k) - R * u.asDiagonal() * R;
+}
+
 Stability stabilityOf(const Active& a, const MaierSaupeDistribution& dist, const std::vector<double>& S) {
   using Mat = Eigen::MatrixXd;
   using Vec = Eigen::VectorXd;
   const int lmax = a.l.back();
-  const auto rule = eqdetail::GaussLegendre01::get(dist.quadratureNodes(2 * lmax));
-  const auto n = static_cast<std::size_t>(rule->size());
-  // Weights w_i f(x_i) / Σ, and c_l^m(x_i) = √((l−m)!/(l+m)!) P_l^m(x_i).
-  std::vector<double> wf(n);
-  double z = 0.0;
-  for (std::size_t i = 0; i < n; ++i) {
-    wf[i] = static_cast<double>(rule->weights()[i]) * dist.value(static_cast<double>(rule->nodes()[i]));
-    z += wf[i];
-  }
-  const std::size_t nlm = gsl_sf_legendre_array_n(static_cast<size_t>(lmax));
-  std::vector<double> table(n * nlm);
-  for (std::size_t i = 0; i < n; ++i) {
-    wf[i] /= z;
-    const int status = gsl_sf_legendre_array_e(GSL_SF_LEGENDRE_SPHARM, static_cast<size_t>(lmax),
-                                               static_cast<double>(rule->nodes()[i]), -1.0, &table[i * nlm]);
-    if (status != GSL_SUCCESS) throw NumericalError(std::string("gsl_sf_legendre_array_e: ") + gsl_strerror(status));
-  }
+  const HarmonicTable h = harmonicTable(dist, lmax);
   Stability st;
   st.margin = std::numeric_limits<double>::infinity();
   for (int m = 0; m <= lmax; ++m) {
@@ -282,41 +350,8 @@ Stability stabilityOf(const Active& a, const MaierSaupeDistribution& dist, const
       if (a.l[j] >= m) idx.push_back(j);
     if (idx.empty()) continue;
     const auto k = static_cast<Eigen::Index>(idx.size());
-    Mat C = Mat::Zero(k, k);
-    Vec mean = Vec::Zero(k);
-    Vec c(k);
-    for (std::size_t i = 0; i < n; ++i) {
-      for (Eigen::Index j = 0; j < k; ++j) {
-        const int l = a.l[idx[static_cast<std::size_t>(j)]];
-        c[j] = std::sqrt(4.0 * std::numbers::pi / (2.0 * l + 1.0)) *
-               table[i * nlm + gsl_sf_legendre_array_index(static_cast<size_t>(l), static_cast<size_t>(m))];
-      }
-      C.noalias() += wf[i] * c * c.transpose();
-      mean += wf[i] * c;
-    }
-    if (m == 0) C -= mean * mean.transpose();
-    Vec u(k);
-    for (Eigen::Index j = 0; j < k; ++j) u[j] = a.u[idx[static_cast<std::size_t>(j)]];
-    Eigen::LLT<Mat> llt(C);
-    Mat M;
     Vec goldstoneDir;
-    if (llt.info() == Eigen::Success) {
-      const Mat L = llt.matrixL();
-      M = Mat::Identity(k, k) - L.transpose() * u.asDiagonal() * L;
-      if (m == 1) {
-        Vec v(k);
-        for (Eigen::Index j = 0; j < k; ++j) {
-          const int l = a.l[idx[static_cast<std::size_t>(j)]];
-          v[j] = S[static_cast<std::size_t>(l)] * std::sqrt(l * (l + 1.0));
-        }
-        goldstoneDir = llt.matrixL().solve(v);
-      }
-    } else {  // numerically singular covariance: symmetric square root
-      Eigen::SelfAdjointEigenSolver<Mat> es(C);
-      const Vec root = es.eigenvalues().cwiseMax(0.0).cwiseSqrt();
-      const Mat R = es.eigenvectors() * root.asDiagonal() * es.eigenvectors().transpose();
-      M = Mat::Identity(k, k) - R * u.asDiagonal() * R;
-    }
+    const Mat M = stabilityMatrix(a, idx, covarianceBlock(a, h, m, idx), S, m, goldstoneDir);
     Eigen::SelfAdjointEigenSolver<Mat> es(M);
     const Vec& ev = es.eigenvalues();
     Eigen::Index skip = -1;
