@@ -101,13 +101,12 @@ std::vector<double> rotationProfile(SmoluchowskiProblem& problem, const std::vec
   return gridRotation(problem, f, jp, profileBins).profile_omega;
 }
 
-Observables computeObservables(SmoluchowskiProblem& problem, const std::vector<double>& coeffs,
-                               int bins, int profileBins) {
-  Observables o;
+namespace {
+
+// S2, η, Q (nematic order), S4 = (4π/9) Σ_m f_4m Y_4m(n), D̃_r, U2 and U4 into o.
+void orderAndModel(SmoluchowskiProblem& problem, const std::vector<double>& coeffs, Observables& o) {
   const auto& b = problem.basis();
-  SphericalTransform& t = problem.transform();
   o.order = stats::nematicOrder(problem.secondMoment(coeffs.data()));
-  // S4 = (4π/9) Σ_m f_4m Y_4m(n).
   if (b.lmax() >= 4) {
     const auto y = b.evaluate({o.order.director.x(), o.order.director.y(), o.order.director.z()});
     double s = 0.0;
@@ -119,30 +118,38 @@ Observables computeObservables(SmoluchowskiProblem& problem, const std::vector<d
   const auto& U = problem.model().U;
   o.U2 = U.size() > 2 ? U[2] : 0.0;
   o.U4 = U.size() > 4 ? U[4] : 0.0;
+}
 
-  // Grid quantities: f, total current, rotation.
+// Grid quantities into o: extremes and integral of f, the rotation from the total current.
+void gridObservables(SmoluchowskiProblem& problem, const std::vector<double>& coeffs, int profileBins,
+                     Observables& o) {
   std::vector<double> f, jt, jp;
   problem.gridFields(coeffs.data(), f, jt, jp);
   o.f_min = *std::min_element(f.begin(), f.end());
   o.f_max = *std::max_element(f.begin(), f.end());
-  o.normalisation = t.integrate(f.data());
+  o.normalisation = problem.transform().integrate(f.data());
   const GridRotation rot = gridRotation(problem, f, jp, profileBins);
   o.omega_tilde = rot.drift;
   o.omega_tilde_total = rot.total;
   o.profile_deg = rot.profile_deg;
   o.profile_omega = rot.profile_omega;
+}
 
-  // Equilibrium reference and diagnostics (docs/model.md §2.5).
-  std::vector<double> Ueq(U.begin(), U.begin() + std::min<std::size_t>(U.size(), static_cast<std::size_t>(b.lmax()) + 1));
+// Equilibrium reference S2eq and the diagnostics Pe, Π (docs/model.md §2.5) into o.
+void equilibriumDiagnostics(const SmoluchowskiProblem& problem, Observables& o) {
+  const auto& U = problem.model().U;
+  const int lmax = problem.basis().lmax();
+  std::vector<double> Ueq(U.begin(), U.begin() + std::min<std::size_t>(U.size(), static_cast<std::size_t>(lmax) + 1));
   if (Ueq.size() > 2) {
     const auto branches = EquilibriumSolver::solve(Ueq);
     o.S2eq = branches[EquilibriumSolver::globalMinimum(branches)].S2();
   }
   o.Pe = std::abs(o.omega_tilde) / (2.0 * o.dr);
   if (o.S2eq > 1e-8 && o.U2 > 0.0) o.Pi = std::abs(o.omega_tilde) / (2.0 * o.dr * o.U2 * o.S2eq);
+}
 
-  // Polar distribution about the director.
-  CircleAverage fbar(b, coeffs, o.order.director);
+// The polar distribution about the director: f̄ and f̃ at the bin centres into o.
+void polarDistribution(CircleAverage& fbar, int bins, Observables& o) {
   double norm = 0.0;
   for (int i = 0; i < bins; ++i) {
     const double th = (i + 0.5) * 0.5 * kPi / bins;
@@ -151,8 +158,11 @@ Observables computeObservables(SmoluchowskiProblem& problem, const std::vector<d
     norm += o.f_bar.back() * std::sin(th) * 0.5 * kPi / bins;
   }
   for (int i = 0; i < bins; ++i) o.f_tilde.push_back(o.f_bar[static_cast<std::size_t>(i)] * std::sin((i + 0.5) * 0.5 * kPi / bins) / norm);
+}
 
-  // 2D projection from a spline of f̄ on a fine grid including both ends.
+// The 2D projection g on 2·bins angles from a spline of f̄ on a fine grid including both
+// ends; NaN with a warning when the quadrature fails.
+void projection2D(CircleAverage& fbar, int bins, Observables& o) {
   const int nFine = std::max(4 * bins, 181);
   std::vector<double> tf(static_cast<std::size_t>(nFine)), ff(static_cast<std::size_t>(nFine));
   for (int i = 0; i < nFine; ++i) {
@@ -177,8 +187,20 @@ Observables computeObservables(SmoluchowskiProblem& problem, const std::vector<d
   }
   gsl_spline_free(spline);
   gsl_interp_accel_free(acc);
+}
 
-  o.spectrum = degreeSpectrum(b, coeffs);
+}  // namespace
+
+Observables computeObservables(SmoluchowskiProblem& problem, const std::vector<double>& coeffs,
+                               int bins, int profileBins) {
+  Observables o;
+  orderAndModel(problem, coeffs, o);
+  gridObservables(problem, coeffs, profileBins, o);
+  equilibriumDiagnostics(problem, o);
+  CircleAverage fbar(problem.basis(), coeffs, o.order.director);
+  polarDistribution(fbar, bins, o);
+  projection2D(fbar, bins, o);
+  o.spectrum = degreeSpectrum(problem.basis(), coeffs);
   o.tail = o.spectrum.back();
   return o;
 }
