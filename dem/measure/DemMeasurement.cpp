@@ -121,8 +121,10 @@ MeasurementOptions MeasurementConfig::options() const {
   return o;
 }
 
-DemMeasurement measure(const SnapshotSeries& s, const TimeSeriesColumns& series, const MeasurementOptions& opt) {
-  validate(opt);
+namespace {
+
+// InputError for snapshots or time-series columns that cannot be measured.
+void checkMeasurementInput(const SnapshotSeries& s, const TimeSeriesColumns& series) {
   if (s.frames() == 0 || s.grains == 0) throw InputError("DEM measurement: the run has no snapshots");
   if (s.orientation.size() != s.frames() * s.grains * 3 || s.omega.size() != s.orientation.size())
     throw InputError(fmt::format("DEM measurement: snapshot arrays hold {} orientation and {} angular-velocity values "
@@ -136,9 +138,11 @@ DemMeasurement measure(const SnapshotSeries& s, const TimeSeriesColumns& series,
         throw InputError(fmt::format("DEM measurement: time-series column '{}' has {} samples, 'strain' has {}",
                                      name, col.size(), it->second.size()));
   }
+}
 
-  DemMeasurement m;
-  m.grains = s.grains;
+// The statistics window into m (window, firstFrame, lastFrame) with its warnings.
+void chooseWindow(const SnapshotSeries& s, const TimeSeriesColumns& series, const MeasurementOptions& opt,
+                  DemMeasurement& m) {
   m.window = SteadyWindow::find(series, opt.window);
   if (!std::isfinite(m.window.end)) m.window.end = std::max(m.window.start, s.strain.back());
   if (opt.window.mode == SteadyWindowOptions::Mode::Detect && !m.window.detected) m.warnings.push_back(m.window.message);
@@ -151,23 +155,26 @@ DemMeasurement measure(const SnapshotSeries& s, const TimeSeriesColumns& series,
   m.window.end = std::min(m.window.end, s.strain[last - 1]);
   if (m.frames() < 10)
     m.warnings.push_back(fmt::format("only {} snapshots in the statistics window: errors are unreliable", m.frames()));
+}
 
-  m.orientation = OrientationStatistics::compute(s, first, last, opt.thetaBins);
-  m.rotation = RotationStatistics::compute(s, first, last, opt.profileBins);
-  m.autocorrelation = OrientationalAutocorrelation::compute(s, first, last, opt.autocorrelation);
-  if (!m.autocorrelation.fitted) m.warnings.push_back("D_r not measured: " + m.autocorrelation.message);
-
-  // Time-series averages over the window (shear-stage samples).
-  std::vector<std::size_t> inWindow, shear;
-  if (!series.empty()) {
-    const auto& strain = series.at("strain");
-    const auto st = series.find("stage");
-    for (std::size_t i = 0; i < strain.size(); ++i) {
-      if (st != series.end() && st->second[i] != 2.0) continue;
-      shear.push_back(i);
-      if (strain[i] >= m.window.start && strain[i] <= m.window.end) inWindow.push_back(i);
-    }
+// The time-series samples of the shear stage ("stage" == 2 when the column exists), and
+// those of them inside the window.
+void shearSamples(const TimeSeriesColumns& series, const SteadyWindowResult& window, std::vector<std::size_t>& shear,
+                  std::vector<std::size_t>& inWindow) {
+  if (series.empty()) return;
+  const auto& strain = series.at("strain");
+  const auto st = series.find("stage");
+  for (std::size_t i = 0; i < strain.size(); ++i) {
+    if (st != series.end() && st->second[i] != 2.0) continue;
+    shear.push_back(i);
+    if (strain[i] >= window.start && strain[i] <= window.end) inWindow.push_back(i);
   }
+}
+
+// Block-averaged window means of phi, mu_eff, Pyy, coordination and the inertial number
+// into m; a warning names the columns without samples in the window.
+void averageTimeSeries(const TimeSeriesColumns& series, const std::vector<std::size_t>& inWindow,
+                       const MeasurementOptions& opt, DemMeasurement& m) {
   m.timeSeriesSamples = inWindow.size();
   std::vector<std::string> missing;
   auto average = [&](const std::string& name) {
@@ -179,29 +186,29 @@ DemMeasurement measure(const SnapshotSeries& s, const TimeSeriesColumns& series,
   m.mu_eff = average("mu_eff");
   m.Pyy = average("Pyy");
   m.coordination = average("coordination");
-  {
-    // I = γ̇ d √(ρ/⟨P_yy⟩) (ρ = 1, docs/model.md §1) from the window mean of P_yy, with its error
-    // propagated from ⟨P_yy⟩'s block-averaged error: δI = I δP / (2⟨P⟩). (The mean of
-    // per-sample γ̇ d/√P would overstate I by ≈ (3/8) var(P)/⟨P⟩².) A column
-    // "inertial_number" is used only when P_yy or the rate is unavailable.
-    double rate = opt.shearRate;
-    const auto t = column(series, "time", inWindow);
-    const auto g = column(series, "strain", inWindow);
-    if (std::isnan(rate) && t.size() >= 2 && t.size() == g.size() && t.back() > t.front())
-      rate = (g.back() - g.front()) / (t.back() - t.front());
-    if (std::isfinite(rate) && m.Pyy.value > 0.0) {
-      m.inertial_number.value = rate * opt.diameter / std::sqrt(m.Pyy.value);
-      m.inertial_number.error = 0.5 * m.inertial_number.value * m.Pyy.error / m.Pyy.value;
-    } else if (series.count("inertial_number")) {
-      m.inertial_number = average("inertial_number");
-    } else {
-      missing.push_back("inertial_number");
-    }
+  // I = γ̇ d √(ρ/⟨P_yy⟩) (ρ = 1, docs/model.md §1) from the window mean of P_yy, with its error
+  // propagated from ⟨P_yy⟩'s block-averaged error: δI = I δP / (2⟨P⟩). (The mean of
+  // per-sample γ̇ d/√P would overstate I by ≈ (3/8) var(P)/⟨P⟩².) A column
+  // "inertial_number" is used only when P_yy or the rate is unavailable.
+  double rate = opt.shearRate;
+  const auto t = column(series, "time", inWindow);
+  const auto g = column(series, "strain", inWindow);
+  if (std::isnan(rate) && t.size() >= 2 && t.size() == g.size() && t.back() > t.front())
+    rate = (g.back() - g.front()) / (t.back() - t.front());
+  if (std::isfinite(rate) && m.Pyy.value > 0.0) {
+    m.inertial_number.value = rate * opt.diameter / std::sqrt(m.Pyy.value);
+    m.inertial_number.error = 0.5 * m.inertial_number.value * m.Pyy.error / m.Pyy.value;
+  } else if (series.count("inertial_number")) {
+    m.inertial_number = average("inertial_number");
+  } else {
+    missing.push_back("inertial_number");
   }
   if (!missing.empty())
     m.warnings.push_back(fmt::format("no time-series samples in the window for: {}", fmt::join(missing, ", ")));
+}
 
-  // Transients: the shear stage of the time series.
+// Transients: the shear stage of the time series (NaN where a column is absent).
+void transients(const TimeSeriesColumns& series, const std::vector<std::size_t>& shear, DemMeasurement& m) {
   auto full = [&](const std::string& name) {
     std::vector<double> out(shear.size(), kNaN);
     const auto it = series.find(name);
@@ -213,6 +220,25 @@ DemMeasurement measure(const SnapshotSeries& s, const TimeSeriesColumns& series,
   m.transientS2 = full("S2");
   m.transientEta = full("eta_deg");
   m.transientR = full("r");
+}
+
+}  // namespace
+
+DemMeasurement measure(const SnapshotSeries& s, const TimeSeriesColumns& series, const MeasurementOptions& opt) {
+  validate(opt);
+  checkMeasurementInput(s, series);
+  DemMeasurement m;
+  m.grains = s.grains;
+  chooseWindow(s, series, opt, m);
+  const std::size_t first = m.firstFrame, last = m.lastFrame;
+  m.orientation = OrientationStatistics::compute(s, first, last, opt.thetaBins);
+  m.rotation = RotationStatistics::compute(s, first, last, opt.profileBins);
+  m.autocorrelation = OrientationalAutocorrelation::compute(s, first, last, opt.autocorrelation);
+  if (!m.autocorrelation.fitted) m.warnings.push_back("D_r not measured: " + m.autocorrelation.message);
+  std::vector<std::size_t> shear, inWindow;
+  shearSamples(series, m.window, shear, inWindow);
+  averageTimeSeries(series, inWindow, opt, m);
+  transients(series, shear, m);
   return m;
 }
 
