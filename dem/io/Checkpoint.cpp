@@ -207,21 +207,22 @@ void Checkpoint::write(const std::string& path, const CheckpointData& d) {
   out.commit();
 }
 
-CheckpointData Checkpoint::read(const std::string& path) {
-  io::H5Input in(path);
-  if (!in.isGroup("/checkpoint") || !in.hasAttribute("/checkpoint", "format") ||
-      in.attributeString("/checkpoint", "format") != kFormat)
-    throw InputError(path + ": not a granlc dem checkpoint (no /checkpoint format attribute \"" +
-                     std::string(kFormat) + "\")");
-  const std::int64_t version = in.attributeInt("/checkpoint", "format_version");
-  if (version != kFormatVersion)
-    throw InputError(fmt::format("{}: checkpoint format version {} (this granlc reads version {})", path, version,
-                                 kFormatVersion));
-  CheckpointData d;
-  for (const std::string& k : in.attributeNames("/checkpoint/config"))
-    d.config[k] = in.attributeString("/checkpoint/config", k);
+namespace {
 
-  Particles& p = d.particles;
+// The format attribute and version of /checkpoint; InputError naming the file otherwise.
+void checkFormat(const io::H5Input& in, const std::string& path) {
+  if (!in.isGroup("/checkpoint") || !in.hasAttribute("/checkpoint", "format") ||
+      in.attributeString("/checkpoint", "format") != Checkpoint::kFormat)
+    throw InputError(path + ": not a granlc dem checkpoint (no /checkpoint format attribute \"" +
+                     std::string(Checkpoint::kFormat) + "\")");
+  const std::int64_t version = in.attributeInt("/checkpoint", "format_version");
+  if (version != Checkpoint::kFormatVersion)
+    throw InputError(fmt::format("{}: checkpoint format version {} (this granlc reads version {})", path, version,
+                                 Checkpoint::kFormatVersion));
+}
+
+Particles readParticles(const io::H5Input& in, const std::string& path) {
+  Particles p;
   const std::vector<std::int64_t> ids = in.readInts("particles/id");
   const std::size_t n = ids.size();
   p.resize(n);
@@ -239,7 +240,11 @@ CheckpointData Checkpoint::read(const std::string& path) {
   p.inertia = unflatten(in.readDoubles("particles/inertia"), n, "particles/inertia", path);
   p.force = unflatten(in.readDoubles("particles/force"), n, "particles/force", path);
   p.torque = unflatten(in.readDoubles("particles/torque"), n, "particles/torque", path);
+  return p;
+}
 
+// /box into d, and the neighbour list's build state of n grains.
+void readBoxAndNeighbors(const io::H5Input& in, const std::string& path, std::size_t n, CheckpointData& d) {
   const std::vector<double> L = in.readDoubles("box/lengths");
   if (L.size() != 3) throw InputError(path + ": checkpoint box/lengths must have 3 entries");
   d.lengths = Vec3(L[0], L[1], L[2]);
@@ -255,7 +260,10 @@ CheckpointData Checkpoint::read(const std::string& path) {
   d.neighbor.shift = in.readDouble("neighbor/shift");
   d.neighbor.shearRate = in.readDouble("neighbor/shear_rate");
   d.neighbor.version = static_cast<std::uint64_t>(in.readInt("neighbor/version"));
+}
 
+// The contact histories, with the warm starts of non-spherical grains when stored.
+std::vector<ContactHistory::Entry> readContacts(const io::H5Input& in, const std::string& path) {
   const std::vector<std::int64_t> idI = in.readInts("contacts/id_i"), idJ = in.readInts("contacts/id_j");
   if (idJ.size() != idI.size()) throw InputError(path + ": checkpoint contact arrays differ in size");
   const std::vector<Vec3> spring = unflatten(in.readDoubles("contacts/spring"), idI.size(), "contacts/spring", path);
@@ -272,6 +280,7 @@ CheckpointData Checkpoint::read(const std::string& path) {
     if (active.size() != idI.size() || owner.size() != idI.size())
       throw InputError(path + ": checkpoint warm-start arrays differ in size");
   }
+  std::vector<ContactHistory::Entry> contacts;
   for (std::size_t k = 0; k < idI.size(); ++k) {
     ContactHistory::Entry e;
     e.idI = static_cast<std::uint64_t>(idI[k]);
@@ -285,9 +294,13 @@ CheckpointData Checkpoint::read(const std::string& path) {
         e.warmOwner = static_cast<std::uint64_t>(owner[k]);
       }
     }
-    d.contacts.push_back(e);
+    contacts.push_back(e);
   }
+  return contacts;
+}
 
+// /state into d: the protocol scalars and counters, and the random-number generator.
+void readProtocolState(const io::H5Input& in, CheckpointData& d) {
   for (const std::string& k : in.children("state")) {
     if (k == "rng") continue;
     if (k.rfind("counter_", 0) == 0)
@@ -296,9 +309,10 @@ CheckpointData Checkpoint::read(const std::string& path) {
       d.scalars[k] = in.readDouble("state/" + k);
   }
   d.rng = in.readString("state/rng");
+}
 
-  d.series = TimeSeries::read(in, "timeseries");
-  SnapshotSeries& s = d.snapshots;
+SnapshotSeries readSnapshots(const io::H5Input& in, const std::string& path) {
+  SnapshotSeries s;
   s.grains = static_cast<std::size_t>(in.readInt("snapshots/grains"));
   s.strain = in.readDoubles("snapshots/strain");
   const std::vector<double> o = in.readDoubles("snapshots/orientation"), w = in.readDoubles("snapshots/omega");
@@ -306,6 +320,23 @@ CheckpointData Checkpoint::read(const std::string& path) {
     throw InputError(path + ": checkpoint snapshot arrays have the wrong size");
   s.orientation.assign(o.begin(), o.end());
   s.omega.assign(w.begin(), w.end());
+  return s;
+}
+
+}  // namespace
+
+CheckpointData Checkpoint::read(const std::string& path) {
+  io::H5Input in(path);
+  checkFormat(in, path);
+  CheckpointData d;
+  for (const std::string& k : in.attributeNames("/checkpoint/config"))
+    d.config[k] = in.attributeString("/checkpoint/config", k);
+  d.particles = readParticles(in, path);
+  readBoxAndNeighbors(in, path, d.particles.size(), d);
+  d.contacts = readContacts(in, path);
+  readProtocolState(in, d);
+  d.series = TimeSeries::read(in, "timeseries");
+  d.snapshots = readSnapshots(in, path);
   if (!in.hasAttribute("/checkpoint", "checksum") || in.attributeString("/checkpoint", "checksum") != checksum(d))
     throw InputError(path + ": checkpoint checksum mismatch: the file was changed or damaged after granlc wrote it "
                             "and cannot be resumed (start the run again or use an earlier checkpoint)");
