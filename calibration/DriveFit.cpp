@@ -152,29 +152,69 @@ solver::DriveCoefficients DriveFit::initialGuess(const Profile& p, const State& 
 
 FitResult DriveFit::fit(const Profile& p, const State& s) { return fit(p, initialGuess(p, s)); }
 
+namespace {
+
+// The rows a drive fit matches: x = index into the model vector, y ± sig. The finite
+// profile bins with σ > 0 (at least 4), then the director constraints: "bins" nbins (S2)
+// and nbins + 1 (η) of the model vector.
+struct FitRows {
+  std::vector<double> x, y, sig;
+};
+
+FitRows fitRows(const DriveFit::Profile& p) {
+  FitRows r;
+  for (std::size_t i = 0; i < p.theta_deg.size(); ++i) {
+    if (!(std::isfinite(p.omega[i]) && std::isfinite(p.sigma[i]) && p.sigma[i] > 0.0)) continue;
+    r.x.push_back(static_cast<double>(i));
+    r.y.push_back(p.omega[i]);
+    r.sig.push_back(p.sigma[i]);
+  }
+  if (r.x.size() < 4) throw InputError(fmt::format("drive fit: only {} usable profile bins (need >= 4)", r.x.size()));
+  const std::size_t nbins = p.theta_deg.size();
+  if (std::isfinite(p.S2) && std::isfinite(p.S2_err) && p.S2_err > 0.0) {
+    r.x.push_back(static_cast<double>(nbins));
+    r.y.push_back(p.S2);
+    r.sig.push_back(p.S2_err);
+  }
+  if (std::isfinite(p.eta_deg) && std::isfinite(p.eta_err) && p.eta_err > 0.0) {
+    r.x.push_back(static_cast<double>(nbins + 1));
+    r.y.push_back(p.eta_deg);
+    r.sig.push_back(p.eta_err);
+  }
+  return r;
+}
+
+stats::NonlinearLeastSquares::Options fitOptions(int maxIterations) {
+  stats::NonlinearLeastSquares::Options o;
+  o.context = "drive fit";
+  o.xName = "profile bin";
+  o.yName = "omega_tilde";
+  o.maxIterations = maxIterations;
+  o.xtol = 1e-6;
+  o.gtol = 1e-8;
+  return o;
+}
+
+// The start of the profile offset: the weighted mean of DEM − model over the profile bins.
+double startingOffset(const FitRows& r, const std::vector<double>& profile, std::size_t nbins) {
+  double sw = 0.0, swd = 0.0;
+  for (std::size_t k = 0; k < r.x.size(); ++k) {
+    const auto i = static_cast<std::size_t>(r.x[k]);
+    if (i >= nbins) continue;
+    const double w = 1.0 / (r.sig[k] * r.sig[k]);
+    sw += w;
+    swd += w * (r.y[k] - profile[i]);
+  }
+  return sw > 0.0 ? swd / sw : 0.0;
+}
+
+}  // namespace
+
 FitResult DriveFit::fit(const Profile& p, const solver::DriveCoefficients& start) {
   checkProfile(p);
   base_.profile_bins = static_cast<int>(p.theta_deg.size());
-  std::vector<double> x, y, sig;
-  for (std::size_t i = 0; i < p.theta_deg.size(); ++i) {
-    if (!(std::isfinite(p.omega[i]) && std::isfinite(p.sigma[i]) && p.sigma[i] > 0.0)) continue;
-    x.push_back(static_cast<double>(i));
-    y.push_back(p.omega[i]);
-    sig.push_back(p.sigma[i]);
-  }
-  if (x.size() < 4) throw InputError(fmt::format("drive fit: only {} usable profile bins (need >= 4)", x.size()));
-  // director constraints: "bins" nbins (S2) and nbins + 1 (η) of the model vector
+  const FitRows rows = fitRows(p);
   const std::size_t nbins = p.theta_deg.size();
-  if (std::isfinite(p.S2) && std::isfinite(p.S2_err) && p.S2_err > 0.0) {
-    x.push_back(static_cast<double>(nbins));
-    y.push_back(p.S2);
-    sig.push_back(p.S2_err);
-  }
-  if (std::isfinite(p.eta_deg) && std::isfinite(p.eta_err) && p.eta_err > 0.0) {
-    x.push_back(static_cast<double>(nbins + 1));
-    y.push_back(p.eta_deg);
-    sig.push_back(p.eta_err);
-  }
 
   auto toC = [](const Eigen::VectorXd& q) { return solver::DriveCoefficients{q(0), q(1), q(2)}; };
   // Caches: one steady solve per parameter vector, one Jacobian (no solve) per vector.
@@ -223,34 +263,19 @@ FitResult DriveFit::fit(const Profile& p, const solver::DriveCoefficients& start
     g.head(3) = jac[i];
     if (withOffset) g(3) = i < nbins ? 1.0 : 0.0;
   };
-  stats::NonlinearLeastSquares::Options o;
-  o.context = "drive fit";
-  o.xName = "profile bin";
-  o.yName = "omega_tilde";
-  o.maxIterations = options_.maxIterations;
-  o.xtol = 1e-6;
-  o.gtol = 1e-8;
   std::vector<std::string> names{"c0", "c2", "s2"};
   if (withOffset) names.push_back("offset");
-  stats::NonlinearLeastSquares nlls(names, model, gradient, o);
+  stats::NonlinearLeastSquares nlls(names, model, gradient, fitOptions(options_.maxIterations));
   Eigen::VectorXd c3(3);
   c3 << start.c0, start.c2, start.s2;
   profile = modelProfile(start);  // throws NumericalError if the start has no steady state
   profileAt = c3;                 // and seeds the cache of the first model evaluation
   Eigen::VectorXd p0 = c3;
-  if (withOffset) {  // the weighted mean of DEM − model over the profile bins
-    double sw = 0.0, swd = 0.0;
-    for (std::size_t k = 0; k < x.size(); ++k) {
-      const auto i = static_cast<std::size_t>(x[k]);
-      if (i >= nbins) continue;
-      const double w = 1.0 / (sig[k] * sig[k]);
-      sw += w;
-      swd += w * (y[k] - profile[i]);
-    }
+  if (withOffset) {
     p0.conservativeResize(4);
-    p0(3) = sw > 0.0 ? swd / sw : 0.0;
+    p0(3) = startingOffset(rows, profile, nbins);
   }
-  return nlls.fit(x, y, sig, p0);
+  return nlls.fit(rows.x, rows.y, rows.sig, p0);
 }
 
 }  // namespace granlc::calibration
