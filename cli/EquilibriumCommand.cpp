@@ -45,47 +45,58 @@ class EquilibriumCommand final : public granlc::cli::Command {
   void run(granlc::cli::RunContext& ctx) override;
 
  private:
+  // The Parsons–Lee factor (NaN for direct U) and the kernel name ("direct" for direct U).
+  struct Model {
+    double plFactor = std::nan("");
+    std::string kernelName = "direct";
+  };
+  // /equilibrium: U_l and, for a kernel, B_l and the grain model.
+  Model writeModel(granlc::io::H5Output& out, const std::vector<double>& U, std::size_t global) const;
+  // /branches/<i>; the branches' summary entries.
+  static nlohmann::json writeBranches(granlc::io::H5Output& out,
+                                      const std::vector<granlc::solver::EquilibriumBranch>& branches);
+  // /distribution of the global minimum.
+  void writeDistribution(granlc::io::H5Output& out, const granlc::solver::EquilibriumBranch& b,
+                         std::size_t global) const;
+  void logResult(std::ostream& log, const std::vector<double>& U, const Model& model,
+                 const std::vector<granlc::solver::EquilibriumBranch>& branches) const;
   granlc::solver::EquilibriumConfig config_;
 };
 
 double at(const std::vector<double>& v, std::size_t i) { return i < v.size() ? v[i] : 0.0; }
 
-void EquilibriumCommand::run(granlc::cli::RunContext& ctx) {
+EquilibriumCommand::Model EquilibriumCommand::writeModel(granlc::io::H5Output& out, const std::vector<double>& U,
+                                                         std::size_t global) const {
   using namespace granlc::solver;
-  config_.validate();
-  const std::vector<double> U = config_.stericStrengths();
   const bool direct = config_.directStrengths();
-  const std::vector<EquilibriumBranch> branches = EquilibriumSolver::solve(U);
-  const std::size_t global = EquilibriumSolver::globalMinimum(branches);
-
-  // ---- model ----
-  granlc::io::H5Output& out = ctx.out;
   out.write("/equilibrium/U", U);
   out.attribute("/equilibrium", "U2", at(U, 2));
   out.attribute("/equilibrium", "U4", at(U, 4));
   out.attribute("/equilibrium", "source", std::string(direct ? "direct" : "kernel"));
   out.attribute("/equilibrium", "global_branch", static_cast<std::int64_t>(global));
-  double plFactor = std::nan("");
-  std::string kernelName = "direct";
+  Model m;
   if (!direct) {
     const KernelKind kind = config_.resolvedKernel();
-    kernelName = kernelKindName(kind);
-    plFactor = parsonsLeeFactor(config_.phi);
+    m.kernelName = kernelKindName(kind);
+    m.plFactor = parsonsLeeFactor(config_.phi);
     const ExcludedVolumeKernel kernel(kind, config_.alpha, config_.lmax);
     std::vector<double> B(U.size());
     for (std::size_t l = 0; l < B.size(); ++l) B[l] = kernel.B(static_cast<int>(l));
     out.write("/equilibrium/B", B);
-    out.attribute("/equilibrium", "kernel", kernelName);
+    out.attribute("/equilibrium", "kernel", m.kernelName);
     out.attribute("/equilibrium", "shape", config_.shape);
     out.attribute("/equilibrium", "alpha", config_.alpha);
     out.attribute("/equilibrium", "phi", config_.phi);
-    out.attribute("/equilibrium", "parsons_lee_factor", plFactor);
+    out.attribute("/equilibrium", "parsons_lee_factor", m.plFactor);
   }
+  return m;
+}
 
-  // ---- branches ----
+nlohmann::json EquilibriumCommand::writeBranches(granlc::io::H5Output& out,
+                                                 const std::vector<granlc::solver::EquilibriumBranch>& branches) {
   nlohmann::json jb = nlohmann::json::array();
   for (std::size_t i = 0; i < branches.size(); ++i) {
-    const EquilibriumBranch& b = branches[i];
+    const granlc::solver::EquilibriumBranch& b = branches[i];
     const std::string g = fmt::format("/branches/{}", i);
     out.write(g + "/S", b.S);
     out.attribute(g, "S2", b.S2());
@@ -103,41 +114,58 @@ void EquilibriumCommand::run(granlc::cli::RunContext& ctx) {
                   {"stable", b.stable},
                   {"kind", b.kind}});
   }
+  return jb;
+}
 
-  // ---- distribution of the global minimum ----
-  const MaierSaupeDistribution& d = branches[global].distribution;
+void EquilibriumCommand::writeDistribution(granlc::io::H5Output& out, const granlc::solver::EquilibriumBranch& b,
+                                           std::size_t global) const {
+  using granlc::solver::MaierSaupeDistribution;
+  const MaierSaupeDistribution& d = b.distribution;
   out.write("/distribution/theta_deg", MaierSaupeDistribution::binCentresDeg(config_.bins));
   out.write("/distribution/f_bar", d.binnedFBar(config_.bins));
   out.write("/distribution/f_tilde", d.binnedFTilde(config_.bins));
   out.write("/distribution/legendre_a", d.legendreCoefficients(128));
   out.attribute("/distribution", "branch", static_cast<std::int64_t>(global));
-  out.attribute("/distribution", "kind", branches[global].kind);
+  out.attribute("/distribution", "kind", b.kind);
   out.attribute("/distribution", "binning",
                 std::string("bin averages: f_tilde = P(bin)/dtheta [1/rad], "
                             "f_bar = P(bin)/(solid angle of the bin on both hemispheres) [1/sr]"));
+}
 
-  // ---- summary ----
+void EquilibriumCommand::logResult(std::ostream& log, const std::vector<double>& U, const Model& model,
+                                   const std::vector<granlc::solver::EquilibriumBranch>& branches) const {
+  if (config_.directStrengths()) {
+    log << fmt::format("equilibrium: U2 = {:.6g}, U4 = {:.6g} (given directly)\n", at(U, 2), at(U, 4));
+  } else {
+    log << fmt::format("equilibrium: {} alpha = {:g}, phi = {:g}, kernel {}: F(phi) = {:.6g}, U2 = {:.6g}, U4 = {:.6g}\n",
+                       config_.shape, config_.alpha, config_.phi, model.kernelName, model.plFactor, at(U, 2), at(U, 4));
+  }
+  for (std::size_t i = 0; i < branches.size(); ++i) {
+    const granlc::solver::EquilibriumBranch& b = branches[i];
+    log << fmt::format("  [{}] {:<9} S2 = {:+.6f}  S4 = {:+.6f}  F = {:+.6f}  {}{}\n", i, b.kind, b.S2(), b.S4(),
+                       b.freeEnergy, b.stable ? "stable" : "unstable", b.globalMinimum ? "  <- global minimum" : "");
+  }
+}
+
+void EquilibriumCommand::run(granlc::cli::RunContext& ctx) {
+  using namespace granlc::solver;
+  config_.validate();
+  const std::vector<double> U = config_.stericStrengths();
+  const std::vector<EquilibriumBranch> branches = EquilibriumSolver::solve(U);
+  const std::size_t global = EquilibriumSolver::globalMinimum(branches);
+  const Model model = writeModel(ctx.out, U, global);
+  const nlohmann::json jb = writeBranches(ctx.out, branches);
+  writeDistribution(ctx.out, branches[global], global);
+
   ctx.summary["U2"] = jsonNumber(at(U, 2));
   ctx.summary["U4"] = jsonNumber(at(U, 4));
-  ctx.summary["F"] = jsonNumber(plFactor);  // Parsons–Lee factor F(φ); null for direct U
-  ctx.summary["kernel"] = kernelName;
+  ctx.summary["F"] = jsonNumber(model.plFactor);  // Parsons–Lee factor F(φ); null for direct U
+  ctx.summary["kernel"] = model.kernelName;
   ctx.summary["branches"] = jb;
   ctx.summary["global"] = global;
   ctx.summary["S2"] = jsonNumber(branches[global].S2());
   ctx.summary["S4"] = jsonNumber(branches[global].S4());
-
-  std::ostream& log = ctx.log;
-  if (direct) {
-    log << fmt::format("equilibrium: U2 = {:.6g}, U4 = {:.6g} (given directly)\n", at(U, 2), at(U, 4));
-  } else {
-    log << fmt::format("equilibrium: {} alpha = {:g}, phi = {:g}, kernel {}: F(phi) = {:.6g}, U2 = {:.6g}, U4 = {:.6g}\n",
-                       config_.shape, config_.alpha, config_.phi, kernelName, plFactor, at(U, 2), at(U, 4));
-  }
-  for (std::size_t i = 0; i < branches.size(); ++i) {
-    const EquilibriumBranch& b = branches[i];
-    log << fmt::format("  [{}] {:<9} S2 = {:+.6f}  S4 = {:+.6f}  F = {:+.6f}  {}{}\n", i, b.kind, b.S2(), b.S4(),
-                       b.freeEnergy, b.stable ? "stable" : "unstable", b.globalMinimum ? "  <- global minimum" : "");
-  }
+  logResult(ctx.log, U, model, branches);
 }
 
 }  // namespace
