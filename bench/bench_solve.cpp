@@ -35,7 +35,7 @@ void runDefault(int repeat, int lmax) {
     wall.push_back(last.seconds);
   }
   std::printf("default steady state: status %s, L = %d (%zu unknowns), tail %.2e, S2 = %.6f, eta = %.3f deg\n",
-              last.steady.status.c_str(), last.L, last.coeffs.size(), last.observables.tail,
+              toString(last.steady.status).c_str(), last.L, last.coeffs.size(), last.observables.tail,
               last.observables.order.S2, last.observables.order.eta_deg);
   std::printf("  wall time median of %d: %.3f s (target 0.050 s; ratio %.1f), steps %ld, rhs evaluations %ld\n", repeat,
               median(wall), median(wall) / 0.05, last.total_steps, last.total_rhs);
@@ -57,7 +57,7 @@ void runGrid(int n, int threads, int lmax) {
       std::lock_guard<std::mutex> lock(mu);
       perPoint.push_back(r.seconds);
       if (r.observables.tail > c.tail_tol) ++unresolved;
-      if (r.steady.status != "steady") ++notSteady;
+      if (r.steady.status != granlc::solver::SteadyStatus::Steady) ++notSteady;
     }
   };
   std::vector<std::thread> pool;
