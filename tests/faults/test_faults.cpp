@@ -31,8 +31,8 @@
 #include "dem/Particles.hpp"
 #include "dem/integrate/StateCheck.hpp"
 #include "io/H5Input.hpp"
-#include "support/CliHarness.hpp"
-#include "support/Subprocess.hpp"
+#include "tests/support/CliHarness.hpp"
+#include "tests/support/Subprocess.hpp"
 
 namespace {
 
