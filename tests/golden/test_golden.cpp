@@ -53,10 +53,14 @@ std::vector<double> kCalibrationMus() { return {0.0, 0.01, 0.05, 0.2, 1.0, 10.0}
 std::vector<GoldenCase> cases() {
   std::vector<GoldenCase> c;
   c.push_back({"solve-uncalibrated", {"solve", "--alpha", "1.5", "--L", "24", "--quiet"}, nullptr});
+  // The shipped table, copied into the run directory: the output records the table's path
+  // as given, which must not depend on where the repository is checked out.
   c.push_back({"solve-calibrated",
-               {"solve", "--calibration", kSource + "/data/calibration-spheroids.h5", "--alpha", "3", "--mu",
-                "0.3", "--L", "24", "--quiet"},
-               nullptr});
+               {"solve", "--calibration", "calibration-spheroids.h5", "--alpha", "3", "--mu", "0.3", "--L", "24",
+                "--quiet"},
+               [](const fs::path& dir) {
+                 fs::copy_file(fs::path(kSource) / "data" / "calibration-spheroids.h5", dir / "calibration-spheroids.h5");
+               }});
   c.push_back({"equilibrium", {"equilibrium", "--alpha", "3", "--quiet"}, nullptr});
   std::vector<std::string> cal{"calibrate"};
   for (std::size_t i = 0; i < kCalibrationMus().size(); ++i) cal.push_back("run" + std::to_string(i) + ".h5");
