@@ -13,6 +13,7 @@
 #include <utility>
 
 #include "core/Error.hpp"
+#include "solver/steady/SundialsCallbacks.hpp"
 #include "solver/steady/SundialsLinearSolver.hpp"
 
 namespace granlc::solver {
@@ -20,21 +21,11 @@ namespace granlc::solver {
 using sundials::check;
 using sundials::checkNotNull;
 using sundials::Module;
+using sundials::allFinite;
+using sundials::guardedCallback;
+const auto num = sundials::exactNumber;
 
 namespace {
-
-bool allFinite(const double* v, std::size_t n) {
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!std::isfinite(v[i])) return false;
-  }
-  return true;
-}
-
-std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
 
 void validate(const CvodeOptions& o, std::size_t n) {
   if (!(o.rtol >= 0.0) || !std::isfinite(o.rtol)) {
@@ -129,55 +120,40 @@ struct CvodeIntegrator::Impl {
   // ---- C callbacks: never let an exception escape ----
   static int rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* ud) noexcept {
     auto* im = static_cast<Impl*>(ud);
-    if (im->pending) return -1;
-    try {
+    return guardedCallback(im->pending, [&] {
       im->problem->rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
-    } catch (...) {
-      im->pending = std::current_exception();
-      return -1;
-    }
-    return allFinite(N_VGetArrayPointer(ydot), im->n) ? 0 : 1;
+      return allFinite(N_VGetArrayPointer(ydot), im->n);
+    });
   }
 
   static int jac(sunrealtype t, N_Vector y, N_Vector /*fy*/, SUNMatrix J, void* ud,
                  N_Vector /*tmp1*/, N_Vector /*tmp2*/, N_Vector /*tmp3*/) noexcept {
     auto* im = static_cast<Impl*>(ud);
-    if (im->pending) return -1;
-    try {
+    return guardedCallback(im->pending, [&] {
       SUNMatZero(J);
       im->problem->denseJacobian(t, N_VGetArrayPointer(y), SUNDenseMatrix_Data(J));
-    } catch (...) {
-      im->pending = std::current_exception();
-      return -1;
-    }
-    return allFinite(SUNDenseMatrix_Data(J), im->n * im->n) ? 0 : 1;
+      return allFinite(SUNDenseMatrix_Data(J), im->n * im->n);
+    });
   }
 
   static int psetup(sunrealtype t, N_Vector y, N_Vector /*fy*/, sunbooleantype /*jok*/,
                     sunbooleantype* jcurPtr, sunrealtype gamma, void* ud) noexcept {
     auto* im = static_cast<Impl*>(ud);
-    if (im->pending) return -1;
-    try {
+    const int flag = guardedCallback(im->pending, [&] {
       im->problem->precSetup(t, N_VGetArrayPointer(y), gamma);
-    } catch (...) {
-      im->pending = std::current_exception();
-      return -1;
-    }
-    *jcurPtr = SUNTRUE;
-    return 0;
+      return true;
+    });
+    if (flag == 0) *jcurPtr = SUNTRUE;
+    return flag;
   }
 
   static int psolve(sunrealtype /*t*/, N_Vector /*y*/, N_Vector /*fy*/, N_Vector r, N_Vector z,
                     sunrealtype /*gamma*/, sunrealtype /*delta*/, int /*lr*/, void* ud) noexcept {
     auto* im = static_cast<Impl*>(ud);
-    if (im->pending) return -1;
-    try {
+    return guardedCallback(im->pending, [&] {
       im->problem->precSolve(N_VGetArrayPointer(r), N_VGetArrayPointer(z));
-    } catch (...) {
-      im->pending = std::current_exception();
-      return -1;
-    }
-    return allFinite(N_VGetArrayPointer(z), im->n) ? 0 : 1;
+      return allFinite(N_VGetArrayPointer(z), im->n);
+    });
   }
 
   static void errHandler(int error_code, const char* /*module*/, const char* function, char* msg,

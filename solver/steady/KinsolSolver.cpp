@@ -13,6 +13,7 @@
 #include <utility>
 
 #include "core/Error.hpp"
+#include "solver/steady/SundialsCallbacks.hpp"
 #include "solver/steady/SundialsLinearSolver.hpp"
 
 namespace granlc::solver {
@@ -20,21 +21,11 @@ namespace granlc::solver {
 using sundials::check;
 using sundials::checkNotNull;
 using sundials::Module;
+using sundials::allFinite;
+using sundials::guardedCallback;
+const auto num = sundials::exactNumber;
 
 namespace {
-
-bool allFinite(const double* v, std::size_t n) {
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!std::isfinite(v[i])) return false;
-  }
-  return true;
-}
-
-std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
 
 void validateVector(const std::vector<double>& v, std::size_t n, const char* name, bool positive) {
   if (v.empty()) return;
@@ -128,57 +119,41 @@ struct KinsolSolver::Impl {
   // ---- C callbacks: never let an exception escape ----
   static int func(N_Vector uu, N_Vector fval, void* ud) noexcept {
     auto* im = static_cast<Impl*>(ud);
-    if (im->pending) return -1;
-    try {
+    return guardedCallback(im->pending, [&] {
       im->problem->residual(N_VGetArrayPointer(uu), N_VGetArrayPointer(fval));
-    } catch (...) {
-      im->pending = std::current_exception();
-      return -1;
-    }
-    return allFinite(N_VGetArrayPointer(fval), im->n) ? 0 : 1;
+      return allFinite(N_VGetArrayPointer(fval), im->n);
+    });
   }
 
   static int jac(N_Vector uu, N_Vector /*fu*/, SUNMatrix J, void* ud, N_Vector /*tmp1*/,
                  N_Vector /*tmp2*/) noexcept {
     auto* im = static_cast<Impl*>(ud);
-    if (im->pending) return -1;
-    try {
+    return guardedCallback(im->pending, [&] {
       SUNMatZero(J);
       im->problem->denseJacobian(N_VGetArrayPointer(uu), SUNDenseMatrix_Data(J));
-    } catch (...) {
-      im->pending = std::current_exception();
-      return -1;
-    }
-    return allFinite(SUNDenseMatrix_Data(J), im->n * im->n) ? 0 : 1;
+      return allFinite(SUNDenseMatrix_Data(J), im->n * im->n);
+    });
   }
 
   static int psetup(N_Vector uu, N_Vector /*uscale*/, N_Vector /*fval*/, N_Vector /*fscale*/,
                     void* ud) noexcept {
     auto* im = static_cast<Impl*>(ud);
-    if (im->pending) return -1;
-    try {
+    return guardedCallback(im->pending, [&] {
       im->problem->precSetup(N_VGetArrayPointer(uu));
-    } catch (...) {
-      im->pending = std::current_exception();
-      return -1;
-    }
-    return 0;
+      return true;
+    });
   }
 
   // KINSOL 6: solve P z = v in place (v holds r on entry, z on return).
   static int psolve(N_Vector /*uu*/, N_Vector /*uscale*/, N_Vector /*fval*/, N_Vector /*fscale*/,
                     N_Vector vv, void* ud) noexcept {
     auto* im = static_cast<Impl*>(ud);
-    if (im->pending) return -1;
     double* v = N_VGetArrayPointer(vv);
-    try {
+    return guardedCallback(im->pending, [&] {
       std::copy(v, v + im->n, im->work.begin());
       im->problem->precSolve(im->work.data(), v);
-    } catch (...) {
-      im->pending = std::current_exception();
-      return -1;
-    }
-    return allFinite(v, im->n) ? 0 : 1;
+      return allFinite(v, im->n);
+    });
   }
 
   static void errHandler(int /*error_code*/, const char* /*module*/, const char* function,
