@@ -11,6 +11,8 @@
 
 namespace granlc::dem {
 
+// One table of every parameter, kept whole: its order is the order of --help and of the
+// TOML written into every output.
 void DemConfig::describe(ParameterSet& ps) {
   ps.add("shape", shape,
          "grain shape: sphere, spheroid (prolate, aspect alpha), superellipsoid (exponents n1, n2) or rod "

@@ -247,6 +247,36 @@ double localRadius(const Superellipsoid& shape, const Vec3& Xbody, EffectiveRadi
 
 }  // namespace
 
+namespace {
+
+using Vec8 = Eigen::Matrix<double, 8, 1>;
+using Mat8 = Eigen::Matrix<double, 8, 8>;
+
+// The unknowns of solveCommonNormalPoints and F, ∇F, ∇²F of both shapes at them.
+struct Pts {
+  Vec3 XA, XB;
+  double lam, s;
+  double fA, fB;
+  Vec3 gA, gB;
+  Mat3 HA, HB;
+};
+
+// The Jacobian of solveCommonNormalPoints' scaled residual at q (L: the length scale).
+Mat8 pointsJacobian(const Pts& q, double L) {
+  Mat8 J = Mat8::Zero();
+  J.block<1, 3>(0, 0) = q.gA.transpose();
+  J.block<1, 3>(1, 3) = q.gB.transpose();
+  J.block<3, 3>(2, 0) = L * q.HA;
+  J.block<3, 3>(2, 3) = (L * q.lam) * q.HB;
+  J.block<3, 1>(2, 6) = L * q.gB;
+  J.block<3, 3>(5, 0) = (Mat3::Identity() - q.s * q.HA) / L;
+  J.block<3, 3>(5, 3) = -Mat3::Identity() / L;
+  J.block<3, 1>(5, 7) = -q.gA / L;
+  return J;
+}
+
+}  // namespace
+
 // The same common normal from the surface points, for shapes whose support function is
 // not smooth enough for Newton in n (superellipsoids: h has |n_z|^{n1/(n1−1)} terms, so
 // its Hessian is unbounded where a principal curvature vanishes — a rod's flank and flat
@@ -257,15 +287,6 @@ double localRadius(const Superellipsoid& shape, const Vec3& Xbody, EffectiveRadi
 // last equation hold there); backtracking on the residual. δ = n·(X_A − X_B).
 Outcome solveCommonNormalPoints(const PairFrame& P, CommonNormal& c, int maxIt, double tol,
                                 double L, int& iterations) {
-  using Vec8 = Eigen::Matrix<double, 8, 1>;
-  using Mat8 = Eigen::Matrix<double, 8, 8>;
-  struct Pts {
-    Vec3 XA, XB;
-    double lam, s;
-    double fA, fB;
-    Vec3 gA, gB;
-    Mat3 HA, HB;
-  };
   auto eval = [&](Pts& q) {
     q.fA = P.A.valueGradientHessian(q.XA, q.gA, q.HA);
     q.fB = P.valueGradientHessianB(q.XB, q.gB, q.HB);
@@ -291,16 +312,7 @@ Outcome solveCommonNormalPoints(const PairFrame& P, CommonNormal& c, int maxIt, 
     if (!std::isfinite(merit)) return Outcome::NonFinite;
     if (r.lpNorm<Eigen::Infinity>() <= tol) break;
     if (it == maxIt) return Outcome::NoConvergence;
-    Mat8 J = Mat8::Zero();
-    J.block<1, 3>(0, 0) = q.gA.transpose();
-    J.block<1, 3>(1, 3) = q.gB.transpose();
-    J.block<3, 3>(2, 0) = L * q.HA;
-    J.block<3, 3>(2, 3) = (L * q.lam) * q.HB;
-    J.block<3, 1>(2, 6) = L * q.gB;
-    J.block<3, 3>(5, 0) = (Mat3::Identity() - q.s * q.HA) / L;
-    J.block<3, 3>(5, 3) = -Mat3::Identity() / L;
-    J.block<3, 1>(5, 7) = -q.gA / L;
-    const Vec8 step = -J.partialPivLu().solve(r);
+    const Vec8 step = -pointsJacobian(q, L).partialPivLu().solve(r);
     ++iterations;
     if (!step.allFinite()) return Outcome::NonFinite;
     Pts trial = q;
