@@ -62,6 +62,11 @@ foreach(src ${GRANLC_TEST_SOURCES})
   add_dependencies(${name} granlc)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_PREFIX "${part}." TEST_FILTER "-${GRANLC_SLOW_FILTER}"
                        PROPERTIES TIMEOUT 600 LABELS fast)
+  # The fault fuzz (≈ 5 min) starts first, so that ctest -j2 runs the rest beside it.
+  set(cost 0)
+  if(name STREQUAL "test_fault_fuzz")
+    set(cost 1000)
+  endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_PREFIX "${part}." TEST_FILTER "${GRANLC_SLOW_FILTER}"
-                       PROPERTIES TIMEOUT 1500 LABELS slow)
+                       PROPERTIES TIMEOUT 1500 LABELS slow COST ${cost})
 endforeach()
