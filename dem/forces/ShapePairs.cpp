@@ -16,7 +16,7 @@ namespace granlc::dem {
 
 ShapePairs::ShapePairs(const HertzMindlinContact::Params& params, const ShapeContactOptions& options,
                        double candidateMargin)
-    : law_(params), contact_(options), candidates_(candidateMargin) {
+    : ContactPairs(params), contact_(options), candidates_(candidateMargin) {
   history_.enableWarmStarts();
 }
 

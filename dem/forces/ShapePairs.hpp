@@ -19,8 +19,7 @@
 #include <cstddef>
 #include <vector>
 
-#include "dem/contact/ContactHistory.hpp"
-#include "dem/contact/ContactLaws.hpp"
+#include "dem/forces/ContactPairs.hpp"
 #include "dem/forces/CapsulePairList.hpp"
 #include "dem/forces/ForceLoop.hpp"
 #include "dem/shape/ShapeContact.hpp"
@@ -45,7 +44,7 @@ struct ShapeLoopStatistics {
   }
 };
 
-class ShapePairs {
+class ShapePairs : public ContactPairs {
  public:
   using ThreadStatistics = ShapeLoopStatistics;
   static constexpr const char* kName = "shape force loop";
@@ -59,11 +58,8 @@ class ShapePairs {
   std::size_t totalFailures() const { return totalFailures_; }
   void setTotalFailures(std::size_t n) { totalFailures_ = n; }
 
-  const HertzMindlinContact& law() const { return law_; }
   const ShapeContact& detector() const { return contact_; }
   const CapsulePairList& candidates() const { return candidates_; }
-  ContactHistory& history() { return history_; }
-  const ContactHistory& history() const { return history_; }
 
   // ForceLoop's interface (dem/forces/ForceLoop.hpp); needs p.shaped() (Particles::setShapes).
   static void checkInputs(const Particles& p);
@@ -74,9 +70,7 @@ class ShapePairs {
   void finish(const ShapeLoopStatistics& total);
 
  private:
-  HertzMindlinContact law_;
   ShapeContact contact_;
-  ContactHistory history_;
   CapsulePairList candidates_;
   std::vector<Mat3> rotation_;  // body → lab of every grain, this step
   ShapeLoopStatistics shapeStats_;

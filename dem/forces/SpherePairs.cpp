@@ -12,7 +12,7 @@
 
 namespace granlc::dem {
 
-SpherePairs::SpherePairs(const HertzMindlinContact::Params& params) : law_(params) {}
+SpherePairs::SpherePairs(const HertzMindlinContact::Params& params) : ContactPairs(params) {}
 
 void SpherePairs::checkInputs(const Particles& p) {
   const std::size_t n = p.size();

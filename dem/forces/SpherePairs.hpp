@@ -17,14 +17,13 @@
 #include <cstdint>
 #include <vector>
 
-#include "dem/contact/ContactHistory.hpp"
-#include "dem/contact/ContactLaws.hpp"
+#include "dem/forces/ContactPairs.hpp"
 #include "dem/forces/ForceLoop.hpp"
 #include "dem/Vec3.hpp"
 
 namespace granlc::dem {
 
-class SpherePairs {
+class SpherePairs : public ContactPairs {
  public:
   struct ThreadStatistics {
     ThreadStatistics& operator+=(const ThreadStatistics&) { return *this; }
@@ -33,9 +32,6 @@ class SpherePairs {
 
   explicit SpherePairs(const HertzMindlinContact::Params& params);
 
-  const HertzMindlinContact& law() const { return law_; }
-  ContactHistory& history() { return history_; }
-  const ContactHistory& history() const { return history_; }
 
   // ForceLoop's interface (dem/forces/ForceLoop.hpp).
   static void checkInputs(const Particles& p);
@@ -61,8 +57,6 @@ class SpherePairs {
   std::uint64_t pairsVersion_ = 0;
   std::size_t pairsRows_ = 0, pairsCount_ = 0, pairsGrains_ = 0;
 
-  HertzMindlinContact law_;
-  ContactHistory history_;
 };
 
 using ContactForceLoop = ForceLoop<SpherePairs>;

@@ -26,32 +26,27 @@ inline RunOptions toolOptions(double timeout = 120) {
   return o;
 }
 
-// The top-level groups of an HDF5 file (h5ls), in h5ls order.
-inline std::vector<std::string> topGroups(const subprocess_fs::path& file) {
-  const ProcessResult r = runProcess({"/usr/bin/h5ls", file.string()}, toolOptions(30));
-  std::vector<std::string> g;
+// The entries of one type ("Group", "Dataset") that h5ls lists, in h5ls order: the top
+// level, or (recursive) every path.
+inline std::vector<std::string> h5lsEntries(const subprocess_fs::path& file, bool recursive, const std::string& type) {
+  std::vector<std::string> argv{"/usr/bin/h5ls"};
+  if (recursive) argv.push_back("-r");
+  argv.push_back(file.string());
+  const ProcessResult r = runProcess(argv, toolOptions(30));
+  std::vector<std::string> entries;
   std::stringstream ss(r.out);
   for (std::string line; std::getline(ss, line);) {
     std::stringstream ls(line);
-    std::string name, type;
-    ls >> name >> type;
-    if (type == "Group") g.push_back(name);
+    std::string name, kind;
+    ls >> name >> kind;
+    if (kind == type) entries.push_back(name);
   }
-  return g;
+  return entries;
 }
 
-// Every dataset of a file (h5ls -r), as absolute paths.
+inline std::vector<std::string> topGroups(const subprocess_fs::path& file) { return h5lsEntries(file, false, "Group"); }
 inline std::vector<std::string> datasetPaths(const subprocess_fs::path& file) {
-  const ProcessResult r = runProcess({"/usr/bin/h5ls", "-r", file.string()}, toolOptions(30));
-  std::vector<std::string> d;
-  std::stringstream ss(r.out);
-  for (std::string line; std::getline(ss, line);) {
-    std::stringstream ls(line);
-    std::string name, type;
-    ls >> name >> type;
-    if (type == "Dataset") d.push_back(name);
-  }
-  return d;
+  return h5lsEntries(file, true, "Dataset");
 }
 
 inline std::string firstLines(const std::string& text, int maxLines) {
