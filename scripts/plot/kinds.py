@@ -1,5 +1,5 @@
 """The registry of figure kinds: name -> (function, description). `granlc plot --kind` offers
-exactly these names (cli/plot/PlotConfig.cpp keeps the same list; tests/cli/test_plot.cpp renders
+exactly these names (cli/PlotCommand.cpp keeps the same list; tests/cli/test_plot.cpp renders
 every one)."""
 import kinds_single as single
 import kinds_sweep as sweep
