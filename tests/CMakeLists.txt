@@ -1,9 +1,8 @@
 include(GoogleTest)
 # Tests are grouped by the part they test: tests/<part>/test_*.cpp (core, io, stats, solver,
 # dem, calibration, cli, faults, golden). Every file is one GoogleTest executable; its tests
-# are discovered by ctest under the name <part>.<Suite>.<Test> (`ctest -R '^dem\.'` runs a
-# part). (A second label per test is not possible: gtest_discover_tests splits list-valued
-# properties.)
+# are discovered by ctest under the name <part>.<Suite>.<Test> and carry two labels: the part
+# (`ctest -L dem`) and the speed, `fast` or `slow`.
 # granlc_cli_driver gives tests the command-line front end (runGranlc) and the command
 # registry, so a test can define and register its own Command.
 #
@@ -61,12 +60,19 @@ foreach(src ${GRANLC_TEST_SOURCES})
                              GRANLC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(${name} granlc)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_PREFIX "${part}." TEST_FILTER "-${GRANLC_SLOW_FILTER}"
-                       PROPERTIES TIMEOUT 600 LABELS fast)
+                       TEST_LIST ${name}_FAST PROPERTIES TIMEOUT 600 LABELS fast)
   # The fault fuzz (≈ 5 min) starts first, so that ctest -j2 runs the rest beside it.
   set(cost 0)
   if(name STREQUAL "test_fault_fuzz")
     set(cost 1000)
   endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_PREFIX "${part}." TEST_FILTER "${GRANLC_SLOW_FILTER}"
-                       PROPERTIES TIMEOUT 1500 LABELS slow COST ${cost})
+                       TEST_LIST ${name}_SLOW PROPERTIES TIMEOUT 1500 LABELS slow COST ${cost})
+  # The part's label next to the speed label: set after the discovered tests are read, from
+  # the lists of their names (gtest_discover_tests itself cannot give a list-valued property).
+  set(labels_file ${CMAKE_CURRENT_BINARY_DIR}/${name}_labels.cmake)
+  file(WRITE ${labels_file}
+       "if(${name}_FAST)\n  set_tests_properties(\${${name}_FAST} PROPERTIES LABELS \"fast;${part}\")\nendif()\n"
+       "if(${name}_SLOW)\n  set_tests_properties(\${${name}_SLOW} PROPERTIES LABELS \"slow;${part}\")\nendif()\n")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${labels_file})
 endforeach()
