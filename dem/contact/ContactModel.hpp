@@ -17,7 +17,7 @@
 // What each part provides (all lane functions are static and branch-free, so that the
 // SIMD sphere loop can inline the whole law):
 //   Normal:     Params::from(ContactInputs); pairConstant(√R*) = k√R*;
-//               elasticLane(kn, δ, √δ) = the elastic force; energy(δ, R*); stiffnessScale()
+//               elasticLane(kn, δ, √δ) = the elastic force; stiffnessScale()
 //               (the S_n prefactor the damping needs).
 //   Damping:    Params::from(ContactInputs); pairConstant(stiffnessScale, √R*, m*);
 //               coefficientLane(eta, √δ) = η_n; clampsTensile().
@@ -151,9 +151,6 @@ class ContactModel {
     c.tIz = c.aIy * c.fx - c.aIx * c.fy;
     Rolling::torqueLane(lp.rolling, c, dt);
   }
-
-  // Elastic energy of the normal force at overlap δ.
-  double normalEnergy(double overlap, double Rstar) const { return normal_.energy(overlap, Rstar); }
 
  private:
   static ContactLane toLane(const ContactGeometry& g, const PairConstants& pc, const Vec3& vRel, const Vec3& omegaI,

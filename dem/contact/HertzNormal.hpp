@@ -24,11 +24,6 @@ class HertzNormal {
   explicit HertzNormal(const Params& p);
 
   double effectiveYoungs() const { return Estar_; }
-  // k √R* of the pair: F_n = stiffnessPrefactor(R*) δ^{3/2}.
-  double stiffnessPrefactor(double Rstar) const { return (4.0 / 3.0) * Estar_ * std::sqrt(Rstar); }
-  double force(double overlap, double Rstar) const { return stiffnessPrefactor(Rstar) * overlap * std::sqrt(overlap); }
-  double stiffness(double overlap, double Rstar) const { return 2.0 * Estar_ * std::sqrt(Rstar * overlap); }
-  double energy(double overlap, double Rstar) const { return 0.4 * force(overlap, Rstar) * overlap; }
 
   // The pair constant kn = (4/3) E* √R* (given √R*), so that F_n = kn δ √δ needs one root.
   double pairConstant(double sqrtR) const { return k43Estar_ * sqrtR; }

@@ -17,7 +17,6 @@
 #include <cmath>
 
 #include "dem/contact/ContactInputs.hpp"
-#include "dem/Vec3.hpp"
 
 namespace granlc::dem {
 
@@ -34,34 +33,20 @@ class MindlinTangential {
     }
   };
 
-  struct Result {
-    Vec3 force;    // tangential force on j
-    bool sliding;  // Coulomb limit active
-  };
-
   explicit MindlinTangential(const Params& p);
 
   const Params& params() const { return p_; }
-  double stiffness(double overlap, double Rstar) const { return 8.0 * p_.effectiveShear * std::sqrt(Rstar * overlap); }
   // The pair constant kt = 8 G* √R* (given √R*) of k_t = kt √δ.
   double pairConstant(double sqrtR) const { return eightGstar_ * sqrtR; }
   [[gnu::always_inline]] static inline double stiffnessLane(double kt, double sqrtDelta) {
     return kt * sqrtDelta;  // 8 G* √(R* δ)
   }
 
-  // One step of the spring: updates ξ in place. n unit normal (i → j), vt tangential
-  // contact-point velocity of j relative to i (vt·n = 0), kt = stiffness(δ, R*),
-  // etaN the normal damping coefficient, fnCoulomb = max(F_n total, 0).
-  Result update(Vec3& spring, const Vec3& n, const Vec3& vt, double kt, double etaN, double fnCoulomb,
-                double dt) const {
-    Result r;
-    r.sliding = updateLane(p_.friction, p_.dampingRatio, spring.x(), spring.y(), spring.z(), n.x(), n.y(), n.z(), vt.x(), vt.y(), vt.z(), kt, etaN,
-                           fnCoulomb, dt, r.force.x(), r.force.y(), r.force.z());
-    return r;
-  }
-
-  // The same step on plain scalars, without data-dependent branches (selects only), so a
-  // SIMD loop over many contacts can inline it (ContactForceLoop). Returns "sliding".
+  // One step of the spring on plain scalars: updates ξ = (sx, sy, sz) in place and returns
+  // "sliding". n unit normal (i → j), vt tangential contact-point velocity of j relative to i
+  // (vt·n = 0), kt = k_t, etaN the normal damping coefficient, fnCoulomb = max(F_n total, 0).
+  // Without data-dependent branches (selects only), so a SIMD loop over many contacts can
+  // inline it (SpherePairs).
   // (Static, with μp and the damping ratio as values: no member load inside a SIMD loop.)
   [[gnu::always_inline]] static inline bool updateLane(double friction, double dampingRatio, double& sx, double& sy, double& sz, double nx, double ny, double nz, double vtx, double vty,
                   double vtz, double kt, double etaN, double fnCoulomb, double dt, double& fx, double& fy,

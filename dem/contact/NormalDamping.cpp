@@ -116,8 +116,4 @@ NormalDamping::NormalDamping(const Params& p) : p_(p) {
   C_ = it->second;
 }
 
-double NormalDamping::coefficient(double effectiveMass, double normalStiffness) const {
-  return C_ * std::sqrt(effectiveMass * normalStiffness);
-}
-
 }  // namespace granlc::dem

@@ -39,8 +39,6 @@ class NormalDamping {
   const Params& params() const { return p_; }
   double prefactor() const { return C_; }  // C
   bool clampsTensile() const { return p_.tensile == TensileMode::Clamp; }
-  // η_n for the pair's effective mass and current normal stiffness S_n.
-  double coefficient(double effectiveMass, double normalStiffness) const;
   // The pair constant eta = C √(s m* √R*) of η_n = eta δ^{1/4}, for a normal stiffness
   // S_n = s √(R* δ) (s = HertzNormal::stiffnessScale() = 2 E*).
   double pairConstant(double stiffnessScale, double sqrtR, double effectiveMass) const {
