@@ -403,7 +403,7 @@ class CalibrationSteps {
   // Step 5: the diagnostics' input of a run (the solver kernel resolved by its shape).
   DiagnosticsInput diagnosticsInput(const RunSummary& r) const {
     DiagnosticsInput din;
-    din.kernel = solver::kernelKindName(solver::resolveKernel(options_.kernel, r.solverShape()));
+    din.kernel = solver::resolveKernel(options_.kernel, r.solverShape());
     din.alpha = r.alpha;
     din.phi = r.phi;
     din.omega_tilde = r.omega_tilde;

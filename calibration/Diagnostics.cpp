@@ -32,7 +32,7 @@ DiagnosticsResult Diagnostics::compute(const DiagnosticsInput& in) {
   if (!std::isfinite(in.omega_tilde)) throw InputError("diagnostics: omega_tilde is not finite");
   if (!std::isfinite(in.S2)) throw InputError("diagnostics: S2 is not finite");
   DiagnosticsResult r;
-  const solver::KernelKind kind = solver::parseKernelKind(in.kernel);
+  const solver::KernelKind kind = in.kernel;
   const int lmax = kind == solver::KernelKind::GaussianOverlap ? 32 : 4;
   const solver::ExcludedVolumeKernel kern(kind, in.alpha, lmax);
   const auto U = kern.stericStrengths(in.phi);

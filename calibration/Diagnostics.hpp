@@ -19,13 +19,13 @@
 #include <string>
 #include <vector>
 
-#include "solver/model/ModelNames.hpp"
+#include "solver/model/ExcludedVolumeKernel.hpp"
 #include "solver/observe/PolarHistogram.hpp"
 
 namespace granlc::calibration {
 
 struct DiagnosticsInput {
-  std::string kernel{solver::names::kSpheroidBp};  // a KernelKind name (solver/model/ModelNames.hpp)
+  solver::KernelKind kernel = solver::KernelKind::SpheroidBernePechukas;
   double alpha = 1.0;
   double phi = 0.6;
   double omega_tilde = 0.0;  // ω̃ = −2⟨ω_z⟩/γ̇

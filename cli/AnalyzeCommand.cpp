@@ -78,7 +78,7 @@ class AnalyzeCommand final : public granlc::cli::Command {
 
     // Diagnostics (docs/model.md §2.5) from the measured scalars.
     granlc::calibration::DiagnosticsInput d;
-    d.kernel = granlc::solver::kernelKindName(granlc::solver::autoKernel(shape));
+    d.kernel = granlc::solver::autoKernel(shape);
     d.alpha = alpha;
     d.phi = number(ctx.summary, "phi");
     d.S2 = number(ctx.summary, "S2");

@@ -15,7 +15,7 @@ using granlc::calibration::DiagnosticsInput;
 
 TEST(Diagnostics, PiAndPeMatchAHandCalculation) {
   DiagnosticsInput in;
-  in.kernel = "spheroid-bp";
+  in.kernel = granlc::solver::KernelKind::SpheroidBernePechukas;  // spheroid-bp
   in.alpha = 5.0;
   in.phi = 0.6;
   in.omega_tilde = -0.3;  // |ω̃| is used
