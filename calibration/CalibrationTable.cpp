@@ -203,11 +203,17 @@ std::pair<std::size_t, double> bracket(const std::vector<AspectRatioCalibration>
   return {i, t};
 }
 
-// φ(μ) of one aspect ratio: piecewise linear in S(μ) between the runs' points.
-double phiOfAlpha(const std::vector<PhiEntry>& table, double alpha, const solver::TwoStateSwitch& sw, double mu) {
+// A per-run quantity q(μ) of one aspect ratio: piecewise linear in S(μ) between the runs'
+// (μ, q) points at that α, clamped at the ends; NaN without points.
+struct RunPoint {
+  double alpha, mu, value;
+};
+double switchInterpolate(const std::vector<RunPoint>& points, double alpha, const solver::TwoStateSwitch& sw,
+                         double mu) {
   std::vector<std::pair<double, double>> pts;
-  for (const auto& p : table)
-    if (std::abs(p.alpha - alpha) <= 1e-9 * std::max(1.0, alpha)) pts.emplace_back(sw.weight(p.mu), p.phi);
+  for (const auto& p : points)
+    if (std::abs(p.alpha - alpha) <= 1e-9 * std::max(1.0, alpha) && std::isfinite(p.value))
+      pts.emplace_back(sw.weight(p.mu), p.value);
   if (pts.empty()) return NAN;
   std::sort(pts.begin(), pts.end());
   const double s = sw.weight(mu);
@@ -220,6 +226,17 @@ double phiOfAlpha(const std::vector<PhiEntry>& table, double alpha, const solver
     }
   }
   return pts.back().second;
+}
+
+// The same, interpolated linearly in α between the two bracketing tabulated aspect ratios.
+double tableInterpolate(const std::vector<AspectRatioCalibration>& entries, const std::vector<RunPoint>& points,
+                        double alpha, double mu) {
+  const auto [i, t] = bracket(entries, alpha);
+  const auto& a = entries[i];
+  const auto& b = entries.size() > 1 ? entries[i + 1] : entries[i];
+  const double qa = switchInterpolate(points, a.alpha, solver::TwoStateSwitch{a.muT.value, a.k.value}, mu);
+  const double qb = switchInterpolate(points, b.alpha, solver::TwoStateSwitch{b.muT.value, b.k.value}, mu);
+  return lerp(qa, qb, t);
 }
 }  // namespace
 
@@ -249,15 +266,21 @@ Closures CalibrationTable::closuresAt(double alpha, double mu) const {
 }
 
 double CalibrationTable::phiAt(double alpha, double mu) const {
-  const auto [i, t] = bracket(entries, alpha);
-  const auto& a = entries[i];
-  const auto& b = entries.size() > 1 ? entries[i + 1] : entries[i];
-  const double pa = phiOfAlpha(phiTable, a.alpha, solver::TwoStateSwitch{a.muT.value, a.k.value}, mu);
-  const double pb = phiOfAlpha(phiTable, b.alpha, solver::TwoStateSwitch{b.muT.value, b.k.value}, mu);
-  return lerp(pa, pb, t);
+  std::vector<RunPoint> pts;
+  for (const auto& p : phiTable) pts.push_back({p.alpha, p.mu, p.phi});
+  return tableInterpolate(entries, pts, alpha, mu);
 }
 
-void CalibrationTable::apply(solver::SolveConfig& cfg, bool phiGiven) const {
+double CalibrationTable::directorAt(double alpha, double mu) const {
+  std::vector<RunPoint> pts;
+  for (const auto& r : runs) {
+    const auto a = r.values.find("alpha"), m = r.values.find("mu"), e = r.values.find("eta_deg");
+    if (a != r.values.end() && m != r.values.end() && e != r.values.end()) pts.push_back({a->second, m->second, e->second});
+  }
+  return tableInterpolate(entries, pts, alpha, mu);
+}
+
+void CalibrationTable::apply(solver::SolveConfig& cfg, bool phiGiven, bool angleGiven) const {
   if (!shape.empty() && shape != cfg.shape && !(shape == "sphere" && cfg.shape == "spheroid")) {
     throw ParameterError("shape", "\"" + shape + "\" (the shape of the calibration table)", cfg.shape);
   }
@@ -277,6 +300,10 @@ void CalibrationTable::apply(solver::SolveConfig& cfg, bool phiGiven) const {
     if (!(c.phi > 0.0 && c.phi < 1.0))
       throw InputError(fmt::format("calibration table: no packing fraction phi tabulated at alpha = {}", cfg.alpha));
     cfg.phi = c.phi;
+  }
+  if (!angleGiven && cfg.initial == "nematic") {
+    const double eta = directorAt(cfg.alpha, cfg.mu);
+    if (std::isfinite(eta)) cfg.initial_angle = eta;
   }
 }
 

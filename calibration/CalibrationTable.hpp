@@ -109,9 +109,13 @@ class CalibrationTable {
   // Closures at (α, μp) as documented above.
   Closures closuresAt(double alpha, double mu) const;
   double phiAt(double alpha, double mu) const;
+  // The DEM director angle η [deg] at (α, μp): the runs' eta_deg interpolated as φ is
+  // (NaN when no run records one) — the start of a calibrated solve.
+  double directorAt(double alpha, double mu) const;
   // Sets the SolveConfig closure fields (friction switch on, empirical drive, tube model)
-  // for cfg.alpha and cfg.mu; φ from the table unless phiGiven.
-  void apply(solver::SolveConfig& cfg, bool phiGiven) const;
+  // for cfg.alpha and cfg.mu; φ from the table unless phiGiven; the initial director angle
+  // (initial = nematic) from directorAt unless angleGiven.
+  void apply(solver::SolveConfig& cfg, bool phiGiven, bool angleGiven = false) const;
 };
 
 }  // namespace granlc::calibration

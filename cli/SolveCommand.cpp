@@ -174,7 +174,8 @@ class SolveCommand final : public granlc::cli::Command {
   void run(granlc::cli::RunContext& ctx) override;
 
  private:
-  // --calibration FILE: set the closure fields from the table (phi too unless --phi given).
+  // --calibration FILE: set the closure fields from the table (phi too unless --phi given,
+  // the start's director angle unless --initial-angle given).
   void applyCalibration(granlc::cli::RunContext& ctx);
   granlc::solver::SolveConfig config_;
   CLI::App* app_ = nullptr;
@@ -184,7 +185,8 @@ class SolveCommand final : public granlc::cli::Command {
 void SolveCommand::applyCalibration(granlc::cli::RunContext& ctx) {
   const auto table = granlc::calibration::CalibrationTable::read(config_.calibration);
   const bool phiGiven = app_ != nullptr && app_->get_option("--phi")->count() > 0;
-  table.apply(config_, phiGiven);
+  const bool angleGiven = app_ != nullptr && app_->get_option("--initial-angle")->count() > 0;
+  table.apply(config_, phiGiven, angleGiven);
   closures_ = "calibrated";
   const std::string g = "/calibration_source";
   ctx.out.attribute(g, "file", config_.calibration);
@@ -192,6 +194,7 @@ void SolveCommand::applyCalibration(granlc::cli::RunContext& ctx) {
   ctx.out.attribute(g, "shape", table.shape);
   ctx.out.attribute(g, "alpha_range", std::vector<double>{table.alphaMin(), table.alphaMax()});
   ctx.out.attribute(g, "phi_from_table", static_cast<std::int64_t>(phiGiven ? 0 : 1));
+  ctx.out.attribute(g, "initial_angle_from_table", static_cast<std::int64_t>(angleGiven ? 0 : 1));
   std::string runs;
   for (const auto& r : table.runs) runs += r.path + "\n";
   ctx.out.attribute(g, "runs", runs);

@@ -5,6 +5,8 @@
 #include <chrono>
 #include <cmath>
 #include <numbers>
+#include <array>
+#include <algorithm>
 
 #include "core/Error.hpp"
 #include "solver/model/InitialState.hpp"
@@ -117,15 +119,20 @@ SolveResult SmoluchowskiSolver::solve() {
     // Stability of a Newton answer is checked once, on the accepted truncation (below).
     so.check_stability = false;
     SteadyResult sr = SteadyStateSolver(so).run(*problem, y0);
-    const auto spectrum = degreeSpectrum(problem->basis(), sr.coeffs);
+    auto spectrum = degreeSpectrum(problem->basis(), sr.coeffs);
     const SolveAttempt att{L, problem->size(), spectrum.back(), sr.status, sr.strain,
                            sr.cvode.steps, sr.rhs_evals, seconds(ta)};
     recordAttempt(att, res);
     const bool aborted = sr.status == SteadyStatus::UnderResolved;
     const bool resolved = att.tail <= config_.tail_tol;
     if (!aborted && (!automatic || resolved || L >= config_.l_max)) {
-      accept(*problem, y0, so, std::move(sr), L, res);
-      break;
+      const bool settled = settle(*problem, so, sr, L);
+      spectrum = degreeSpectrum(problem->basis(), sr.coeffs);
+      if (!automatic || L >= config_.l_max || (settled && spectrum.back() <= config_.tail_tol)) {
+        accept(*problem, std::move(sr), L, res);
+        break;
+      }
+      // The stable state found instead of Newton's saddle needs a larger L: carry it on.
     }
     if (aborted || !fixedStrain) {
       // Continue from the current state (steady search, or a strain run cut short).
@@ -155,19 +162,49 @@ void SmoluchowskiSolver::recordAttempt(const SolveAttempt& att, SolveResult& res
   }
 }
 
-void SmoluchowskiSolver::accept(SmoluchowskiProblem& problem, const std::vector<double>& y0, SteadyOptions so,
-                                SteadyResult sr, int L, SolveResult& res) const {
-  if (sr.method == "kinsol") {
-    const StabilityReport rep = checkStability(problem, sr.coeffs);
-    sr.stability_growth = rep.growth;
-    if (!rep.stable) {
-      // Newton found an unstable stationary state: continue this truncation on the
-      // fallback path (time integration, then stability-checked Newton).
-      if (progress_) progress_(fmt::format("L = {:3d}: Newton's state is unstable (growth {:.4f}); integrating in time", L, rep.growth));
-      so.check_stability = true;
-      sr = SteadyStateSolver(so).runFallback(problem, y0, 1);
+namespace {
+// Starts of the stable-state search: in-plane nematics at these director angles [deg].
+constexpr std::array<double, 6> kSearchAngles{-45.0, -15.0, 0.0, 15.0, 45.0, 75.0};
+}  // namespace
+
+bool SmoluchowskiSolver::settle(SmoluchowskiProblem& problem, SteadyOptions so, SteadyResult& sr, int L) const {
+  if (sr.method != "kinsol" || config_.mode == "strain") return true;
+  const StabilityReport rep = checkStability(problem, sr.coeffs);
+  sr.stability_growth = rep.growth;
+  if (rep.stable) return true;
+  so.check_stability = true;
+  // Newton found an unstable stationary state (a saddle). Newton from the other search
+  // starts, nearest director first, costs a few Jacobians each; the first stable answer is
+  // the steady state. Only if none is stable, leave the saddle along its unstable direction
+  // by time integration (slow where the director relaxes slowly).
+  std::vector<double> angles(kSearchAngles.begin(), kSearchAngles.end());
+  std::stable_sort(angles.begin(), angles.end(), [&](double a, double b) {
+    return std::abs(a - config_.initial_angle) < std::abs(b - config_.initial_angle);
+  });
+  const SteadyStateSolver steady(so);
+  for (const double a : angles) {
+    if (std::abs(a - config_.initial_angle) < 1e-9 && config_.initial == "nematic") continue;
+    const double r = a * std::numbers::pi / 180.0;
+    std::vector<double> y = nematicState(problem.transform(), config_.initial_strength, {std::cos(r), std::sin(r), 0.0});
+    SteadyResult alt;
+    const bool ok = steady.newton(problem, y, alt);
+    sr.rhs_evals += alt.rhs_evals;
+    if (ok) {
+      if (progress_) progress_(fmt::format("L = {:3d}: Newton's state is unstable (growth {:.4f}); the start at {:g} deg gives a stable one", L, rep.growth, a));
+      alt.rhs_evals = sr.rhs_evals;
+      alt.rejected_unstable = 1;
+      sr = std::move(alt);
+      return true;
     }
   }
+  if (progress_) progress_(fmt::format("L = {:3d}: Newton's state is unstable (growth {:.4f}) and no search start gives a stable one; leaving it along its unstable direction", L, rep.growth));
+  const long searched = sr.rhs_evals;
+  sr = steady.leave(problem, sr.coeffs, rep, 1);
+  sr.rhs_evals += searched;
+  return sr.status != SteadyStatus::UnderResolved;
+}
+
+void SmoluchowskiSolver::accept(SmoluchowskiProblem& problem, SteadyResult sr, int L, SolveResult& res) const {
   res.L = L;
   res.steady = std::move(sr);
   res.coeffs = res.steady.coeffs;

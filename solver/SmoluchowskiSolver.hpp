@@ -54,11 +54,13 @@ class SmoluchowskiSolver {
   SteadyOptions steadyOptions() const;
   // One truncation's attempt into res (attempts, totals) and the progress line.
   void recordAttempt(const SolveAttempt& att, SolveResult& res) const;
-  // The accepted truncation L: a Newton answer is checked for stability (an unstable one is
-  // redone on the fallback path from y0 with options so), then the result and its
-  // observables go into res.
-  void accept(SmoluchowskiProblem& problem, const std::vector<double>& y0, SteadyOptions so, SteadyResult sr, int L,
-              SolveResult& res) const;
+  // A Newton answer sr at truncation L must be linearly stable: if it is a saddle, sr
+  // becomes the first stable Newton answer from the search starts, or else the result of
+  // leaving the saddle along its unstable direction (options so). False if that ended
+  // under-resolved (the caller raises L).
+  bool settle(SmoluchowskiProblem& problem, SteadyOptions so, SteadyResult& sr, int L) const;
+  // The result at the accepted truncation L and its observables into res.
+  void accept(SmoluchowskiProblem& problem, SteadyResult sr, int L, SolveResult& res) const;
   // The warnings of the final result (truncation, negative f, no steady state, closures).
   void addWarnings(SolveResult& res) const;
   SolveConfig config_;

@@ -64,7 +64,7 @@ void SolveConfig::describe(ParameterSet& ps) {
   ps.add("steady-tol", steady_tol, "1", "steady when |df/dgamma| <= tol * D_r * |f|", Range::open(0.0, 1.0));
   ps.add("rtol", rtol, "1", "CVODE relative tolerance (time integration)", Range::open(0.0, 1.0));
   ps.add("atol", atol, "1", "CVODE absolute tolerance (time integration)", Range::positive());
-  ps.add("linear-solver", linear_solver, "linear solver (auto: dense up to 400 unknowns, else GMRES)",
+  ps.add("linear-solver", linear_solver, "linear solver (auto: GMRES with the sparse preconditioner for Newton; otherwise dense up to 400 unknowns, else GMRES)",
          {"auto", "dense", "gmres"});
   ps.add("preconditioner", preconditioner,
          "Krylov preconditioner: sparse (LU of the exact Jacobian) or diagonal (diffusion only)",

@@ -195,6 +195,50 @@ class ReducedResidual {
   bool haveJ_ = false;
 };
 
+// G on the scan points `fine` (in sweep order, continuation), evaluated adaptively: first on
+// every stride-th point (and the last), then on every point of the coarse cells next to a
+// coarse local minimum of |G| or a failed evaluation — the only places where two roots (a
+// fold) can hide between two coarse points of equal sign. Out: the evaluated points in
+// sweep order with G and the inner solution at each. Equals the full scan wherever a root
+// pair is resolved by the fine grid and leaves a local minimum of |G| on the coarse one.
+void scanAdaptive(ReducedResidual& g, const std::vector<double>& fine, int stride, std::vector<double>& sOut,
+                  std::vector<double>& gOut, std::vector<Eigen::VectorXd>& innerOut) {
+  const std::size_t n = fine.size();
+  const auto step = static_cast<std::size_t>(std::max(stride, 1));
+  std::vector<std::size_t> coarse;
+  for (std::size_t j = 0; j < n; j += step) coarse.push_back(j);
+  if (coarse.back() != n - 1) coarse.push_back(n - 1);
+  std::vector<double> gc(coarse.size());
+  std::vector<Eigen::VectorXd> ic(coarse.size());
+  for (std::size_t c = 0; c < coarse.size(); ++c) {
+    gc[c] = g(fine[coarse[c]]);
+    ic[c] = g.inner();
+  }
+  // Cells [coarse[c], coarse[c+1]] to scan on every fine point.
+  std::vector<char> refine(coarse.size(), 0);
+  for (std::size_t c = 0; c < coarse.size(); ++c) {
+    const bool failed = std::isnan(gc[c]);
+    const bool dip = c > 0 && c + 1 < coarse.size() && std::fabs(gc[c]) <= std::fabs(gc[c - 1]) &&
+                     std::fabs(gc[c]) <= std::fabs(gc[c + 1]);
+    if (failed || dip) {
+      if (c > 0) refine[c - 1] = 1;
+      if (c + 1 < coarse.size()) refine[c] = 1;
+    }
+  }
+  for (std::size_t c = 0; c < coarse.size(); ++c) {
+    sOut.push_back(fine[coarse[c]]);
+    gOut.push_back(gc[c]);
+    innerOut.push_back(ic[c]);
+    if (c + 1 == coarse.size() || !refine[c]) continue;
+    g.setInner(ic[c]);
+    for (std::size_t j = coarse[c] + 1; j < coarse[c + 1]; ++j) {
+      sOut.push_back(fine[j]);
+      gOut.push_back(g(fine[j]));
+      innerOut.push_back(g.inner());
+    }
+  }
+}
+
 double gslReduced(double s, void* params) { return (*static_cast<ReducedResidual*>(params))(s); }
 
 // Brent on G over [lo, hi] (G(lo), G(hi) of opposite signs).
@@ -470,14 +514,12 @@ std::vector<EquilibriumBranch> EquilibriumSolver::solve(const std::vector<double
     }
     std::reverse(down.begin() + 1, down.end());
     const int nodes = scanNodes(U);
-    for (const std::vector<double>* sweep : {&up, &down}) {
+    for (const std::vector<double>* full : {&up, &down}) {
       ReducedResidual g(a, nodes);
-      std::vector<double> gv(sweep->size());
-      std::vector<Eigen::VectorXd> inner(sweep->size());
-      for (std::size_t j = 0; j < sweep->size(); ++j) {
-        gv[j] = g((*sweep)[j]);
-        inner[j] = g.inner();
-      }
+      std::vector<double> sv, gv;
+      std::vector<Eigen::VectorXd> inner;
+      scanAdaptive(g, *full, options.coarseStride, sv, gv, inner);
+      const std::vector<double>* sweep = &sv;
       for (std::size_t j = 0; j + 1 < sweep->size(); ++j) {
         const double g1 = gv[j];
         const double g2 = gv[j + 1];

@@ -36,8 +36,11 @@
 // function is G(s) = R(s)/s, smooth through 0 with G(0) = U_p/(2p+1) − 1; its sign
 // changes are bracketed and polished with gsl_root_fsolver_brent, then every root is
 // polished by Newton on the full system in long double (residual ~1e-17). The isotropic
-// branch is added exactly. Limitation: two roots closer than one grid cell (within ~1e-6
-// in U of a fold) are not resolved.
+// branch is added exactly. The scan is adaptive: G is first evaluated on every
+// coarseStride-th grid point, then on every grid point of the coarse cells beside a coarse
+// local minimum of |G| (where two roots of equal-sign ends can hide) or a failed
+// evaluation. Limitation: two roots closer than one grid cell (within ~1e-6 in U of a
+// fold) are not resolved.
 //
 // Conventions of f, its Legendre coefficients a_l and f̄, f̃: MaierSaupeDistribution.hpp.
 #include <cstddef>
@@ -51,6 +54,7 @@ class EquilibriumSolver {
  public:
   struct Options {
     int gridPoints = 1500;  // scan points for the primary order parameter
+    int coarseStride = 10;  // first pass on every coarseStride-th scan point (1: all)
   };
 
   // All branches: isotropic first, then the others by decreasing S2. Exactly one has

@@ -47,6 +47,7 @@ StabilityReport checkStability(SmoluchowskiProblem& problem, const std::vector<d
   rep.growth = std::exp(logGrowth / (options.iterations - burn));
   rep.rate = options.sigma * (rep.growth - 1.0) / (rep.growth + 1.0);
   rep.stable = rep.growth <= 1.0 + options.tolerance;
+  rep.direction.assign(v.data(), v.data() + n);
   return rep;
 }
 

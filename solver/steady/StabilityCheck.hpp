@@ -21,6 +21,9 @@ struct StabilityReport {
   double growth = 0.0;      // estimated max |μ| (> 1: unstable)
   double rate = 0.0;        // the corresponding Re λ estimate, σ (g − 1)/(g + 1) for real λ
   int iterations = 0;
+  // The last power iterate, unit norm, f_00 component zero: when !stable it lies in the
+  // unstable subspace, the direction in which to leave the stationary state.
+  std::vector<double> direction;
 };
 
 struct StabilityOptions {

@@ -70,6 +70,12 @@ bool wagging(const SteadyResult& r, double& period) {
   period = (peakStrain.back() - peakStrain.front()) / static_cast<double>(peakStrain.size() - 1);
   return true;
 }
+// Puts the history of an earlier stage (before) in front of r's.
+void prependHistory(SteadyResult& r, const SteadyResult& before) {
+  r.history_strain.insert(r.history_strain.begin(), before.history_strain.begin(), before.history_strain.end());
+  r.history_S2.insert(r.history_S2.begin(), before.history_S2.begin(), before.history_S2.end());
+  r.history_eta.insert(r.history_eta.begin(), before.history_eta.begin(), before.history_eta.end());
+}
 }  // namespace
 
 double SteadyStateSolver::relativeRate(SmoluchowskiProblem& problem, const std::vector<double>& y) {
@@ -84,14 +90,14 @@ SteadyResult SteadyStateSolver::run(SmoluchowskiProblem& problem, const std::vec
   // in a few iterations from a nematic start). A Newton step may still land on another
   // branch — the isotropic state is an exact steady state — so an isotropic answer from an
   // ordered start is not accepted.
-  int rejected = 0;
-  {
-    SteadyResult direct;
-    std::vector<double> y = y0;
-    const double s2Start = stats::nematicOrder(problem.secondMoment(y0.data())).S2;
-    if (solveKinsol(problem, y, direct)) {
-      const stats::NematicOrder q = stats::nematicOrder(problem.secondMoment(y.data()));
-      if (!(s2Start > 1e-2 && q.S2 < 1e-6) && acceptable(problem, y, direct)) {
+  SteadyResult direct;
+  std::vector<double> y = y0;
+  const double s2Start = stats::nematicOrder(problem.secondMoment(y0.data())).S2;
+  if (solveKinsol(problem, y, direct)) {
+    const stats::NematicOrder q = stats::nematicOrder(problem.secondMoment(y.data()));
+    if (!(s2Start > 1e-2 && q.S2 < 1e-6)) {
+      StabilityReport rep;
+      if (acceptable(problem, y, direct, &rep)) {
         direct.method = "kinsol";
         direct.history_strain = {options_.strain_offset};
         direct.history_S2 = {q.S2};
@@ -99,14 +105,59 @@ SteadyResult SteadyStateSolver::run(SmoluchowskiProblem& problem, const std::vec
         direct.strain = options_.strain_offset;
         return direct;
       }
+      // A saddle: leave it along its unstable direction rather than restart from y0. With
+      // J̃ = 0 the rotations of the director are neutral modes that the check cannot tell
+      // from a weak instability: there the fallback restarts from y0 (see below).
+      if (problem.model().drive.isZero()) return runFallback(problem, y0, direct.rejected_unstable);
+      SteadyResult out = leave(problem, y, rep, direct.rejected_unstable, 0, options_.strain_offset);
+      out.rhs_evals += direct.rhs_evals;
+      return out;
     }
-    rejected += direct.rejected_unstable;
   }
-  return runFallback(problem, y0, rejected);
+  return runFallback(problem, y0, direct.rejected_unstable);
+}
+
+bool SteadyStateSolver::newton(SmoluchowskiProblem& problem, std::vector<double>& y, SteadyResult& out) const {
+  const double s2Start = stats::nematicOrder(problem.secondMoment(y.data())).S2;
+  std::vector<double> trial = y;
+  if (!solveKinsol(problem, trial, out)) return false;
+  const stats::NematicOrder q = stats::nematicOrder(problem.secondMoment(trial.data()));
+  if (s2Start > 1e-2 && q.S2 < 1e-6) return false;
+  if (!acceptable(problem, trial, out)) return false;
+  out.method = "kinsol";
+  out.history_strain = {options_.strain_offset};
+  out.history_S2 = {q.S2};
+  out.history_eta = {q.eta_deg};
+  out.strain = options_.strain_offset;
+  y = std::move(trial);
+  return true;
+}
+
+SteadyResult SteadyStateSolver::leave(SmoluchowskiProblem& problem, const std::vector<double>& saddle,
+                                      const StabilityReport& report, int rejected) const {
+  return leave(problem, saddle, report, rejected, 0, options_.strain_offset);
+}
+
+SteadyResult SteadyStateSolver::leave(SmoluchowskiProblem& problem, const std::vector<double>& saddle,
+                                      const StabilityReport& report, int rejected, int escapes,
+                                      double strain) const {
+  std::vector<double> y = saddle;
+  if (report.direction.size() == y.size()) {
+    const double kick = options_.escape_kick * norm2(saddle);
+    for (std::size_t i = 1; i < y.size(); ++i) y[i] += kick * report.direction[i];
+  }
+  SteadyOptions from = options_;
+  from.strain_offset = strain;
+  return SteadyStateSolver(from).runFallback(problem, y, rejected, escapes + 1);
 }
 
 SteadyResult SteadyStateSolver::runFallback(SmoluchowskiProblem& problem, const std::vector<double>& y0,
                                             int rejected) const {
+  return runFallback(problem, y0, rejected, 0);
+}
+
+SteadyResult SteadyStateSolver::runFallback(SmoluchowskiProblem& problem, const std::vector<double>& y0,
+                                            int rejected, int escapes) const {
   // Otherwise: a few strain units of time integration to a loose rate first, then Newton;
   // if Newton fails again, time integration continues to the full tolerance.
   SteadyOptions loose = options_;
@@ -120,10 +171,20 @@ SteadyResult SteadyStateSolver::runFallback(SmoluchowskiProblem& problem, const 
   }
   SteadyResult out = pre;
   std::vector<double> y = pre.coeffs;
-  if (solveKinsol(problem, y, out) && acceptable(problem, y, out)) {
-    out.method = "kinsol";
-    out.rhs_evals += pre.rhs_evals;
-    return out;
+  StabilityReport rep;
+  if (solveKinsol(problem, y, out)) {
+    if (acceptable(problem, y, out, &rep)) {
+      out.method = "kinsol";
+      out.rhs_evals += pre.rhs_evals;
+      return out;
+    }
+    if (escapes < options_.escape_attempts && !problem.model().drive.isZero()) {
+      // Newton found the saddle again: leave it (the integration so far ends near it).
+      SteadyResult left = leave(problem, y, rep, out.rejected_unstable, escapes, pre.strain);
+      left.rhs_evals += out.rhs_evals + pre.rhs_evals;
+      prependHistory(left, pre);
+      return left;
+    }
   }
   SteadyOptions rest = options_;
   rest.method = SteadyOptions::Method::Cvode;
@@ -134,19 +195,33 @@ SteadyResult SteadyStateSolver::runFallback(SmoluchowskiProblem& problem, const 
   t.rejected_unstable = out.rejected_unstable;
   t.stability_growth = out.stability_growth;
   t.rhs_evals += out.rhs_evals + pre.rhs_evals;
-  t.history_strain.insert(t.history_strain.begin(), pre.history_strain.begin(), pre.history_strain.end());
-  t.history_S2.insert(t.history_S2.begin(), pre.history_S2.begin(), pre.history_S2.end());
-  t.history_eta.insert(t.history_eta.begin(), pre.history_eta.begin(), pre.history_eta.end());
+  prependHistory(t, pre);
+  // Time integration can settle on a saddle too when the start has no component along its
+  // unstable direction (a symmetry the flow keeps): such a state is not the answer. With
+  // J̃ = 0 Eq. 1 is the gradient flow of the mean-field free energy, its integration settles
+  // on minima, and the neutral rotations would make the check ambiguous: not checked there.
+  const bool gradientFlow = problem.model().drive.isZero();
+  if (t.status == SteadyStatus::Steady && !gradientFlow && !acceptable(problem, t.coeffs, t, &rep)) {
+    if (escapes < options_.escape_attempts) {
+      SteadyResult left = leave(problem, t.coeffs, rep, t.rejected_unstable, escapes, t.strain);
+      left.rhs_evals += t.rhs_evals;
+      prependHistory(left, t);
+      return left;
+    }
+    t.status = SteadyStatus::NotConverged;
+  }
   return t;
 }
 
 bool SteadyStateSolver::acceptable(SmoluchowskiProblem& problem, const std::vector<double>& y,
-                                   SteadyResult& out) const {
+                                   SteadyResult& out, StabilityReport* report) const {
   if (!options_.check_stability) return true;
-  const StabilityReport rep = checkStability(problem, y);
+  StabilityReport rep = checkStability(problem, y);
   out.stability_growth = rep.growth;
   if (!rep.stable) ++out.rejected_unstable;
-  return rep.stable;
+  const bool stable = rep.stable;
+  if (report != nullptr) *report = std::move(rep);
+  return stable;
 }
 
 bool SteadyStateSolver::solveKinsol(SmoluchowskiProblem& problem, std::vector<double>& y,
@@ -155,8 +230,12 @@ bool SteadyStateSolver::solveKinsol(SmoluchowskiProblem& problem, std::vector<do
   SteadyResidual residual(problem, y, pin);
   KinsolOptions ko;
   ko.fnormtol = 0.1 * options_.steady_tol * problem.diffusivity(y.data()) * norm2(y);
+  // Auto: with the sparse exact-Jacobian preconditioner GMRES needs one or two Krylov
+  // iterations per Newton step at every size, which is far cheaper than a dense Jacobian
+  // from difference quotients (n residuals per setup); without it, dense up to dense_max.
   ko.linear_solver = options_.linear_solver == CvodeOptions::LinearSolver::Dense   ? KinsolOptions::LinearSolver::Dense
                      : options_.linear_solver == CvodeOptions::LinearSolver::Gmres ? KinsolOptions::LinearSolver::Gmres
+                     : problem.usesSparsePreconditioner()                          ? KinsolOptions::LinearSolver::Gmres
                                                                                    : KinsolOptions::LinearSolver::Auto;
   ko.dense_max = options_.dense_max;
   ko.max_setup_calls = 5;

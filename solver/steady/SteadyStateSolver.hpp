@@ -12,6 +12,7 @@
 
 #include "solver/steady/CvodeIntegrator.hpp"
 #include "solver/steady/KinsolSolver.hpp"
+#include "solver/steady/StabilityCheck.hpp"
 #include "solver/steady/SteadyStatus.hpp"
 #include "solver/model/SmoluchowskiProblem.hpp"
 
@@ -32,6 +33,9 @@ struct SteadyOptions {
   int max_order = 5;
   bool check_stability = true;      // KINSOL answers must pass checkStability (StabilityCheck.hpp)
   double kinsol_start_tol = 1e-3;   // KINSOL: integrate to this relative rate before Newton
+  double escape_kick = 1e-2;        // leaving an unstable stationary state y*: start from
+                                    // y* + escape_kick ‖y*‖ v (v its unstable direction)
+  int escape_attempts = 3;          // unstable answers left this way before giving up on them
   bool pin_director = true;         // KINSOL with J̃ = 0: fix the director (rotations are null modes)
   double sample_strain = 0.05;      // spacing of the (γ, S2, η) history
   double tail_abort = 0.0;          // > 0: stop with SteadyStatus::UnderResolved as soon as the
@@ -60,16 +64,31 @@ class SteadyStateSolver {
   SteadyResult run(SmoluchowskiProblem& problem, const std::vector<double>& y0) const;
   // The KINSOL path after a direct Newton solve from y0 failed or was rejected (`rejected`
   // answers found unstable so far): time integration to kinsol_start_tol, Newton again
-  // (stability-checked), then time integration to steady_tol.
+  // (stability-checked), then time integration to steady_tol (stability-checked too).
   SteadyResult runFallback(SmoluchowskiProblem& problem, const std::vector<double>& y0, int rejected) const;
+  // Leaves the unstable stationary state y* (report: its failed StabilityCheck) along its
+  // unstable direction — y* + escape_kick ‖y*‖ v — and continues on the fallback path from
+  // there: a saddle is left in a few strain units instead of being approached again.
+  SteadyResult leave(SmoluchowskiProblem& problem, const std::vector<double>& saddle, const StabilityReport& report,
+                     int rejected) const;
+  // Newton (KINSOL) alone from y: true when it converges to a state that is not the
+  // isotropic one from an ordered start and (check_stability) is linearly stable; y and
+  // out then hold it. No time integration.
+  bool newton(SmoluchowskiProblem& problem, std::vector<double>& y, SteadyResult& out) const;
   // ‖rhs‖₂ / (D̃_r ‖f‖₂).
   static double relativeRate(SmoluchowskiProblem& problem, const std::vector<double>& y);
 
  private:
   SteadyResult integrate(SmoluchowskiProblem& problem, const std::vector<double>& y0) const;
   bool solveKinsol(SmoluchowskiProblem& problem, std::vector<double>& y, SteadyResult& out) const;
-  // Newton's answer must be linearly stable to count as the steady state.
-  bool acceptable(SmoluchowskiProblem& problem, const std::vector<double>& y, SteadyResult& out) const;
+  // Newton's (or the integration's) answer must be linearly stable to count as the steady
+  // state; the check's report is kept in *report when given.
+  bool acceptable(SmoluchowskiProblem& problem, const std::vector<double>& y, SteadyResult& out,
+                  StabilityReport* report = nullptr) const;
+  SteadyResult runFallback(SmoluchowskiProblem& problem, const std::vector<double>& y0, int rejected,
+                           int escapes) const;
+  SteadyResult leave(SmoluchowskiProblem& problem, const std::vector<double>& saddle, const StabilityReport& report,
+                     int rejected, int escapes, double strain) const;
   SteadyOptions options_;
 };
 
