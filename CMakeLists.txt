@@ -30,6 +30,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(MPI REQUIRED COMPONENTS CXX)  # granlc sweep (cli/SweepCommand.cpp)
+find_package(Threads REQUIRED)  # granlc map (map/RegimeMap.cpp)
 
 # SUNDIALS 6.4 exports only *_shared / *_static targets: give them plain names.
 foreach(comp cvode kinsol nvecserial sunlinsolspgmr sunlinsoldense sunmatrixdense
@@ -63,6 +64,7 @@ add_subdirectory(stats)
 add_subdirectory(solver)
 add_subdirectory(dem)
 add_subdirectory(calibration)
+add_subdirectory(map)
 add_subdirectory(cli)
 
 if(GRANLC_BUILD_TESTS)

@@ -271,6 +271,16 @@ double CalibrationTable::phiAt(double alpha, double mu) const {
   return tableInterpolate(entries, pts, alpha, mu);
 }
 
+double CalibrationTable::grainRotationAt(double alpha, double mu) const {
+  const Closures c = closuresAt(alpha, mu);
+  const auto [i, t] = bracket(entries, alpha);
+  const auto& a = entries[i];
+  const auto& b = entries.size() > 1 ? entries[i + 1] : entries[i];
+  const double w0 = lerp(a.omega0.value, b.omega0.value, t);
+  const double wInf = lerp(a.omegaInf.value, b.omegaInf.value, t);
+  return solver::TwoStateSwitch{c.mu_t, c.k}.interpolate(w0, wInf, mu);
+}
+
 double CalibrationTable::directorAt(double alpha, double mu) const {
   std::vector<RunPoint> pts;
   for (const auto& r : runs) {

@@ -109,6 +109,10 @@ class CalibrationTable {
   // Closures at (α, μp) as documented above.
   Closures closuresAt(double alpha, double mu) const;
   double phiAt(double alpha, double mu) const;
+  // The grains' rotation ω̃ = −2⟨ω_z⟩/γ̇ at (α, μp) from the two-state fit: ω̃0 and ω̃∞
+  // linear in α, then (1 − S) ω̃0 + S ω̃∞ with the interpolated switch (the paper's ω̃ of Π;
+  // the continuum's own axis rotation is another quantity, docs/model.md §1).
+  double grainRotationAt(double alpha, double mu) const;
   // The DEM director angle η [deg] at (α, μp): the runs' eta_deg interpolated as φ is
   // (NaN when no run records one) — the start of a calibrated solve.
   double directorAt(double alpha, double mu) const;

@@ -29,7 +29,7 @@ endforeach()
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/EmbeddedScripts.inc.tmp "${GRANLC_PLOT_SCRIPTS_INC}")
 configure_file(${CMAKE_CURRENT_BINARY_DIR}/EmbeddedScripts.inc.tmp
                ${PROJECT_BINARY_DIR}/generated/cli/plot/EmbeddedScripts.inc COPYONLY)
-target_link_libraries(granlc PRIVATE granlc_cli_driver granlc_calibration granlc_solver granlc_dem granlc_stats granlc_io granlc_core
+target_link_libraries(granlc PRIVATE granlc_cli_driver granlc_map granlc_calibration granlc_solver granlc_dem granlc_stats granlc_io granlc_core
                       CLI11::CLI11 tomlplusplus::tomlplusplus fmt::fmt MPI::MPI_CXX granlc_warnings)
 # build/granlc, not build/cli/granlc (the README and scripts use that path).
 set_target_properties(granlc PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -136,13 +136,21 @@ void gridObservables(SmoluchowskiProblem& problem, const std::vector<double>& co
 }
 
 // Equilibrium reference S2eq and the diagnostics Pe, Π (docs/model.md §2.5) into o.
-void equilibriumDiagnostics(const SmoluchowskiProblem& problem, Observables& o) {
+// The equilibrium f̃ (global minimum; isotropic without order) at the bin centres of
+// polarDistribution, for √JSD against equilibrium.
+void equilibriumDiagnostics(const SmoluchowskiProblem& problem, int bins, Observables& o) {
   const auto& U = problem.model().U;
   const int lmax = problem.basis().lmax();
   std::vector<double> Ueq(U.begin(), U.begin() + std::min<std::size_t>(U.size(), static_cast<std::size_t>(lmax) + 1));
+  std::vector<double> centres;
+  for (int i = 0; i < bins; ++i) centres.push_back((i + 0.5) * 0.5 * kPi / bins);
   if (Ueq.size() > 2) {
     const auto branches = EquilibriumSolver::solve(Ueq);
-    o.S2eq = branches[EquilibriumSolver::globalMinimum(branches)].S2();
+    const auto& eq = branches[EquilibriumSolver::globalMinimum(branches)];
+    o.S2eq = eq.S2();
+    o.f_tilde_equilibrium = eq.distribution.fTilde(centres);
+  } else {
+    for (const double th : centres) o.f_tilde_equilibrium.push_back(std::sin(th));
   }
   o.Pe = std::abs(o.omega_tilde) / (2.0 * o.dr);
   if (o.S2eq > 1e-8 && o.U2 > 0.0) o.Pi = std::abs(o.omega_tilde) / (2.0 * o.dr * o.U2 * o.S2eq);
@@ -196,7 +204,7 @@ Observables computeObservables(SmoluchowskiProblem& problem, const std::vector<d
   Observables o;
   orderAndModel(problem, coeffs, o);
   gridObservables(problem, coeffs, profileBins, o);
-  equilibriumDiagnostics(problem, o);
+  equilibriumDiagnostics(problem, bins, o);
   CircleAverage fbar(problem.basis(), coeffs, o.order.director);
   polarDistribution(fbar, bins, o);
   projection2D(fbar, bins, o);

@@ -20,6 +20,7 @@ struct Observables {
   std::optional<double> Pi;      // |ω̃| / (2 D̃_r U2 S2eq); undefined where S2eq = 0
   double Pe = 0.0;               // |ω̃| / (2 D̃_r)
   std::vector<double> theta_deg, f_bar, f_tilde;   // polar distribution about n, bin centres
+  std::vector<double> f_tilde_equilibrium;        // the equilibrium (S2eq) f̃ at the same centres
   std::vector<double> theta2d_deg, g2d;            // 2D projection on the plane containing n (per rad)
   std::string projection_warning;                 // non-empty: g2d is NaN (quadrature failed)
   std::vector<double> profile_deg, profile_omega;  // ω̃(ϑ) from the total current
