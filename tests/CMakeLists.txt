@@ -1,6 +1,6 @@
 include(GoogleTest)
 # Tests are grouped by the part they test: tests/<part>/test_*.cpp (core, io, stats, solver,
-# dem, calibration, cli, faults, golden). Every file is one GoogleTest executable; its tests
+# dem, calibration, map, cli, faults, golden). Every file is one GoogleTest executable; its tests
 # are discovered by ctest under the name <part>.<Suite>.<Test> and carry two labels: the part
 # (`ctest -L dem`) and the speed, `fast` or `slow`.
 # granlc_cli_driver gives tests the command-line front end (runGranlc) and the command
@@ -26,6 +26,7 @@ set(GRANLC_SLOW_TESTS
     "Faults.Case05ASweepStoppedBySigtermContinuesFromTheCheckpoint"
     "GranlcBinary.SolveProgressOnlyOnATerminalAndNotQuiet"
     "JointDriveFit.*NinetyFivePercentIntervalsCoverTheTruth"
+    "MapCliTest.InterruptedMapKeepsFinishedRowsAndResumesToTheSameMap"
     "OrientationalAutocorrelation.FreeRotationalDiffusionWithinTwoPercent"
     "OrientationalAutocorrelation.JackknifeErrorMatchesReplicateScatter"
     "PlotTest.DefaultSizeIsOnePaperColumnAndPdfWorks"
@@ -55,6 +56,9 @@ foreach(src ${GRANLC_TEST_SOURCES})
                         granlc_warnings)
   if(TARGET granlc_calibration)
     target_link_libraries(${name} PRIVATE granlc_calibration)
+  endif()
+  if(TARGET granlc_map)
+    target_link_libraries(${name} PRIVATE granlc_map)
   endif()
   target_compile_definitions(${name} PRIVATE GRANLC_BINARY="$<TARGET_FILE:granlc>"
                              GRANLC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
