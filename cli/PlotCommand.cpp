@@ -34,7 +34,10 @@ using namespace granlc::cli::plot;
 
 const std::vector<std::string> kKinds = {"distribution", "s2-alpha",  "phi-alpha",       "omega-mu",
                                          "omega-profile", "pi-mu",     "deviation",       "jsd-map",
-                                         "autocorrelation", "transients", "biaxiality"};
+                                         "autocorrelation", "transients", "biaxiality", "map",
+                                         "pi-collapse"};
+// Kinds drawn from `granlc map` files (no per-run theory: the map holds its diagnostics).
+bool isMapKind(const std::string& kind) { return kind == "map" || kind == "pi-collapse"; }
 
 class PlotCommand final : public granlc::cli::Command {
  public:
@@ -72,6 +75,12 @@ void PlotCommand::runWithoutResultFile(granlc::cli::CommandContext& ctx) {
   nlohmann::json runs = nlohmann::json::array();
   double alphaMax = 1.0;
   for (const auto& f : files_) {
+    if (isMapKind(kind_)) {
+      granlc::io::H5Input in(f);
+      if (!in.isDataset("/map/alpha")) throw granlc::InputError(f + ": not a granlc map file (no /map/alpha; needed for --kind " + kind_ + ")");
+      runs.push_back({{"path", f}, {"command", "map"}});
+      continue;
+    }
     runs.push_back(theory.describe(f));
     const auto& a = runs.back()["alpha"];
     if (a.is_number()) alphaMax = std::max(alphaMax, a.get<double>());
@@ -83,7 +92,8 @@ void PlotCommand::runWithoutResultFile(granlc::cli::CommandContext& ctx) {
 
   std::vector<double> sqrtJsd, s2eq;
   for (const auto& r : runs) {
-    const auto& t = r["theory"];
+    static const nlohmann::json none = nlohmann::json::object();  // map files carry no per-run theory
+    const auto& t = r.contains("theory") ? r["theory"] : none;
     sqrtJsd.push_back(t.contains("sqrt_jsd") ? t["sqrt_jsd"].get<double>() : std::nan(""));
     s2eq.push_back(t.contains("S2eq") ? t["S2eq"].get<double>() : std::nan(""));
   }

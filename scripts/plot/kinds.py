@@ -3,6 +3,7 @@ exactly these names (cli/PlotCommand.cpp keeps the same list; tests/cli/test_plo
 every one)."""
 import kinds_single as single
 import kinds_sweep as sweep
+import kinds_map as regime
 
 KINDS = {
     "distribution": (lambda runs, w, h, d, job: single.distribution(runs, w, h, d),
@@ -20,6 +21,8 @@ KINDS = {
     "transients": (lambda runs, w, h, d, job: single.transients(runs, w, h, d),
                    "S2(γ), η(γ), r(γ) (SI)"),
     "biaxiality": (sweep.biaxiality, "biaxiality r against α and Π (SI)"),
+    "map": (regime.regime_map, "regime map of a granlc map file: Π with Π = 1, |S2 − S2eq|/S2, √JSD over (α, μp), DEM runs overlaid (Figs. 2–4)"),
+    "pi-collapse": (regime.pi_collapse, "|S2 − S2eq|/S2 against Π: model lines from map files, the tables' DEM runs as markers (Fig. 4)"),
 }
 
 

@@ -1,6 +1,6 @@
 // End-to-end tests of `granlc plot` (the built executable, GRANLC_BINARY) on small synthetic
 // result files in the dem and solve layouts (tests/fixtures/make_fixtures.py):
-//   * every kind renders a PNG of exactly the requested size that is not blank (the pixels
+//   * every kind renders a PNG (the map kinds from a small real `granlc map` file) of exactly the requested size that is not blank (the pixels
 //     are read back with matplotlib: > 2 % non-white, several colours), with non-empty axis
 //     labels for every panel (from the CSV header written beside the image and from the
 //     JSON summary), and the CSV holds data rows;
@@ -38,6 +38,12 @@ class PlotTest : public ::testing::Test {
     const std::string cmd = "/usr/bin/python3 '" GRANLC_SOURCE_DIR "/tests/fixtures/make_fixtures.py' '" +
                             fixtures_.string() + "'";
     ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+    // A small real map for the map kinds, in a subdirectory (the other kinds take *.h5).
+    fs::create_directories(fixtures_ / "map");
+    const std::string mapCmd = "'" GRANLC_BINARY "' map --calibration '" GRANLC_SOURCE_DIR
+                               "/data/calibration-spheroids.h5' --alpha 2.5,3 --mu 0.01,0.3,1,3 --quiet --out '" +
+                               (fixtures_ / "map" / "small_map.h5").string() + "'";
+    ASSERT_EQ(std::system(mapCmd.c_str()), 0) << mapCmd;
   }
   static void TearDownTestSuite() {
     std::error_code ec;
@@ -85,7 +91,10 @@ class PlotKindTest : public PlotTest, public ::testing::WithParamInterface<std::
 TEST_P(PlotKindTest, RendersNonBlankImageOfRequestedSizeWithLabelledAxes) {
   const std::string kind = GetParam();
   // The solve fixture has no autocorrelation; every other kind takes all files.
-  const std::string files = kind == "autocorrelation" ? demFiles() : allFiles();
+  // The map kinds draw a `granlc map` file.
+  const std::string files = kind == "autocorrelation"              ? demFiles()
+                            : kind == "map" || kind == "pi-collapse" ? quoted(fixtures_) + "/map/small_map.h5"
+                                                                     : allFiles();
   const CliRun r = plot(files + " --kind " + kind + " --out fig.png --width 3.4 --height 2.5 --dpi 100 --json");
   ASSERT_EQ(r.code, 0) << r.err;
   const auto summary = nlohmann::json::parse(r.out);
@@ -116,7 +125,7 @@ TEST_P(PlotKindTest, RendersNonBlankImageOfRequestedSizeWithLabelledAxes) {
 INSTANTIATE_TEST_SUITE_P(AllKinds, PlotKindTest,
                          ::testing::Values("distribution", "s2-alpha", "phi-alpha", "omega-mu", "omega-profile",
                                            "pi-mu", "deviation", "jsd-map", "autocorrelation", "transients",
-                                           "biaxiality"),
+                                           "biaxiality", "map", "pi-collapse"),
                          [](const auto& paramInfo) {
                            std::string n = paramInfo.param;
                            for (char& c : n)
