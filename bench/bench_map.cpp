@@ -7,7 +7,9 @@
 //   newton : Newton alone (no L search, no stability check) from the converged state at
 //            L = 24 … 256, α 3 μp 0.01: the cost per L
 //   map    : an N × N map over the table's α range × μp 0.001–100 on --threads threads
-// Usage: bench_map [points|newton|map|all] [--table FILE] [--repeat 3] [--grid 40] [--threads 2]
+//   point  : one calibrated point (--alpha, --mu) --repeat times (for profiling)
+// Usage: bench_map [points|newton|map|point|all] [--table FILE] [--repeat 3] [--grid 40] [--threads 2]
+//                  [--alpha A --mu M]
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -122,17 +124,21 @@ void mapGrid(const calibration::CalibrationTable& t, const std::string& path, in
 int main(int argc, char** argv) {
   std::string what = "all", table = std::string(GRANLC_SOURCE_DIR) + "/data/calibration-spheroids.h5";
   int repeat = 3, grid = 40, threads = 2;
+  double alpha = 3.0, mu = 0.01;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--table" && i + 1 < argc) table = argv[++i];
     else if (a == "--repeat" && i + 1 < argc) repeat = std::atoi(argv[++i]);
     else if (a == "--grid" && i + 1 < argc) grid = std::atoi(argv[++i]);
     else if (a == "--threads" && i + 1 < argc) threads = std::atoi(argv[++i]);
+    else if (a == "--alpha" && i + 1 < argc) alpha = std::atof(argv[++i]);
+    else if (a == "--mu" && i + 1 < argc) mu = std::atof(argv[++i]);
     else what = a;
   }
   const auto t = calibration::CalibrationTable::read(table);
   if (what == "points" || what == "all") points(t, table, repeat);
   if (what == "newton" || what == "all") newton(t, table, repeat);
   if (what == "map" || what == "all") mapGrid(t, table, grid, threads);
+  if (what == "point") timeSolve("calibrated point", calibrated(t, table, alpha, mu), repeat, 0.05);
   return 0;
 }

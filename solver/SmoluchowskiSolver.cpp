@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <array>
 #include <algorithm>
@@ -116,8 +117,10 @@ SolveResult SmoluchowskiSolver::solve() {
     // While L may still grow, stop as soon as the truncation visibly fails (tail well above
     // the tolerance) and continue at a larger L from the current state.
     if (automatic && L < config_.l_max) so.tail_abort = 10.0 * config_.tail_tol;
-    // Stability of a Newton answer is checked once, on the accepted truncation (below).
+    // Stability of a Newton answer is checked once, on the accepted truncation (below): by
+    // Arnoldi on Newton's own factorisation when its tail already meets the tolerance.
     so.check_stability = false;
+    so.stability_tail = automatic && L < config_.l_max ? config_.tail_tol : std::numeric_limits<double>::infinity();
     SteadyResult sr = SteadyStateSolver(so).run(*problem, y0);
     auto spectrum = degreeSpectrum(problem->basis(), sr.coeffs);
     const SolveAttempt att{L, problem->size(), spectrum.back(), sr.status, sr.strain,
@@ -169,7 +172,7 @@ constexpr std::array<double, 6> kSearchAngles{-45.0, -15.0, 0.0, 15.0, 45.0, 75.
 
 bool SmoluchowskiSolver::settle(SmoluchowskiProblem& problem, SteadyOptions so, SteadyResult& sr, int L) const {
   if (sr.method != "kinsol" || config_.mode == "strain") return true;
-  const StabilityReport rep = checkStability(problem, sr.coeffs);
+  const StabilityReport rep = sr.stability ? *sr.stability : checkStability(problem, sr.coeffs);
   sr.stability_growth = rep.growth;
   if (rep.stable) return true;
   so.check_stability = true;

@@ -34,6 +34,8 @@ REQUIRES = {
     "transients": [("transients/strain", "transients/S2", "transients/eta_deg"),
                    ("history/strain", "history/S2", "history/eta_deg")],
     "biaxiality": [("observables/r",)],
+    "map": [("map/alpha", "map/up/Pi")],
+    "pi-collapse": [("map/alpha", "map/up/Pi")],
 }
 
 CHECK_SCRIPT = """

@@ -187,10 +187,14 @@ const LinearizedOperator::SparseMatrix& LinearizedOperator::assemble() {
   const auto N = static_cast<Eigen::Index>(n_);
   A_.resize(N, N);
   A_.setFromTriplets(trip.begin(), trip.end());
-  double maxAbs = 0.0;
-  for (Eigen::Index k = 0; k < A_.nonZeros(); ++k) maxAbs = std::max(maxAbs, std::abs(A_.valuePtr()[k]));
-  const double tol = options_.drop_tolerance * maxAbs;
-  A_.prune([tol](Eigen::Index, Eigen::Index, double v) { return std::abs(v) > tol; });
+  // Without a drop tolerance the pattern is the structural one (exact zeros kept), the same
+  // at every state: the sparse LU's symbolic analysis is then done once per truncation.
+  if (options_.drop_tolerance > 0.0) {
+    double maxAbs = 0.0;
+    for (Eigen::Index k = 0; k < A_.nonZeros(); ++k) maxAbs = std::max(maxAbs, std::abs(A_.valuePtr()[k]));
+    const double tol = options_.drop_tolerance * maxAbs;
+    A_.prune([tol](Eigen::Index, Eigen::Index, double v) { return std::abs(v) > tol; });
+  }
   A_.makeCompressed();
   return A_;
 }

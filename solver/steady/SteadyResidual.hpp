@@ -28,6 +28,9 @@ class SteadyResidual : public NonlinearProblem {
   void precSetup(const double* y) override;
   void precSolve(const double* r, double* z) override;
   long evaluations() const { return evaluations_; }
+  // The sparse preconditioner (nullptr with the diagonal one) and the pinned rows.
+  SmoluchowskiPreconditioner* sparse() { return sparse_.get(); }
+  const std::vector<std::size_t>& pinned() const { return pinned_; }
 
  private:
   SmoluchowskiProblem& problem_;

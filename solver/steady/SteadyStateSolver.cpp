@@ -5,7 +5,9 @@
 
 #include "stats/NematicTensor.hpp"
 #include "solver/steady/StabilityCheck.hpp"
+#include "solver/steady/SparsePreconditioner.hpp"
 #include "solver/steady/SteadyResidual.hpp"
+#include "solver/observe/Observables.hpp"
 
 namespace granlc::solver {
 
@@ -216,7 +218,7 @@ SteadyResult SteadyStateSolver::runFallback(SmoluchowskiProblem& problem, const 
 bool SteadyStateSolver::acceptable(SmoluchowskiProblem& problem, const std::vector<double>& y,
                                    SteadyResult& out, StabilityReport* report) const {
   if (!options_.check_stability) return true;
-  StabilityReport rep = checkStability(problem, y);
+  StabilityReport rep = out.stability && out.coeffs == y ? *out.stability : checkStability(problem, y);
   out.stability_growth = rep.growth;
   if (!rep.stable) ++out.rejected_unstable;
   const bool stable = rep.stable;
@@ -248,6 +250,15 @@ bool SteadyStateSolver::solveKinsol(SmoluchowskiProblem& problem, std::vector<do
   if (!(out.residual <= options_.steady_tol)) return false;
   out.coeffs = y;
   out.status = SteadyStatus::Steady;
+  SmoluchowskiPreconditioner* pc = residual.sparse();
+  if (options_.stability_tail >= 0.0 && pc != nullptr && residual.pinned().empty() &&
+      degreeSpectrum(problem.basis(), y).back() <= options_.stability_tail) {
+    // The Jacobian at the answer, factorised with the pattern Newton analysed, then a few
+    // shift-invert Arnoldi steps (StabilityCheck.hpp): no second factorisation.
+    pc->setupSteady(y.data(), {});
+    StabilityReport rep = arnoldiStability([pc](const double* r, double* z) { pc->solve(r, z); }, y.size());
+    if (rep.converged > 0) out.stability = std::move(rep);
+  }
   return true;
 }
 

@@ -7,6 +7,7 @@
 // Director motion is watched while integrating: a director that keeps rotating is reported as
 // "tumbling", one that oscillates as "wagging", each with its period in strain, instead of a
 // false steady state.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -36,6 +37,10 @@ struct SteadyOptions {
   double escape_kick = 1e-2;        // leaving an unstable stationary state y*: start from
                                     // y* + escape_kick ‖y*‖ v (v its unstable direction)
   int escape_attempts = 3;          // unstable answers left this way before giving up on them
+  double stability_tail = -1.0;     // >= 0: when Newton converges to a state whose tail is at most
+                                    // this, its stability is judged at once by shift-invert
+                                    // Arnoldi on the sparse factorisation Newton holds
+                                    // (arnoldiStability; SteadyResult::stability)
   bool pin_director = true;         // KINSOL with J̃ = 0: fix the director (rotations are null modes)
   double sample_strain = 0.05;      // spacing of the (γ, S2, η) history
   double tail_abort = 0.0;          // > 0: stop with SteadyStatus::UnderResolved as soon as the
@@ -53,6 +58,7 @@ struct SteadyResult {
   CvodeStats cvode;
   KinsolResult kinsol;
   long rhs_evals = 0;          // all right-hand-side evaluations (CVODE + KINSOL + checks)
+  std::optional<StabilityReport> stability;  // Newton's answer judged as it converged (stability_tail)
   double stability_growth = 0.0;  // KINSOL answers: max |Cayley eigenvalue| (> 1 unstable); 0 = not checked
   int rejected_unstable = 0;      // KINSOL answers rejected as linearly unstable
   std::vector<double> history_strain, history_S2, history_eta;

@@ -32,8 +32,11 @@
 #include "solver/model/SmoluchowskiProblem.hpp"
 #include "solver/SmoluchowskiSolver.hpp"
 #include "solver/SolveConfig.hpp"
+#include "tests/support/DenseSpectrum.hpp"
 
 using namespace granlc::solver;
+
+using granlc::testsupport::rightmostEigenvalue;
 
 namespace {
 
@@ -165,29 +168,6 @@ Extrema extrema(const std::vector<double>& g, const std::vector<double>& e, doub
     }
   }
   return x;
-}
-
-// Largest real part of the spectrum of the Jacobian of rhs at y, by central differences,
-// on the subspace of fixed f_00 (the f_00 equation is identically zero). Negative: y is a
-// linearly stable steady state; positive: an unstable one (a saddle the dynamics leave).
-double rightmostEigenvalue(SmoluchowskiProblem& p, const std::vector<double>& y) {
-  const std::size_t n = p.size();
-  const double h = 1e-7;
-  Eigen::MatrixXd A(static_cast<Eigen::Index>(n - 1), static_cast<Eigen::Index>(n - 1));
-  std::vector<double> yp = y, ym = y, fp(n), fm(n);
-  for (std::size_t k = 1; k < n; ++k) {
-    yp[k] = y[k] + h;
-    ym[k] = y[k] - h;
-    p.rhs(0.0, yp.data(), fp.data());
-    p.rhs(0.0, ym.data(), fm.data());
-    yp[k] = ym[k] = y[k];
-    for (std::size_t i = 1; i < n; ++i)
-      A(static_cast<Eigen::Index>(i - 1), static_cast<Eigen::Index>(k - 1)) = (fp[i] - fm[i]) / (2.0 * h);
-  }
-  const Eigen::VectorXcd ev = A.eigenvalues();
-  double m = -INFINITY;
-  for (Eigen::Index i = 0; i < ev.size(); ++i) m = std::max(m, ev(i).real());
-  return m;
 }
 
 }  // namespace
