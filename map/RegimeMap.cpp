@@ -142,7 +142,8 @@ void RegimeMap::classify(MapPoint& p) const {
     p.state = "failed";
   } else if (p.down.solved && p.down.status == "steady" &&
              (std::abs(p.down.S2 - u.S2) > config_.branch_tol ||
-              std::abs(p.down.eta_deg - u.eta_deg) > 100.0 * config_.branch_tol)) {
+              std::abs(std::remainder(p.down.eta_deg - u.eta_deg, 180.0)) > 100.0 * config_.branch_tol)) {
+    // (η is a director angle: defined modulo 180°.)
     p.state = "multistable";
   } else {
     p.state = u.S2 < kIsotropicS2 ? "isotropic" : "steady";

@@ -28,6 +28,7 @@ set(GRANLC_SLOW_TESTS
     "JointDriveFit.*NinetyFivePercentIntervalsCoverTheTruth"
     "MapCliTest.InterruptedMapKeepsFinishedRowsAndResumesToTheSameMap"
     "OrientationalAutocorrelation.FreeRotationalDiffusionWithinTwoPercent"
+    "RegimeMap.ContinuationAcrossABistableRegionFindsBothBranches"
     "OrientationalAutocorrelation.JackknifeErrorMatchesReplicateScatter"
     "PlotTest.DefaultSizeIsOnePaperColumnAndPdfWorks"
     "RealDemRunTest.*"

@@ -4,6 +4,11 @@
 //     (S2 to 1e-8), so continuation changes the cost, not the answer;
 //   * Π is the paper's (the table's grains' ω̃), recomputed here by hand from the point's
 //     D̃_r, U2 and S2eq, and Π_axis uses the model's axis rotation;
+//   * continuation across the isotropic–nematic coexistence window of a near-equilibrium
+//     model (a synthetic table: tiny drive, φ rising with μp through the window) finds both
+//     branches: the upward sweep stays paranematic, the downward one nematic, only where the
+//     Maier–Saupe / Parsons–Lee theory has both states stable (the drive, a weak ordering
+//     field, ends the paranematic branch at a fold before U2 = 5: the window is narrower);
 //   * a map stopped after its first row, written and read back as a partial file, resumes
 //     without solving the finished row again and ends equal to an uninterrupted map.
 #include <gtest/gtest.h>
@@ -20,6 +25,8 @@
 #include "map/MapAxis.hpp"
 #include "map/MapFile.hpp"
 #include "map/RegimeMap.hpp"
+#include "solver/equilibrium/EquilibriumSolver.hpp"
+#include "solver/model/ExcludedVolumeKernel.hpp"
 #include "solver/SmoluchowskiSolver.hpp"
 
 using namespace granlc::map;
@@ -113,6 +120,60 @@ TEST(RegimeMap, PointsEqualStandAloneSolvesAndPiIsThePapers) {
   }
   // The grains' rotation exceeds the axis rotation in the gearing regime (log rolling).
   EXPECT_GT(pts.back().omega_grains, pts.back().up.omega_axis);
+}
+
+// One aspect ratio (α = 3), a drive ω_z/γ̇ = 10⁻³ sin 2ϑ much slower than diffusion
+// (D̃_r ≈ 0.05, tube model C_D = 1, ν = 1), φ from 0.50 (μp → 0) to 0.58 (μp → ∞) through
+// the switch S = μp/(μp + 1): the steric strength U2 crosses the coexistence window
+// (U2 ≈ 4.5–5, φ ≈ 0.525–0.545 at α = 3) near μp ≈ 1.
+granlc::calibration::CalibrationTable bistableTable() {
+  granlc::calibration::CalibrationTable t;
+  t.shape = "spheroid";
+  granlc::calibration::AspectRatioCalibration e;
+  e.alpha = 3.0;
+  e.muT.value = 1.0;
+  e.k.value = 1.0;
+  e.omega0.value = e.omegaInf.value = 1e-3;
+  for (const auto& n : granlc::calibration::CalibrationTable::coefficientNames()) e.low[n] = e.high[n] = {};
+  e.low["s2"].value = e.high["s2"].value = 1e-3;
+  e.low["cd"].value = e.high["cd"].value = 1.0;
+  e.low["nu"].value = e.high["nu"].value = 1.0;
+  t.entries = {e};
+  t.phiTable = {{3.0, 1e-4, 0.50, 0.0}, {3.0, 1e4, 0.58, 0.0}};
+  return t;
+}
+
+TEST(RegimeMap, ContinuationAcrossABistableRegionFindsBothBranches) {
+  MapConfig c;
+  c.calibration = "(synthetic bistable table)";
+  c.alpha = "3";
+  c.mu = "0.1:10:15";
+  const RegimeMap map(c, bistableTable());
+  std::vector<char> done;
+  std::vector<MapPoint> pts;
+  ASSERT_TRUE(map.run(done, pts, {}, {}));
+  int multistable = 0;
+  for (const MapPoint& p : pts) {
+    const auto U = granlc::solver::ExcludedVolumeKernel(granlc::solver::KernelKind::SpheroidBernePechukas, 3.0, 8)
+                       .stericStrengths(p.phi);
+    const auto branches = granlc::solver::EquilibriumSolver::solve(U);
+    int stable = 0;
+    for (const auto& b : branches) stable += b.stable ? 1 : 0;
+    std::printf("[ bistable ] mu %.3f phi %.4f U2 %.3f: up S2 %.4f eta %.2f, down S2 %.4f eta %.2f, %s; "
+                "equilibrium: %d stable branch(es)\n",
+                p.mu, p.phi, U[2], p.up.S2, p.up.eta_deg, p.down.S2, p.down.eta_deg, p.state.c_str(), stable);
+    ASSERT_EQ(p.up.status, "steady");
+    ASSERT_EQ(p.down.status, "steady");
+    if (p.state == "multistable") {
+      ++multistable;
+      EXPECT_EQ(stable, 2) << "multistable where the equilibrium theory has one stable state";
+      EXPECT_LT(p.up.S2, 0.1);    // the upward sweep is still paranematic (ordered by the drive only)
+      EXPECT_GT(p.down.S2, 0.4);  // the downward one still nematic
+    } else if (stable == 1) {
+      EXPECT_NEAR(p.up.S2, p.down.S2, 1e-6);
+    }
+  }
+  EXPECT_GE(multistable, 2);
 }
 
 TEST(RegimeMap, AStoppedMapResumesWithoutRecomputingFinishedRows) {
