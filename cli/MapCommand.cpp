@@ -84,7 +84,10 @@ void MapCommand::run(granlc::cli::RunContext& ctx) {
       out.commit();
     }
     const std::string text = fmt::format("(alpha = {:.4g} done)", map.alphas()[row]);
-    if (progress.enabled()) progress.update("map: rows", finished, map.rows(), text);
+    // The time left from the rows solved in this run (resumed rows cost nothing).
+    const double left = progress.elapsedSeconds() / static_cast<double>(finished - before) *
+                        static_cast<double>(map.rows() - finished);
+    if (progress.enabled()) progress.update("map: rows", finished, map.rows(), text, left);
     else if (!ctx.quiet) ctx.log << fmt::format("  map: row {}/{} {}\n", finished, map.rows(), text);
   };
   const bool complete = map.run(rowDone, points, onRow, [] { return granlc::cli::StopSignals::received() != 0; });
