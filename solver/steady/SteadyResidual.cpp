@@ -32,6 +32,7 @@ void SteadyResidual::residual(const double* y, double* F) {
 }
 
 void SteadyResidual::precSetup(const double* y) {
+  lastSetup_.assign(y, y + problem_.size());
   if (sparse_) {
     sparse_->setupSteady(y, pinned_);
     return;

@@ -31,12 +31,15 @@ class SteadyResidual : public NonlinearProblem {
   // The sparse preconditioner (nullptr with the diagonal one) and the pinned rows.
   SmoluchowskiPreconditioner* sparse() { return sparse_.get(); }
   const std::vector<std::size_t>& pinned() const { return pinned_; }
+  // The state of the last precSetup (the one the sparse factorisation belongs to).
+  const std::vector<double>& lastSetupState() const { return lastSetup_; }
 
  private:
   SmoluchowskiProblem& problem_;
   std::vector<std::size_t> pinned_;
   std::vector<double> pinValue_;
   std::vector<double> diag_;
+  std::vector<double> lastSetup_;
   long evaluations_ = 0;
   std::unique_ptr<SmoluchowskiPreconditioner> sparse_;
 };

@@ -72,6 +72,32 @@ bool wagging(const SteadyResult& r, double& period) {
   period = (peakStrain.back() - peakStrain.front()) / static_cast<double>(peakStrain.size() - 1);
   return true;
 }
+// The stability of Newton's answer y from the sparse factorisation pc holds (StabilityCheck.hpp,
+// arnoldiStability). That factorisation belongs to the state of Newton's last set-up; it is
+// used as it is when that state lies within kReuseDistance (relative, 2-norm) of y and the
+// verdict is not marginal (|rate| ≥ kMarginalRate); otherwise the Jacobian is refactorised
+// at y first (the symbolic analysis is Newton's). nullopt without a converged verdict.
+constexpr double kReuseDistance = 1e-6;
+constexpr double kMarginalRate = 1e-4;
+
+std::optional<StabilityReport> judgeStability(SmoluchowskiPreconditioner& pc, const std::vector<double>& setupState,
+                                              const std::vector<double>& y) {
+  auto arnoldi = [&pc, &y] {
+    return arnoldiStability([&pc](const double* r, double* z) { pc.solve(r, z); }, y.size());
+  };
+  double d = setupState.size() == y.size() ? 0.0 : INFINITY;
+  for (std::size_t i = 0; i < setupState.size() && setupState.size() == y.size(); ++i)
+    d += (y[i] - setupState[i]) * (y[i] - setupState[i]);
+  if (std::sqrt(d) <= kReuseDistance * norm2(y)) {
+    StabilityReport rep = arnoldi();
+    if (rep.converged > 0 && std::abs(rep.rate) >= kMarginalRate) return rep;
+  }
+  pc.setupSteady(y.data(), {});
+  StabilityReport rep = arnoldi();
+  if (rep.converged > 0) return rep;
+  return std::nullopt;
+}
+
 // Puts the history of an earlier stage (before) in front of r's.
 void prependHistory(SteadyResult& r, const SteadyResult& before) {
   r.history_strain.insert(r.history_strain.begin(), before.history_strain.begin(), before.history_strain.end());
@@ -253,11 +279,7 @@ bool SteadyStateSolver::solveKinsol(SmoluchowskiProblem& problem, std::vector<do
   SmoluchowskiPreconditioner* pc = residual.sparse();
   if (options_.stability_tail >= 0.0 && pc != nullptr && residual.pinned().empty() &&
       degreeSpectrum(problem.basis(), y).back() <= options_.stability_tail) {
-    // The Jacobian at the answer, factorised with the pattern Newton analysed, then a few
-    // shift-invert Arnoldi steps (StabilityCheck.hpp): no second factorisation.
-    pc->setupSteady(y.data(), {});
-    StabilityReport rep = arnoldiStability([pc](const double* r, double* z) { pc->solve(r, z); }, y.size());
-    if (rep.converged > 0) out.stability = std::move(rep);
+    out.stability = judgeStability(*pc, residual.lastSetupState(), y);
   }
   return true;
 }
