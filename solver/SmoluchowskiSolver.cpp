@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <Eigen/Dense>
+
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -20,15 +22,25 @@ double seconds(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-// From the decay of the spectrum over its upper half, the L at which it reaches tol.
+// From the decay of the spectrum over its upper half, the L at which it reaches tol. The
+// spectrum of a peaked f decays faster than exponentially (a peak of width w has
+// coefficients ∝ exp(−l² w²/2)), so log spectrum is fitted by a quadratic in l over the
+// upper half and extrapolated to log tol; where the fit does not curve downward, by its
+// straight-line slope (which overestimates the L needed for a Gaussian-like decay).
 int estimateL(const std::vector<double>& spectrum, int L, double tol, int lmax) {
   const std::size_t n = spectrum.size();
   const std::size_t from = n / 2;
+  Eigen::Matrix3d M = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d v = Eigen::Vector3d::Zero();
   double sx = 0, sy = 0, sxx = 0, sxy = 0;
   int cnt = 0;
+  const double x0 = 2.0 * static_cast<double>(n - 1);  // degree of the last coefficient
   for (std::size_t i = from; i < n; ++i) {
     if (!(spectrum[i] > 0.0)) continue;
-    const double x = 2.0 * static_cast<double>(i), yv = std::log(spectrum[i]);
+    const double x = 2.0 * static_cast<double>(i) - x0, yv = std::log(spectrum[i]);
+    const Eigen::Vector3d phi(1.0, x, x * x);
+    M += phi * phi.transpose();
+    v += phi * yv;
     sx += x; sy += yv; sxx += x * x; sxy += x * yv; ++cnt;
   }
   int next = L + 16;
@@ -36,11 +48,15 @@ int estimateL(const std::vector<double>& spectrum, int L, double tol, int lmax) 
     // Not yet decaying: the spectrum says little about the L needed; grow geometrically.
     next = static_cast<int>(std::ceil(1.5 * L));
   } else if (cnt >= 3) {
+    const double drop = std::log(tol) - std::log(spectrum.back());  // < 0: still to fall
     const double slope = (cnt * sxy - sx * sy) / (cnt * sxx - sx * sx);
-    if (slope < 0.0) {
-      const double need = (std::log(tol) - std::log(spectrum.back())) / slope;  // extra degrees
-      next = L + static_cast<int>(std::ceil(1.15 * need)) + 4;
+    double need = slope < 0.0 ? drop / slope : 16.0;  // extra degrees, straight line
+    if (cnt >= 4) {
+      const Eigen::Vector3d c = M.ldlt().solve(v);  // log s ≈ c0 + c1 x + c2 x², x = l − L
+      const double disc = c(1) * c(1) + 4.0 * c(2) * drop;
+      if (c(2) < 0.0 && c(1) < 0.0 && disc >= 0.0) need = std::min(need, (-c(1) - std::sqrt(disc)) / (2.0 * c(2)));
     }
+    next = L + static_cast<int>(std::ceil(1.1 * need)) + 2;
   }
   next = std::max(next, L + 8);
   next += next % 2;
