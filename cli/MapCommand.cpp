@@ -93,6 +93,11 @@ void MapCommand::run(granlc::cli::RunContext& ctx) {
   const bool complete = map.run(rowDone, points, onRow, [] { return granlc::cli::StopSignals::received() != 0; });
   progress.finish();
   if (!complete) {
+    if (finished == 0) {
+      throw granlc::cli::Interrupted(fmt::format("stopped by signal before the first of {} rows was finished; nothing "
+                                                 "was saved",
+                                                 map.rows()));
+    }
     throw granlc::cli::Interrupted(fmt::format(
         "stopped by signal after {} of {} rows ({} in this run); finished rows are in {}; rerun the same command to continue",
         finished, map.rows(), finished - before, partial));

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <functional>
+#include <sstream>
 
 #include "core/Error.hpp"
 #include "io/H5Input.hpp"
@@ -51,6 +52,28 @@ const std::vector<BranchField>& branchFields() {
       {"Pe", &MapBranch::Pe},       {"relative_deviation", &MapBranch::relative_deviation},
       {"sqrt_jsd", &MapBranch::sqrt_jsd}, {"seconds", &MapBranch::seconds}};
   return f;
+}
+// The reasons of /map/failures ("alpha mu branch: reason" lines, as writeMap writes them)
+// back onto their points.
+void restoreFailures(const std::string& text, const RegimeMap& map, std::vector<MapPoint>& points) {
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) {
+    std::istringstream head(line);
+    double a = NAN, m = NAN;
+    std::string branch;
+    if (!(head >> a >> m >> branch) || branch.empty() || branch.back() != ':') continue;
+    branch.pop_back();
+    std::string reason;
+    std::getline(head, reason);
+    if (!reason.empty() && reason.front() == ' ') reason.erase(0, 1);
+    auto near = [](double x, double y) { return std::abs(x - y) <= 1e-9 * std::max(1.0, std::abs(y)); };
+    for (std::size_t i = 0; i < map.rows(); ++i)
+      for (std::size_t j = 0; j < map.columns(); ++j)
+        if (near(a, map.alphas()[i]) && near(m, map.mus()[j])) {
+          MapPoint& p = points[i * map.columns() + j];
+          (branch == "down" ? p.down : p.up).failure = reason;
+        }
+  }
 }
 }  // namespace
 
@@ -156,6 +179,7 @@ PartialMap readPartialMap(const std::string& path, const RegimeMap& map) {
     }
   }
   for (std::size_t i = 0; i < na && i < done.size(); ++i) pm.rowDone[i] = done[i] != 0 ? 1 : 0;
+  restoreFailures(in.readString(kRoot + "/failures"), map, pm.points);
   return pm;
 }
 

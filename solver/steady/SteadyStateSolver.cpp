@@ -134,8 +134,9 @@ SteadyResult SteadyStateSolver::run(SmoluchowskiProblem& problem, const std::vec
         return direct;
       }
       // A saddle: leave it along its unstable direction rather than restart from y0. With
-      // J̃ = 0 the rotations of the director are neutral modes that the check cannot tell
-      // from a weak instability: there the fallback restarts from y0 (see below).
+      // J̃ = 0 the rotations of the director are neutral modes (rate 0 to round-off), and a
+      // kick along a direction near them would only turn the director: there the fallback
+      // restarts from y0 (see below).
       if (problem.model().drive.isZero()) return runFallback(problem, y0, direct.rejected_unstable);
       SteadyResult out = leave(problem, y, rep, direct.rejected_unstable, 0, options_.strain_offset);
       out.rhs_evals += direct.rhs_evals;
