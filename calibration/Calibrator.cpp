@@ -55,7 +55,7 @@ solver::SolveConfig modelAtRun(const RunSummary& r, const CalibrationTable& t, c
   m.tail_tol = o.tailTol;
   m.l_max = lMax;
   m.initial_angle = std::clamp(r.eta_deg, -89.0, 89.0);
-  t.apply(m, true);
+  t.apply(m, true, true);  // the run's own director, not the table's interpolation
   return m;
 }
 

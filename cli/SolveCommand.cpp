@@ -187,6 +187,7 @@ void SolveCommand::applyCalibration(granlc::cli::RunContext& ctx) {
   const bool phiGiven = app_ != nullptr && app_->get_option("--phi")->count() > 0;
   const bool angleGiven = app_ != nullptr && app_->get_option("--initial-angle")->count() > 0;
   table.apply(config_, phiGiven, angleGiven);
+  const bool angleFromTable = !angleGiven && config_.initial == "nematic" && std::isfinite(table.directorAt(config_.alpha, config_.mu));
   closures_ = "calibrated";
   const std::string g = "/calibration_source";
   ctx.out.attribute(g, "file", config_.calibration);
@@ -194,7 +195,7 @@ void SolveCommand::applyCalibration(granlc::cli::RunContext& ctx) {
   ctx.out.attribute(g, "shape", table.shape);
   ctx.out.attribute(g, "alpha_range", std::vector<double>{table.alphaMin(), table.alphaMax()});
   ctx.out.attribute(g, "phi_from_table", static_cast<std::int64_t>(phiGiven ? 0 : 1));
-  ctx.out.attribute(g, "initial_angle_from_table", static_cast<std::int64_t>(angleGiven ? 0 : 1));
+  ctx.out.attribute(g, "initial_angle_from_table", static_cast<std::int64_t>(angleFromTable ? 1 : 0));
   std::string runs;
   for (const auto& r : table.runs) runs += r.path + "\n";
   ctx.out.attribute(g, "runs", runs);

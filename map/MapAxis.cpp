@@ -39,7 +39,9 @@ std::vector<double> parseAxis(const std::string& text, Spacing spacing, const st
     if (parts.size() != 3) throw ParameterError(parameter, "\"lo:hi:n\" (three fields)", "\"" + text + "\"");
     const double lo = number(parts[0], parameter, text), hi = number(parts[1], parameter, text);
     const double nd = number(parts[2], parameter, text);
-    if (!(nd >= 1.0) || nd != std::floor(nd)) throw ParameterError(parameter, "a point count n >= 1", parts[2]);
+    if (!(nd >= 1.0) || nd != std::floor(nd) || nd > kMaxAxisPoints) {
+      throw ParameterError(parameter, "a point count n in [1, " + std::to_string(kMaxAxisPoints) + "]", parts[2]);
+    }
     const int n = static_cast<int>(nd);
     if (hi < lo) throw ParameterError(parameter, "lo <= hi (an increasing range)", "\"" + text + "\" (reversed)");
     if (n == 1 && hi != lo) throw ParameterError(parameter, "lo = hi when n = 1", "\"" + text + "\"");
@@ -56,7 +58,11 @@ std::vector<double> parseAxis(const std::string& text, Spacing spacing, const st
     v.back() = hi;
     return v;
   }
-  for (const auto& item : split(text, ',')) v.push_back(number(item, parameter, text));
+  const auto items = split(text, ',');
+  if (items.size() > static_cast<std::size_t>(kMaxAxisPoints)) {
+    throw ParameterError(parameter, "at most " + std::to_string(kMaxAxisPoints) + " values", std::to_string(items.size()));
+  }
+  for (const auto& item : items) v.push_back(number(item, parameter, text));
   for (std::size_t i = 1; i < v.size(); ++i) {
     if (!(v[i] > v[i - 1])) throw ParameterError(parameter, "a strictly increasing list", "\"" + text + "\"");
   }

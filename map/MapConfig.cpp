@@ -16,8 +16,9 @@ void MapConfig::describe(ParameterSet& ps) {
   ps.add("branch-tol", branch_tol, "1", "up and down branches differ when |dS2| > branch-tol or |d eta| > 100 branch-tol deg",
          Range::open(0.0, 1.0));
   ps.add("tail-tol", tail_tol, "1", "per point: max |f_LM| / f_00 accepted at l = L", Range::open(0.0, 1.0));
-  ps.add("l-start", l_start, "1", "per point: first L of the automatic search at a row's first point", Range::closed(4, 512));
-  ps.add("l-max", l_max, "1", "per point: largest L", Range::closed(4, 512));
+  ps.add("l-start", l_start, "1", "per point: first L of the automatic search at a row's first point", Range::closed(4, 512))
+      .even_only = true;
+  ps.add("l-max", l_max, "1", "per point: largest L", Range::closed(4, 512)).even_only = true;
   ps.add("max-strain", max_strain, "strain", "per point: largest strain of time integration", Range::positive());
   ps.add("bins", bins, "1", "polar-angle bins of f~(theta) for sqrt(JSD)", Range::closed(2, 10000));
 }

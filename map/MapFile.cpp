@@ -10,6 +10,7 @@
 #include "core/Error.hpp"
 #include "io/H5Input.hpp"
 #include "io/H5Output.hpp"
+#include "map/MapConfig.hpp"
 #include "map/RegimeMap.hpp"
 
 namespace granlc::map {
@@ -53,6 +54,15 @@ const std::vector<BranchField>& branchFields() {
       {"sqrt_jsd", &MapBranch::sqrt_jsd}, {"seconds", &MapBranch::seconds}};
   return f;
 }
+// The settings a map's values depend on, as one text (/map@settings): a partial map is
+// resumed only under the same ones.
+std::string settingsText(const MapConfig& c) {
+  return fmt::format("calibration={} shape={} sweep-down={} branch-tol={} tail-tol={} l-start={} l-max={} max-strain={} "
+                     "bins={}",
+                     c.calibration, c.shape, c.sweep_down ? "true" : "false", c.branch_tol, c.tail_tol, c.l_start,
+                     c.l_max, c.max_strain, c.bins);
+}
+
 // The reasons of /map/failures ("alpha mu branch: reason" lines, as writeMap writes them)
 // back onto their points.
 void restoreFailures(const std::string& text, const RegimeMap& map, std::vector<MapPoint>& points) {
@@ -83,6 +93,7 @@ void writeMap(io::H5Output& out, const RegimeMap& map, const std::vector<MapPoin
   const std::vector<std::size_t> dims{na, nm};
   out.write(kRoot + "/alpha", map.alphas());
   out.write(kRoot + "/mu", map.mus());
+  out.attribute(kRoot, "settings", settingsText(map.config()));
   std::vector<std::int64_t> done(rowDone.begin(), rowDone.end());
   done.resize(na, 0);
   out.write(kRoot + "/row_done", done);
@@ -147,7 +158,26 @@ PartialMap readPartialMap(const std::string& path, const RegimeMap& map) {
   if (!same(alpha, map.alphas()) || !same(mu, map.mus())) {
     throw InputError(path + ": a partial map of another grid (remove it to start afresh)");
   }
+  const std::string settings = in.hasAttribute(kRoot, "settings") ? in.attributeString(kRoot, "settings") : "";
+  if (settings != settingsText(map.config())) {
+    throw InputError(path + ": a partial map made with other settings (" + settings + "; now " +
+                     settingsText(map.config()) + "): remove it to start afresh");
+  }
   const std::size_t na = map.rows(), nm = map.columns();
+  // Every array must have its grid's size (a damaged or foreign file is refused, never read
+  // out of bounds).
+  auto sized = [&](const std::string& name, std::size_t n) {
+    if (in.dims(name) != std::vector<std::size_t>{n} && in.dims(name) != std::vector<std::size_t>{na, nm}) {
+      throw InputError(path + ": " + name + " does not have the grid's " + std::to_string(n) + " values");
+    }
+  };
+  sized(kRoot + "/row_done", na);
+  for (const char* d : {"/phi", "/omega_tilde", "/state"}) sized(kRoot + d, na * nm);
+  for (const char* b : {"/up/", "/down/"}) {
+    for (const auto& f : branchFields()) sized(kRoot + b + f.name, na * nm);
+    sized(kRoot + b + "L", na * nm);
+    sized(kRoot + b + "status", na * nm);
+  }
   PartialMap pm;
   pm.points.resize(na * nm);
   const auto done = in.readInts(kRoot + "/row_done");

@@ -137,9 +137,11 @@ void RegimeMap::classify(MapPoint& p) const {
   if (!u.solved) {
     p.state = "failed";
   } else if (u.status == "tumbling" || u.status == "wagging") {
-    p.state = u.status;
+    p.state = p.down.solved && p.down.status == "steady" ? "multistable" : u.status;
   } else if (u.status != "steady") {
     p.state = "failed";
+  } else if (p.down.solved && p.down.status != "steady" && p.down.status != "failed") {
+    p.state = "multistable";  // steady going up, tumbling or wagging coming down
   } else if (p.down.solved && p.down.status == "steady" &&
              (std::abs(p.down.S2 - u.S2) > config_.branch_tol ||
               std::abs(std::remainder(p.down.eta_deg - u.eta_deg, 180.0)) > 100.0 * config_.branch_tol)) {
@@ -193,27 +195,43 @@ bool RegimeMap::run(std::vector<char>& rowDone, std::vector<MapPoint>& points, c
   for (std::size_t i = 0; i < rows(); ++i)
     if (!rowDone[i]) todo.push_back(i);
   std::atomic<std::size_t> next{0};
+  std::atomic<bool> abort{false};  // a worker failed: the others stop between points too
   std::mutex mu;
   std::exception_ptr failure;
+  const Stop stopOrAbort = [&] { return abort.load() || (stop && stop()); };
   auto worker = [&] {
     try {
       for (std::size_t k = next++; k < todo.size(); k = next++) {
         const std::size_t row = todo[k];
-        if (!solveRow(row, points, stop)) return;
+        if (!solveRow(row, points, stopOrAbort)) return;
         std::lock_guard<std::mutex> lock(mu);
         rowDone[row] = 1;
         if (onRow) onRow(row);
       }
     } catch (...) {
+      abort = true;
       std::lock_guard<std::mutex> lock(mu);
       if (!failure) failure = std::current_exception();
     }
   };
   const int nThreads = std::max(1, std::min<int>(config_.threads, static_cast<int>(todo.size())));
-  std::vector<std::thread> pool;
-  for (int t = 1; t < nThreads; ++t) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
+  {
+    std::vector<std::thread> pool;
+    struct Joiner {  // joins the started workers however this block is left
+      std::vector<std::thread>& threads;
+      ~Joiner() {
+        for (auto& t : threads)
+          if (t.joinable()) t.join();
+      }
+    } joiner{pool};
+    try {
+      for (int t = 1; t < nThreads; ++t) pool.emplace_back(worker);
+    } catch (...) {
+      abort = true;
+      throw;
+    }
+    worker();
+  }
   if (failure) std::rethrow_exception(failure);
   return std::all_of(rowDone.begin(), rowDone.end(), [](char d) { return d != 0; });
 }

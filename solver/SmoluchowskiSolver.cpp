@@ -56,6 +56,7 @@ int estimateL(const std::vector<double>& spectrum, int L, double tol, int lmax) 
       const double disc = c(1) * c(1) + 4.0 * c(2) * drop;
       if (c(2) < 0.0 && c(1) < 0.0 && disc >= 0.0) need = std::min(need, (-c(1) - std::sqrt(disc)) / (2.0 * c(2)));
     }
+    need = std::min(need, static_cast<double>(lmax));  // a nearly flat spectrum: no overflow
     next = L + static_cast<int>(std::ceil(1.1 * need)) + 2;
   }
   next = std::max(next, L + 8);
@@ -187,7 +188,11 @@ constexpr std::array<double, 6> kSearchAngles{-45.0, -15.0, 0.0, 15.0, 45.0, 75.
 }  // namespace
 
 bool SmoluchowskiSolver::settle(SmoluchowskiProblem& problem, SteadyOptions so, SteadyResult& sr, int L) const {
-  if (sr.method != "kinsol" || config_.mode == "strain") return true;
+  if (config_.mode == "strain" || sr.status != SteadyStatus::Steady) return true;
+  // A state reached by time integration can be a saddle too (a start with no component
+  // along its unstable direction, kept so by a symmetry of the flow) — except with J̃ = 0,
+  // where Eq. 1 is a gradient flow whose integration settles on minima.
+  if (sr.method != "kinsol" && problem.model().drive.isZero()) return true;
   const StabilityReport rep = sr.stability ? *sr.stability : checkStability(problem, sr.coeffs);
   sr.stability_growth = rep.growth;
   if (rep.stable) return true;

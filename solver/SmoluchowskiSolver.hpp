@@ -54,7 +54,8 @@ class SmoluchowskiSolver {
   SteadyOptions steadyOptions() const;
   // One truncation's attempt into res (attempts, totals) and the progress line.
   void recordAttempt(const SolveAttempt& att, SolveResult& res) const;
-  // A Newton answer sr at truncation L must be linearly stable: if it is a saddle, sr
+  // A steady answer sr at truncation L (Newton's, or time integration's unless J̃ = 0) must
+  // be linearly stable: if it is a saddle, sr
   // becomes the first stable Newton answer from the search starts, or else the result of
   // leaving the saddle along its unstable direction (options so). False if that ended
   // under-resolved (the caller raises L).

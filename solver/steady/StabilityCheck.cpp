@@ -18,13 +18,21 @@ namespace granlc::solver {
 
 StabilityReport checkStability(SmoluchowskiProblem& problem, const std::vector<double>& state,
                                const StabilityOptions& options) {
-  SmoluchowskiPreconditioner pc(problem);
-  pc.setupSteady(state.data(), {});
-  ArnoldiOptions ao;
-  ao.sigma = options.sigma;
-  ao.seed = options.seed;
-  StabilityReport rep = arnoldiStability([&pc](const double* r, double* z) { pc.solve(r, z); }, state.size(), ao);
-  return rep.converged > 0 ? rep : cayleyPowerIteration(problem, state, options);
+  // With J̃ = 0 the rotations of an ordered state are null modes (λ = 0 to round-off, far
+  // below rate_tolerance); should they make the factorisation fail, the Cayley check (whose
+  // A − σI is regular) decides.
+  try {
+    SmoluchowskiPreconditioner pc(problem);
+    pc.setupSteady(state.data(), {});
+    ArnoldiOptions ao;
+    ao.sigma = options.sigma;
+    ao.seed = options.seed;
+    StabilityReport rep = arnoldiStability([&pc](const double* r, double* z) { pc.solve(r, z); }, state.size(), ao);
+    if (rep.converged > 0) return rep;
+  } catch (const NumericalError&) {
+    // A (nearly) singular Jacobian — an exact fold, a neutral mode: the Cayley check decides.
+  }
+  return cayleyPowerIteration(problem, state, options);
 }
 
 StabilityReport cayleyPowerIteration(SmoluchowskiProblem& problem, const std::vector<double>& state,
@@ -110,12 +118,16 @@ StabilityReport arnoldiStability(const std::function<void(const double*, double*
   for (int i = 0; i < k; ++i)
     if (dominant < 0 || std::abs(es.eigenvalues()(i)) > std::abs(es.eigenvalues()(dominant))) dominant = i;
   bool dominantConverged = false;
+  bool unresolvedGrowth = false;  // an unconverged Ritz value that points to Re λ > 0
   for (int i = 0; i < k; ++i) {
     const std::complex<double> theta = es.eigenvalues()(i);
     if (std::abs(theta) == 0.0) continue;
     const Eigen::VectorXcd y = es.eigenvectors().col(i);
     const double residual = beta * std::abs(y(k - 1)) / std::abs(theta);  // ‖P⁻¹x − θx‖ / |θ|, ‖x‖ = 1
-    if (residual > options.ritz_tolerance) continue;
+    if (residual > options.ritz_tolerance) {
+      if ((1.0 / theta).real() > options.rate_tolerance) unresolvedGrowth = true;
+      continue;
+    }
     ++rep.converged;
     if (i == dominant) dominantConverged = true;
     const std::complex<double> lambda = 1.0 / theta;
@@ -125,8 +137,10 @@ StabilityReport arnoldiStability(const std::function<void(const double*, double*
       worst = i;
     }
   }
-  if (!dominantConverged) rep.converged = 0;
   rep.stable = !(rep.rate > options.rate_tolerance);
+  // A converged unstable pair is a verdict by itself. "Stable" needs the dominant pair
+  // converged and no unconverged Ritz value hinting at growth; otherwise no verdict.
+  if (rep.stable && (!dominantConverged || unresolvedGrowth)) rep.converged = 0;
   if (worst >= 0) {
     const Eigen::VectorXd x = (V.leftCols(k).cast<std::complex<double>>() * es.eigenvectors().col(worst)).real();
     const double nx = x.norm();

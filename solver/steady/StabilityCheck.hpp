@@ -59,7 +59,10 @@ StabilityReport cayleyPowerIteration(SmoluchowskiProblem& problem, const std::ve
 // values (σ = StabilityOptions::sigma; > 1 unstable), rate = the largest Re λ, direction =
 // the real part of its Ritz vector. `solve(r, z)` applies P⁻¹ (z may not alias r). When the
 // dominant Ritz value (the eigenvalue nearest 0) has not converged, `converged` is 0 and the
-// report gives no verdict: use checkStability.
+// report gives no verdict: use checkStability. Likewise when an unconverged Ritz value points
+// to Re λ > 0 (a growing mode not resolved); a converged one with Re λ > 0 is a verdict
+// ("unstable") by itself. Assumption: the modes far from 0 are stable (diffusive); a fast
+// growing mode that leaves no trace among the Ritz values is not seen.
 struct ArnoldiOptions {
   int steps = 24;                 // Krylov dimension m (capped at n − 1)
   double ritz_tolerance = 1e-6;   // relative residual for a Ritz pair to count

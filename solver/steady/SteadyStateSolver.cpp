@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/Error.hpp"
 #include "stats/NematicTensor.hpp"
 #include "solver/steady/StabilityCheck.hpp"
 #include "solver/steady/SparsePreconditioner.hpp"
@@ -88,13 +89,17 @@ std::optional<StabilityReport> judgeStability(SmoluchowskiPreconditioner& pc, co
   double d = setupState.size() == y.size() ? 0.0 : INFINITY;
   for (std::size_t i = 0; i < setupState.size() && setupState.size() == y.size(); ++i)
     d += (y[i] - setupState[i]) * (y[i] - setupState[i]);
-  if (std::sqrt(d) <= kReuseDistance * norm2(y)) {
+  try {
+    if (std::sqrt(d) <= kReuseDistance * norm2(y)) {
+      StabilityReport rep = arnoldi();
+      if (rep.converged > 0 && std::abs(rep.rate) >= kMarginalRate) return rep;
+    }
+    pc.setupSteady(y.data(), {});
     StabilityReport rep = arnoldi();
-    if (rep.converged > 0 && std::abs(rep.rate) >= kMarginalRate) return rep;
+    if (rep.converged > 0) return rep;
+  } catch (const NumericalError&) {
+    // No verdict from the held factorisation (nearly singular): checkStability decides.
   }
-  pc.setupSteady(y.data(), {});
-  StabilityReport rep = arnoldi();
-  if (rep.converged > 0) return rep;
   return std::nullopt;
 }
 

@@ -46,7 +46,8 @@ TEST_F(MapCliTest, BadInputIsOneLineNamingTheParameterAndNoFile) {
   const std::vector<std::pair<std::string, std::string>> cases{
       {"--alpha 3:2:4", "alpha"},         {"--alpha ''", "alpha"},          {"--alpha 2:9:4", "alpha"},
       {"--mu 1:0.1:4", "mu"},             {"--mu 0:1:4", "mu"},             {"--mu 0.1:200:3", "mu"},
-      {"--shape rod", "shape"},           {"--threads 0", "threads"}};
+      {"--shape rod", "shape"},           {"--threads 0", "threads"},       {"--l-max 25", "l-max"},
+      {"--mu 0.01:1:1e12", "mu"}};
   for (const auto& [args, name] : cases) {
     SCOPED_TRACE(args);
     const auto t0 = std::chrono::steady_clock::now();

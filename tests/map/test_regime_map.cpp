@@ -56,7 +56,8 @@ TEST(MapAxis, RangesListsAndTheirErrors) {
   EXPECT_NEAR(lg[1], 0.01, 1e-15);
   EXPECT_DOUBLE_EQ(lg.back(), 100.0);
   EXPECT_EQ(parseAxis("0,0.1,10", Spacing::Logarithmic, "mu").size(), 3u);
-  for (const char* bad : {"", "3:1:5", "1:1:5", "1:3:0", "1:3:2.5", "1:3", "a:3:4", "1,1,2", "2,1", "1,,2"}) {
+  for (const char* bad : {"", "3:1:5", "1:1:5", "1:3:0", "1:3:2.5", "1:3", "a:3:4", "1,1,2", "2,1", "1,,2", "1:3:1e12",
+                          "1:3:3000000000", "1:3:10001"}) {
     try {
       parseAxis(bad, Spacing::Linear, "alpha");
       ADD_FAILURE() << "accepted \"" << bad << "\"";
@@ -213,6 +214,10 @@ TEST(RegimeMap, AStoppedMapResumesWithoutRecomputingFinishedRows) {
     EXPECT_TRUE((std::isnan(a) && std::isnan(b)) || a == b) << k << ": " << a << " vs " << b;
     EXPECT_EQ(pm.points[k].state, reference[k].state) << k;
   }
+  // A partial file made with other settings (here: without the downward sweep) is refused.
+  MapConfig swept = c;
+  swept.sweep_down = true;
+  EXPECT_THROW(readPartialMap(partial, makeMap(swept)), granlc::InputError);
   // A partial file of another grid is refused, naming the file.
   MapConfig other = c;
   other.mu = "0.01,0.3";
