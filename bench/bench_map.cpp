@@ -33,7 +33,7 @@ double now() { return std::chrono::duration<double>(std::chrono::steady_clock::n
 
 solver::SolveConfig calibrated(const calibration::CalibrationTable& t, const std::string& path, double alpha, double mu) {
   solver::SolveConfig c;
-  c.shape = t.shape == "rod" ? "rod" : "spheroid";
+  c.shape = t.solverShape();
   c.alpha = alpha;
   c.mu = mu;
   c.calibration = path;

@@ -272,13 +272,12 @@ double CalibrationTable::phiAt(double alpha, double mu) const {
 }
 
 double CalibrationTable::grainRotationAt(double alpha, double mu) const {
-  const Closures c = closuresAt(alpha, mu);
+  if (!(mu >= 0.0) || !std::isfinite(mu)) throw ParameterError("mu", ">= 0", fmt::format("{}", mu));
   const auto [i, t] = bracket(entries, alpha);
   const auto& a = entries[i];
   const auto& b = entries.size() > 1 ? entries[i + 1] : entries[i];
-  const double w0 = lerp(a.omega0.value, b.omega0.value, t);
-  const double wInf = lerp(a.omegaInf.value, b.omegaInf.value, t);
-  return solver::TwoStateSwitch{c.mu_t, c.k}.interpolate(w0, wInf, mu);
+  const solver::TwoStateSwitch sw{lerp(a.muT.value, b.muT.value, t), lerp(a.k.value, b.k.value, t)};  // as closuresAt
+  return sw.interpolate(lerp(a.omega0.value, b.omega0.value, t), lerp(a.omegaInf.value, b.omegaInf.value, t), mu);
 }
 
 double CalibrationTable::directorAt(double alpha, double mu) const {

@@ -104,6 +104,9 @@ class CalibrationTable {
   // InputError naming the file when it is not a calibration file.
   static CalibrationTable read(const std::string& path);
 
+  // The solver's shape name for the table's runs (spheres are α = 1 spheroids).
+  std::string solverShape() const { return shape == "rod" ? "rod" : "spheroid"; }
+
   double alphaMin() const;
   double alphaMax() const;
   // Closures at (α, μp) as documented above.

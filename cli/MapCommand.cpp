@@ -43,8 +43,7 @@ class MapCommand final : public granlc::cli::Command {
 
  private:
   static std::string partialPath(const std::string& out) { return out + ".partial.h5"; }
-  void summarise(granlc::cli::RunContext& ctx, const granlc::map::RegimeMap& map,
-                 const std::vector<granlc::map::MapPoint>& points, double seconds) const;
+  void summarise(granlc::cli::RunContext& ctx, const std::vector<granlc::map::MapPoint>& points, double seconds) const;
   granlc::map::MapConfig config_;
   std::string finishedPartial_;
 };
@@ -106,12 +105,12 @@ void MapCommand::run(granlc::cli::RunContext& ctx) {
   writeMap(ctx.out, map, points, rowDone);
   ctx.out.attribute("/map", "calibration", config_.calibration);
   ctx.out.attribute("/map", "seconds", seconds);
-  summarise(ctx, map, points, seconds);
+  summarise(ctx, points, seconds);
   if (std::filesystem::exists(partial)) finishedPartial_ = partial;
 }
 
-void MapCommand::summarise(granlc::cli::RunContext& ctx, const granlc::map::RegimeMap& map,
-                           const std::vector<granlc::map::MapPoint>& points, double seconds) const {
+void MapCommand::summarise(granlc::cli::RunContext& ctx, const std::vector<granlc::map::MapPoint>& points,
+                           double seconds) const {
   std::map<std::string, int> states;
   int geared = 0, definedPi = 0;
   double slowest = 0.0;
@@ -134,7 +133,6 @@ void MapCommand::summarise(granlc::cli::RunContext& ctx, const granlc::map::Regi
   for (const auto& [k, v] : states) line += fmt::format(" {} {}", k, v);
   ctx.log << fmt::format("map: {} points in {:.1f} s (slowest point {:.2f} s);{}\n", points.size(), seconds, slowest, line);
   ctx.log << fmt::format("  Pi > 1 (gearing) at {} of {} points where Pi is defined\n", geared, definedPi);
-  (void)map;
 }
 
 }  // namespace

@@ -26,7 +26,6 @@ const std::vector<std::string>& mapStates() {
 namespace {
 constexpr double kIsotropicS2 = 1e-3;  // a steady state with S2 below this is "isotropic"
 
-std::string tableShape(const calibration::CalibrationTable& t) { return t.shape == "rod" ? "rod" : "spheroid"; }
 
 std::vector<double> alphaAxis(const MapConfig& c, const calibration::CalibrationTable& t) {
   if (c.alpha == "table") {
@@ -52,13 +51,12 @@ std::vector<double> muAxis(const MapConfig& c) {
   return m;
 }
 
-double orNaN(const std::optional<double>& v) { return v ? *v : NAN; }
 }  // namespace
 
 RegimeMap::RegimeMap(MapConfig config, calibration::CalibrationTable table)
     : config_(std::move(config)), table_(std::move(table)) {
   config_.validate();
-  const std::string shape = tableShape(table_);
+  const std::string shape = table_.solverShape();
   if (config_.shape != "auto" && config_.shape != shape) {
     throw ParameterError("shape", "\"" + shape + "\" (the shape of the calibration table " + config_.calibration + ")",
                          "\"" + config_.shape + "\"");
@@ -69,7 +67,7 @@ RegimeMap::RegimeMap(MapConfig config, calibration::CalibrationTable table)
 
 solver::SolveConfig RegimeMap::pointConfig(double alpha, double mu) const {
   solver::SolveConfig c;
-  c.shape = tableShape(table_);
+  c.shape = table_.solverShape();
   c.alpha = alpha;
   c.mu = mu;
   c.calibration = config_.calibration;
@@ -110,8 +108,8 @@ MapBranch RegimeMap::solvePoint(const MapPoint& p, const MapBranch* from) const 
     b.dr = o.dr;
     b.U2 = o.U2;
     b.S2eq = o.S2eq;
-    b.Pi_axis = calibration::Diagnostics::ericksen(o.omega_tilde, o.dr, o.U2, o.S2eq).value_or(NAN);
-    b.Pi = orNaN(calibration::Diagnostics::ericksen(p.omega_grains, o.dr, o.U2, o.S2eq));
+    b.Pi_axis = o.Pi.value_or(NAN);  // the solve's own Π: the model's axis rotation
+    b.Pi = calibration::Diagnostics::ericksen(p.omega_grains, o.dr, o.U2, o.S2eq).value_or(NAN);
     b.Pe = calibration::Diagnostics::peclet(p.omega_grains, o.dr);
     b.relative_deviation = b.S2 > 0.0 ? std::abs(b.S2 - b.S2eq) / b.S2 : NAN;
     b.sqrt_jsd = NAN;

@@ -82,7 +82,6 @@ void SmoluchowskiSolver::setInitialCoefficients(std::vector<int> degree, std::ve
 
 std::vector<double> SmoluchowskiSolver::initialState(SphericalTransform& t) const {
   const auto& b = t.basis();
-  const double a = config_.initial_angle * std::numbers::pi / 180.0;
   if (config_.initial == "isotropic") return isotropicState(b);
   if (config_.initial == "perturbed") return perturbedState(b, config_.initial_amplitude, config_.initial_angle);
   if (config_.initial == "file") {
@@ -95,7 +94,7 @@ std::vector<double> SmoluchowskiSolver::initialState(SphericalTransform& t) cons
     for (double& v : c) v *= s;
     return c;
   }
-  return nematicState(t, config_.initial_strength, {std::cos(a), std::sin(a), 0.0});
+  return nematicState(t, config_.initial_strength, config_.initial_angle);
 }
 
 SteadyOptions SmoluchowskiSolver::steadyOptions() const {
@@ -190,9 +189,9 @@ constexpr std::array<double, 6> kSearchAngles{-45.0, -15.0, 0.0, 15.0, 45.0, 75.
 bool SmoluchowskiSolver::settle(SmoluchowskiProblem& problem, SteadyOptions so, SteadyResult& sr, int L) const {
   if (config_.mode == "strain" || sr.status != SteadyStatus::Steady) return true;
   // A state reached by time integration can be a saddle too (a start with no component
-  // along its unstable direction, kept so by a symmetry of the flow) — except with J̃ = 0,
-  // where Eq. 1 is a gradient flow whose integration settles on minima.
-  if (sr.method != "kinsol" && problem.model().drive.isZero()) return true;
+  // along its unstable direction, kept so by a symmetry of the flow), unless the flow is a
+  // gradient flow.
+  if (sr.method != "kinsol" && problem.gradientFlow()) return true;
   const StabilityReport rep = sr.stability ? *sr.stability : checkStability(problem, sr.coeffs);
   sr.stability_growth = rep.growth;
   if (rep.stable) return true;
@@ -208,8 +207,7 @@ bool SmoluchowskiSolver::settle(SmoluchowskiProblem& problem, SteadyOptions so, 
   const SteadyStateSolver steady(so);
   for (const double a : angles) {
     if (std::abs(a - config_.initial_angle) < 1e-9 && config_.initial == "nematic") continue;
-    const double r = a * std::numbers::pi / 180.0;
-    std::vector<double> y = nematicState(problem.transform(), config_.initial_strength, {std::cos(r), std::sin(r), 0.0});
+    std::vector<double> y = nematicState(problem.transform(), config_.initial_strength, a);
     SteadyResult alt;
     const bool ok = steady.newton(problem, y, alt);
     sr.rhs_evals += alt.rhs_evals;

@@ -43,4 +43,9 @@ std::vector<double> nematicState(SphericalTransform& t, double strength, const s
   return c;
 }
 
+std::vector<double> nematicState(SphericalTransform& t, double strength, double angle_deg) {
+  const double a = angle_deg * std::numbers::pi / 180.0;
+  return nematicState(t, strength, {std::cos(a), std::sin(a), 0.0});
+}
+
 }  // namespace granlc::solver

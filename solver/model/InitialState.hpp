@@ -22,5 +22,6 @@ std::vector<double> perturbedState(const SphericalHarmonicBasis& b, double ampli
 // A Maier–Saupe-like nematic f ∝ exp(strength · P2(u·n)), n in the flow–gradient plane at
 // angle `angle_deg` from x (or an arbitrary unit vector), normalised; projected on the basis.
 std::vector<double> nematicState(SphericalTransform& t, double strength, const std::array<double, 3>& n);
+std::vector<double> nematicState(SphericalTransform& t, double strength, double angle_deg);
 
 }  // namespace granlc::solver

@@ -41,6 +41,11 @@ class SmoluchowskiProblem : public OdeProblem {
   void precSolve(const double* r, double* z) override;
 
   const SmoluchowskiModel& model() const { return model_; }
+  // J̃ = 0: Eq. 1 is the gradient flow of the mean-field free energy. Its time integration
+  // settles on minima, and every rotation of an ordered stationary state is stationary
+  // (neutral modes): the steady solvers neither stability-check integrated states nor
+  // kick saddles there (SteadyStateSolver, SmoluchowskiSolver::settle).
+  bool gradientFlow() const { return model_.drive.isZero(); }
   const SphericalHarmonicBasis& basis() const { return transform_.basis(); }
   SphericalTransform& transform() { return transform_; }
   int potentialDegree() const { return lU_; }

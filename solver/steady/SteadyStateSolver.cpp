@@ -138,11 +138,10 @@ SteadyResult SteadyStateSolver::run(SmoluchowskiProblem& problem, const std::vec
         direct.strain = options_.strain_offset;
         return direct;
       }
-      // A saddle: leave it along its unstable direction rather than restart from y0. With
-      // J̃ = 0 the rotations of the director are neutral modes (rate 0 to round-off), and a
-      // kick along a direction near them would only turn the director: there the fallback
-      // restarts from y0 (see below).
-      if (problem.model().drive.isZero()) return runFallback(problem, y0, direct.rejected_unstable);
+      // A saddle: leave it along its unstable direction rather than restart from y0 — except
+      // in a gradient flow, where a kick near the neutral rotations would only turn the
+      // director: the fallback restarts from y0 there.
+      if (problem.gradientFlow()) return runFallback(problem, y0, direct.rejected_unstable);
       SteadyResult out = leave(problem, y, rep, direct.rejected_unstable, 0, options_.strain_offset);
       out.rhs_evals += direct.rhs_evals;
       return out;
@@ -212,7 +211,7 @@ SteadyResult SteadyStateSolver::runFallback(SmoluchowskiProblem& problem, const 
       out.rhs_evals += pre.rhs_evals;
       return out;
     }
-    if (escapes < options_.escape_attempts && !problem.model().drive.isZero()) {
+    if (escapes < options_.escape_attempts && !problem.gradientFlow()) {
       // Newton found the saddle again: leave it (the integration so far ends near it).
       SteadyResult left = leave(problem, y, rep, out.rejected_unstable, escapes, pre.strain);
       left.rhs_evals += out.rhs_evals + pre.rhs_evals;
@@ -231,11 +230,9 @@ SteadyResult SteadyStateSolver::runFallback(SmoluchowskiProblem& problem, const 
   t.rhs_evals += out.rhs_evals + pre.rhs_evals;
   prependHistory(t, pre);
   // Time integration can settle on a saddle too when the start has no component along its
-  // unstable direction (a symmetry the flow keeps): such a state is not the answer. With
-  // J̃ = 0 Eq. 1 is the gradient flow of the mean-field free energy, its integration settles
-  // on minima, and the neutral rotations would make the check ambiguous: not checked there.
-  const bool gradientFlow = problem.model().drive.isZero();
-  if (t.status == SteadyStatus::Steady && !gradientFlow && !acceptable(problem, t.coeffs, t, &rep)) {
+  // unstable direction (a symmetry the flow keeps): such a state is not the answer (a
+  // gradient flow's integration settles on minima: not checked there).
+  if (t.status == SteadyStatus::Steady && !problem.gradientFlow() && !acceptable(problem, t.coeffs, t, &rep)) {
     if (escapes < options_.escape_attempts) {
       SteadyResult left = leave(problem, t.coeffs, rep, t.rejected_unstable, escapes, t.strain);
       left.rhs_evals += t.rhs_evals;
@@ -260,7 +257,7 @@ bool SteadyStateSolver::acceptable(SmoluchowskiProblem& problem, const std::vect
 
 bool SteadyStateSolver::solveKinsol(SmoluchowskiProblem& problem, std::vector<double>& y,
                                     SteadyResult& out) const {
-  const bool pin = options_.pin_director && problem.model().drive.isZero();
+  const bool pin = options_.pin_director && problem.gradientFlow();
   SteadyResidual residual(problem, y, pin);
   KinsolOptions ko;
   ko.fnormtol = 0.1 * options_.steady_tol * problem.diffusivity(y.data()) * norm2(y);
