@@ -31,6 +31,7 @@ pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(MPI REQUIRED COMPONENTS CXX)  # granlc sweep (cli/SweepCommand.cpp)
 find_package(Threads REQUIRED)  # granlc map (map/RegimeMap.cpp)
+find_package(ZLIB REQUIRED)  # gzip-compressed trajectories (dem/io/TextLines.cpp)
 
 # SUNDIALS 6.4 exports only *_shared / *_static targets: give them plain names.
 foreach(comp cvode kinsol nvecserial sunlinsolspgmr sunlinsoldense sunmatrixdense

@@ -75,6 +75,9 @@ void Calibrator::check(const std::vector<RunSummary>& runs) {
     if (r.shape != runs.front().shape)
       throw InputError(fmt::format("calibrate: runs with mismatched shapes: {} is shape {}, {} is shape {}",
                                    runs.front().path, runs.front().shape, r.path, r.shape));
+    if (r.diameter_convention != runs.front().diameter_convention)
+      throw InputError(fmt::format("calibrate: runs with mismatched diameter conventions: {} uses {}, {} uses {}",
+                                   runs.front().path, runs.front().diameter_convention, r.path, r.diameter_convention));
     auto need = [&](bool ok, const std::string& what, double v) {
       if (!ok) throw InputError(fmt::format("{}: {} = {} is not usable for the calibration", r.path, what, v));
     };

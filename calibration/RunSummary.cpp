@@ -22,8 +22,8 @@ RunSummary RunSummary::read(const std::string& path) {
     throw InputError(path + ": not a granlc dem run (no /config command attribute)");
   const std::string command = in.attributeString("/config", "command");
   std::string cfg = "/config";
-  if (command == "analyze") {
-    if (!in.isGroup("/source")) throw InputError(path + ": granlc analyze output without /source (run configuration)");
+  if (command == "analyze" || command == "import") {
+    if (!in.isGroup("/source")) throw InputError(path + ": granlc " + command + " output without /source (run configuration)");
     cfg = "/source";
   } else if (command != "dem") {
     throw InputError(path + ": not a granlc dem run (written by `granlc " + command + "`)");
@@ -36,6 +36,11 @@ RunSummary RunSummary::read(const std::string& path) {
   r.alpha = r.shape != "sphere" && in.hasAttribute(cfg, "alpha") ? in.attributeDouble(cfg, "alpha") : 1.0;
   if (r.shape != "sphere" && !in.hasAttribute(cfg, "alpha"))
     throw InputError(path + ": " + cfg + " has no attribute 'alpha' for shape " + r.shape);
+  if (r.mu < 0)
+    throw InputError(path + ": the run's friction coefficient is not stated (import it with --mu)");
+  // dem's /config key, or the analyze/import /source attribute; runs without one used the volume convention.
+  for (const char* key : {"diameter-convention", "diameter_convention"})
+    if (in.hasAttribute(cfg, key)) r.diameter_convention = in.attributeString(cfg, key);
   if (in.hasAttribute(cfg, "config_toml")) r.config_toml = in.attributeString(cfg, "config_toml");
   const std::string o = "/observables/";
   r.S2 = in.readDouble(o + "S2");
@@ -48,6 +53,8 @@ RunSummary RunSummary::read(const std::string& path) {
   r.phi_err = scalarOr(in, o + "phi_err", NAN);
   r.omega_tilde = in.readDouble(o + "omega_tilde");
   r.omega_tilde_err = scalarOr(in, o + "omega_tilde_err", NAN);
+  if (!std::isfinite(r.omega_tilde))
+    throw InputError(path + ": omega_tilde was not measured (the run has no angular velocities); calibrate needs it");
   r.dr = in.readDouble(o + "dr");
   r.dr_err = scalarOr(in, o + "dr_err", NAN);
   r.profile_theta_deg = in.readDoubles("/profile/theta_deg");

@@ -51,22 +51,19 @@ class AnalyzeCommand final : public granlc::cli::Command {
   }
   void run(granlc::cli::RunContext& ctx) override {
     using granlc::io::jsonNumber;
-    std::string shape = "sphere";
-    double mu = 0.0, alpha = 1.0, strainStats = 0.0;
-    std::string toml;
+    granlc::dem::RunIdentity id;
     {
       granlc::io::H5Input in(run_);
       granlc::dem::RunFileReader::requireDemRun(in);
-      if (in.hasAttribute("/config", "shape")) shape = in.attributeString("/config", "shape");
-      if (in.hasAttribute("/config", "mu")) mu = in.attributeDouble("/config", "mu");
-      if (in.hasAttribute("/config", "alpha")) alpha = in.attributeDouble("/config", "alpha");
-      if (in.hasAttribute("/config", "strain-stats")) strainStats = in.attributeDouble("/config", "strain-stats");
-      if (in.hasAttribute("/config", "config_toml")) toml = in.attributeString("/config", "config_toml");
+      id = granlc::dem::RunFileReader::identity(in);
     }
-    if (shape == "sphere") alpha = 1.0;  // /config keeps dem's unused alpha default for spheres
+    const std::string& shape = id.shape;
+    const double alpha = id.alpha, mu = id.mu, strainStats = id.strainStats;
     const granlc::dem::RunFile rf = granlc::dem::RunFileReader::read(run_);
     granlc::dem::MeasurementOptions opt = cfg_.options();
     if (cfg_.window == "range" && cfg_.window_start == 0.0 && cfg_.window_end == 0.0) opt.window.start = strainStats;
+    opt.shearRate = id.shearRate;
+    opt.diameter = id.diameter;
     const granlc::dem::DemMeasurement m = granlc::dem::measure(rf.snapshots, rf.timeSeries, opt);
     granlc::dem::writeMeasurement(ctx.out, m);
     granlc::dem::addToSummary(ctx.summary, m);
@@ -74,7 +71,8 @@ class AnalyzeCommand final : public granlc::cli::Command {
     ctx.out.attribute("/source", "shape", shape);
     ctx.out.attribute("/source", "mu", mu);
     ctx.out.attribute("/source", "alpha", alpha);
-    ctx.out.attribute("/source", "config_toml", toml);
+    ctx.out.attribute("/source", "diameter_convention", id.diameterConvention);
+    ctx.out.attribute("/source", "config_toml", id.configToml);
 
     // Diagnostics (docs/model.md §2.5) from the measured scalars.
     granlc::calibration::DiagnosticsInput d;

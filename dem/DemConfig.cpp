@@ -84,7 +84,7 @@ void DemConfig::describe(ParameterSet& ps) {
   ps.add("seed", seed, "1", "random seed (insertion, orientations)", Range::atLeast(0));
   ps.add("threads", threads, "1", "OpenMP threads of the force loop", Range::closed(1, 256));
   ps.add("dump", dump, "LAMMPS-style dump file for OVITO (empty: none)");
-  ps.add("dump-every", dump_every, "1", "steps between dump frames", Range::atLeast(1));
+  ps.add("dump-every", dump_every, "1", "steps between dump frames (0: a frame at every snapshot)", Range::atLeast(0));
   ps.add("checkpoint", checkpoint, "checkpoint file (empty: <out>.checkpoint.h5)");
   ps.add("checkpoint-interval", checkpoint_interval, "s", "wall time between periodic checkpoints (0: none)",
          Range::nonnegative());

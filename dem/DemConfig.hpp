@@ -72,7 +72,7 @@ struct DemConfig {
   int threads = 1;                     // OpenMP threads of the force loop
   // Output, checkpoints.
   std::string dump;                    // LAMMPS-style dump file (empty: none)
-  int dump_every = 1000;               // steps between dump frames
+  int dump_every = 1000;               // steps between dump frames (0: one at every snapshot)
   std::string checkpoint;              // checkpoint file (empty: <out>.checkpoint.h5)
   double checkpoint_interval = 600.0;  // wall seconds between periodic checkpoints (0: none)
   std::string resume;                  // continue from this checkpoint

@@ -194,7 +194,8 @@ DemSimulation::DemSimulation(const DemConfig& config) : config_(config), rng_(st
   }
   if (!config_.dump.empty()) {
     dump_ = std::make_unique<LammpsDumpWriter>(config_.dump, false);
-    dump_->writeFrame(step_, static_cast<double>(step_) * this->dt(), engine_->particles(), engine_->box());
+    if (config_.dump_every > 0)
+      dump_->writeFrame(step_, static_cast<double>(step_) * this->dt(), engine_->particles(), engine_->box());
   }
 }
 
@@ -345,7 +346,7 @@ void DemSimulation::advance() {
     }
     if (end) stage_ = DemStage::Done;
   }
-  if (dump_ && step_ % config_.dump_every == 0)
+  if (dump_ && config_.dump_every > 0 && step_ % config_.dump_every == 0)
     dump_->writeFrame(step_, static_cast<double>(step_) * dt, e.particles(), e.box());
 }
 
@@ -391,6 +392,7 @@ void DemSimulation::sample() {
 
 void DemSimulation::snapshot() {
   const Particles& p = engine_->particles();
+  if (dump_ && config_.dump_every == 0) dump_->writeFrame(step_, static_cast<double>(step_) * dt(), p, engine_->box());
   snapshots_.strain.push_back(strain_);
   const double inv = 1.0 / shearRate_;
   for (std::size_t i = 0; i < p.size(); ++i) {

@@ -8,6 +8,8 @@ PKGS=(
   libopenmpi-dev openmpi-bin
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev libtomlplusplus-dev libfmt-dev nlohmann-json3-dev
+  zlib1g-dev
+  lammps liggghts
   python3-numpy python3-scipy python3-h5py python3-matplotlib
   chromium chromium-driver fonts-dejavu-core
 )

@@ -53,10 +53,10 @@ void LammpsDumpWriter::writeFrame(std::int64_t step, double time, const Particle
 
   fmt::memory_buffer out;
   auto it = std::back_inserter(out);
-  fmt::format_to(it, "ITEM: TIME\n{:.10g}\nITEM: TIMESTEP\n{}\nITEM: NUMBER OF ATOMS\n{}\n", time, step, n);
-  fmt::format_to(it, "ITEM: BOX BOUNDS xy xz yz pp pp pp\n{:.10g} {:.10g} {:.10g}\n{:.10g} {:.10g} 0\n{:.10g} {:.10g} 0\n",
+  fmt::format_to(it, "ITEM: TIME\n{:.17g}\nITEM: TIMESTEP\n{}\nITEM: NUMBER OF ATOMS\n{}\n", time, step, n);
+  fmt::format_to(it, "ITEM: BOX BOUNDS xy xz yz pp pp pp\n{:.17g} {:.17g} {:.17g}\n{:.17g} {:.17g} 0\n{:.17g} {:.17g} 0\n",
                  std::min(0.0, xy), L.x() + std::max(0.0, xy), xy, 0.0, L.y(), 0.0, L.z());
-  fmt::format_to(it, "ITEM: ATOMS id type x y z quatw quati quatj quatk shapex shapey shapez vx vy vz\n");
+  fmt::format_to(it, "ITEM: ATOMS id type x y z quatw quati quatj quatk shapex shapey shapez vx vy vz omegax omegay omegaz\n");
   for (const std::size_t i : order_) {
     const Vec3& x = p.x[i];
     // into the tilted cell at this height: x' ∈ [left, left + Lx)
@@ -68,9 +68,10 @@ void LammpsDumpWriter::writeFrame(std::int64_t step, double time, const Particle
     const Quat& q = p.q[i];
     const Vec3 shape = 2.0 * p.semiAxes[i];
     const Vec3& v = p.v[i];
-    fmt::format_to(it, "{} {} {:.10g} {:.10g} {:.10g} {:.10g} {:.10g} {:.10g} {:.10g} {:.10g} {:.10g} {:.10g} {:.10g} {:.10g} {:.10g}\n",
+    const Vec3& w = p.omega[i];
+    fmt::format_to(it, "{} {} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g}\n",
                    p.id[i], types.empty() ? 1 : types[i], xs, x.y(), x.z(), q.w(), q.x(), q.y(), q.z(),
-                   shape.x(), shape.y(), shape.z(), v.x(), v.y(), v.z());
+                   shape.x(), shape.y(), shape.z(), v.x(), v.y(), v.z(), w.x(), w.y(), w.z());
   }
   writeAll(path_, "ab", out);
   ++frames_;

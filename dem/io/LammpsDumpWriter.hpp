@@ -13,7 +13,7 @@
 //   <xlo_bound> <xhi_bound> <xy>           LAMMPS triclinic convention:
 //   <ylo_bound> <yhi_bound> 0                xlo_bound = min(0, xy), xhi_bound = Lx + max(0, xy),
 //   <zlo_bound> <zhi_bound> 0                ylo = zlo = 0, yhi = Ly, zhi = Lz
-//   ITEM: ATOMS id type x y z quatw quati quatj quatk shapex shapey shapez vx vy vz
+//   ITEM: ATOMS id type x y z quatw quati quatj quatk shapex shapey shapez vx vy vz omegax omegay omegaz
 //   <one line per grain, in id order>
 //
 // Box: the tilt xy is the Lees–Edwards offset (LeesEdwardsBox.hpp: the image above is
@@ -29,8 +29,11 @@
 // `compute property/atom shapex` since July 2020 and of OVITO's documentation example
 // (OVITO's Aspherical Shape property holds semi-axes: versions that do not halve the
 // column on import draw grains twice too large; see docs/lammps.md); vx vy vz = lab-frame
-// (total) velocity. type = 1 for every grain unless types are given.
-// Numbers are written with 10 significant digits (%.10g).
+// (total) velocity; omegax omegay omegaz = lab-frame angular velocity. type = 1 for every
+// grain unless types are given. `granlc import --format lammps` reads the file back
+// (docs/import.md).
+// Numbers are written with 17 significant digits (%.17g): every double reads back exactly,
+// so an imported dump gives the run's own analysis (docs/import.md).
 #include <cstdint>
 #include <string>
 #include <vector>

@@ -10,11 +10,30 @@ namespace granlc::dem {
 void RunFileReader::requireDemRun(const io::H5Input& in) {
   if (in.isGroup("/config") && in.hasAttribute("/config", "command")) {
     const std::string cmd = in.attributeString("/config", "command");
-    if (cmd != "dem")
+    if (cmd != "dem" && cmd != "import")
       throw InputError(fmt::format("{}: not a granlc dem run (written by '{}')", in.path(), cmd));
   }
   if (!in.isGroup("/snapshots"))
     throw InputError(fmt::format("{}: not a granlc dem run (no /snapshots group)", in.path()));
+}
+
+RunIdentity RunFileReader::identity(const io::H5Input& in) {
+  RunIdentity id;
+  id.imported = in.hasAttribute("/config", "command") && in.attributeString("/config", "command") == "import";
+  const std::string g = id.imported ? "/source" : "/config";
+  if (id.imported && !in.isGroup("/source"))
+    throw InputError(fmt::format("{}: an imported run without /source (the grains' description)", in.path()));
+  if (in.hasAttribute(g, "shape")) id.shape = in.attributeString(g, "shape");
+  if (in.hasAttribute(g, "mu")) id.mu = in.attributeDouble(g, "mu");
+  if (in.hasAttribute(g, "alpha")) id.alpha = in.attributeDouble(g, "alpha");
+  if (id.shape == "sphere") id.alpha = 1.0;  // dem's /config keeps the unused alpha default for spheres
+  const char* dc = id.imported ? "diameter_convention" : "diameter-convention";
+  if (in.hasAttribute(g, dc)) id.diameterConvention = in.attributeString(g, dc);
+  if (in.hasAttribute("/config", "strain-stats")) id.strainStats = in.attributeDouble("/config", "strain-stats");
+  if (in.hasAttribute("/config", "config_toml")) id.configToml = in.attributeString("/config", "config_toml");
+  if (in.isDataset("/run/shear_rate")) id.shearRate = in.readDouble("/run/shear_rate");
+  if (in.isDataset("/run/diameter")) id.diameter = in.readDouble("/run/diameter");
+  return id;
 }
 
 SnapshotSeries RunFileReader::readSnapshots(const io::H5Input& in) {
