@@ -25,6 +25,7 @@ set(GRANLC_SLOW_TESTS
     "Faults.Case03CheckpointsTruncatedAtEveryObjectBoundaryAreRefused"
     "Faults.Case05ASweepStoppedBySigtermContinuesFromTheCheckpoint"
     "GranlcBinary.SolveProgressOnlyOnATerminalAndNotQuiet"
+    "ImportDemRunsTest.*"
     "JointDriveFit.*NinetyFivePercentIntervalsCoverTheTruth"
     "MapCliTest.InterruptedMapKeepsFinishedRowsAndResumesToTheSameMap"
     "OrientationalAutocorrelation.FreeRotationalDiffusionWithinTwoPercent"

@@ -37,7 +37,7 @@ void ImportConfig::describe(ParameterSet& ps) {
   ps.add("shape-columns", shape_columns,
          "shapex shapey shapez hold diameters or semi-axes; auto: diameters (lammps), semi-axes (liggghts)",
          {"auto", "diameters", "semi-axes"});
-  ps.add("long-axis", long_axis, "body axis of the grain's symmetry axis; auto: the longest semi-axis",
+  ps.add("long-axis", long_axis, "body axis of the grain's symmetry axis; auto: the one whose semi-axis differs from the other two",
          {"auto", "x", "y", "z"});
   ps.add("semi-axes", semi_axes, "length", "a,b,c of every grain when the files have no shape columns (empty: from the files)");
   ps.add("shape", shape, "grain shape; auto: sphere (equal axes), rod (blockiness != 2), else spheroid",

@@ -33,7 +33,7 @@ struct ImportConfig {
   std::string columns;                     // "quatw=c_q[1],quati=c_q[2],…": column names
   std::string quaternion_order = "auto";   // auto | wxyz | xyzw (the four quaternion columns)
   std::string shape_columns = "auto";      // auto | diameters | semi-axes
-  std::string long_axis = "auto";          // auto (the longest semi-axis) | x | y | z
+  std::string long_axis = "auto";          // auto (the axis unlike the other two) | x | y | z
   std::vector<double> semi_axes;           // a, b, c for files without shape columns
   std::string shape = "auto";              // auto | sphere | spheroid | rod
   double mu = -1.0;                        // μp of the run (−1: not stated)

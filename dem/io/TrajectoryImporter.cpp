@@ -20,6 +20,16 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kUnitTolerance = 1e-6;  // |‖q‖ − 1| accepted (docs/import.md)
 
+bool nearlyEqual(double a, double b) { return std::abs(a - b) <= 1e-6 * std::max(a, b); }
+
+// The body axis whose semi-axis differs from the two equal others (z for a sphere; the
+// longest when no two are equal, which is then refused as not axisymmetric).
+int symmetryAxis(const double s[3]) {
+  for (int k : {2, 0, 1})
+    if (nearlyEqual(s[(k + 1) % 3], s[(k + 2) % 3])) return k;
+  return static_cast<int>(std::max_element(s, s + 3) - s);
+}
+
 std::string where(const TrajectoryFrame& f, std::size_t line) { return fmt::format("{}:{}", f.file, line); }
 
 // MercuryDPM's Euler triple: R = Rz(yaw) Ry(pitch) Rx(roll).
@@ -108,9 +118,9 @@ void TrajectoryImporter::firstFrame(const TrajectoryFrame& f, const Columns& c, 
     if (!(s[0] > 0 && s[1] > 0 && s[2] > 0) || !std::isfinite(s[0] + s[1] + s[2]))
       throw InputError(fmt::format("{}: grain {} has semi-axes {} {} {}; they must be positive", where(f, line),
                                    run_.ids[i], s[0], s[1], s[2]));
-    int k = cfg_.long_axis == "auto" ? static_cast<int>(std::max_element(s, s + 3) - s) : cfg_.long_axis[0] - 'x';
+    const int k = cfg_.long_axis == "auto" ? symmetryAxis(s) : cfg_.long_axis[0] - 'x';
     const double cl = s[k], a1 = s[(k + 1) % 3], a2 = s[(k + 2) % 3];
-    if (std::abs(a1 - a2) > 1e-6 * std::max(a1, a2))
+    if (!nearlyEqual(a1, a2))
       throw InputError(fmt::format("{}: grain {} is not axisymmetric about its {} axis (semi-axes {} {} {}); granlc models "
                                    "axisymmetric grains (--long-axis names the symmetry axis)",
                                    where(f, line), run_.ids[i], "xyz"[k], s[0], s[1], s[2]));
@@ -302,7 +312,9 @@ ImportedRun TrajectoryImporter::finish() {
   const std::vector<double> g = strains();
   run_.shearRate = shearRate(g);
   if (haveOmega_ && !(std::isfinite(run_.shearRate) && run_.shearRate > 0))
-    throw ParameterError("shear-rate", "> 0: omega/shear-rate needs it and the files have no time (or give --timestep)",
+    throw ParameterError("shear-rate",
+                         "> 0 (omega / shear rate needs it, and the files have no time to measure it from: give "
+                         "--shear-rate, or --timestep)",
                          fmt::format("{}", cfg_.shear_rate));
   run_.snapshots.strain = g;
   run_.snapshots.omega.resize(omega_.size());

@@ -361,6 +361,7 @@ TEST(LammpsDumpWriter, FramesParseBackWithTheDocumentedLayout) {
     p.id[k] = 100 - k;  // reverse order: the writer sorts by id
     p.x[k] = Vec3(u(rng) * L.x(), u(rng) * L.y(), u(rng) * L.z());
     p.v[k] = Vec3(u(rng), u(rng), u(rng)) - Vec3::Constant(0.5);
+    p.omega[k] = Vec3(u(rng), u(rng), u(rng)) - Vec3::Constant(0.5);
     p.q[k] = Quat(Eigen::AngleAxisd(6 * u(rng), Vec3(u(rng), u(rng), u(rng)).normalized()));
     p.semiAxes[k] = Vec3(0.4, 0.4, 0.4 * (1 + 4 * u(rng)));
   }
@@ -384,7 +385,8 @@ TEST(LammpsDumpWriter, FramesParseBackWithTheDocumentedLayout) {
   for (const DumpFrame& f : frames) {
     EXPECT_EQ(f.n, n);
     EXPECT_EQ(f.boxHeader, "ITEM: BOX BOUNDS xy xz yz pp pp pp");
-    EXPECT_EQ(f.atomsHeader, "ITEM: ATOMS id type x y z quatw quati quatj quatk shapex shapey shapez vx vy vz");
+    EXPECT_EQ(f.atomsHeader,
+              "ITEM: ATOMS id type x y z quatw quati quatj quatk shapex shapey shapez vx vy vz omegax omegay omegaz");
     // LAMMPS triclinic bounds: xlo_bound = xlo + min(0, xy), xhi_bound = xhi + max(0, xy)
     EXPECT_NEAR(f.bounds[0][0], std::min(0.0, xy), 1e-12);
     EXPECT_NEAR(f.bounds[0][1], L.x() + std::max(0.0, xy), 1e-12);
@@ -396,7 +398,7 @@ TEST(LammpsDumpWriter, FramesParseBackWithTheDocumentedLayout) {
     EXPECT_EQ(f.bounds[2][2], 0.0);
     for (std::size_t r = 0; r < n; ++r) {
       const auto& row = f.rows[r];
-      ASSERT_EQ(row.size(), 15u);
+      ASSERT_EQ(row.size(), 18u);
       const std::size_t k = n - 1 - r;  // ids ascending = reverse of storage
       EXPECT_EQ(row[0], static_cast<double>(p.id[k]));
       EXPECT_EQ(row[1], 1.0);
@@ -409,13 +411,14 @@ TEST(LammpsDumpWriter, FramesParseBackWithTheDocumentedLayout) {
       EXPECT_NEAR(row[3], p.x[k].y(), 1e-8);
       EXPECT_NEAR(row[4], p.x[k].z(), 1e-8);
       const Quat& q = p.q[k];
-      EXPECT_NEAR(row[5], q.w(), 1e-9);
-      EXPECT_NEAR(row[6], q.x(), 1e-9);
-      EXPECT_NEAR(row[7], q.y(), 1e-9);
-      EXPECT_NEAR(row[8], q.z(), 1e-9);
+      EXPECT_EQ(row[5], q.w());
+      EXPECT_EQ(row[6], q.x());
+      EXPECT_EQ(row[7], q.y());
+      EXPECT_EQ(row[8], q.z());
       for (int c = 0; c < 3; ++c) {
         EXPECT_NEAR(row[static_cast<std::size_t>(9 + c)], 2 * p.semiAxes[k][c], 1e-9);  // diameters
         EXPECT_NEAR(row[static_cast<std::size_t>(12 + c)], p.v[k][c], 1e-9);
+        EXPECT_EQ(row[static_cast<std::size_t>(15 + c)], p.omega[k][c]);  // 17 digits: exact
       }
     }
   }
