@@ -8,6 +8,12 @@ target_link_libraries(granlc_cli_driver
   PUBLIC granlc_io granlc_core nlohmann_json::nlohmann_json CLI11::CLI11
   PRIVATE tomlplusplus::tomlplusplus fmt::fmt granlc_warnings)
 
+# granlc_cli_histogram: the measured-histogram inputs of compare-experiment (histogram CSV with
+# its repairs, raw angle files and their binning), a library so that tests can call them.
+file(GLOB GRANLC_CLI_HISTOGRAM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/histogram/*.cpp)
+add_library(granlc_cli_histogram STATIC ${GRANLC_CLI_HISTOGRAM_SOURCES})
+target_link_libraries(granlc_cli_histogram PUBLIC granlc_core PRIVATE fmt::fmt granlc_warnings)
+
 # The executable: main.cpp and every command (cli/*Command.cpp, each registering itself
 # with GRANLC_REGISTER_COMMAND). Keep the commands here, not in a library, so that the
 # linker never drops their registrars.
@@ -29,7 +35,7 @@ endforeach()
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/EmbeddedScripts.inc.tmp "${GRANLC_PLOT_SCRIPTS_INC}")
 configure_file(${CMAKE_CURRENT_BINARY_DIR}/EmbeddedScripts.inc.tmp
                ${PROJECT_BINARY_DIR}/generated/cli/plot/EmbeddedScripts.inc COPYONLY)
-target_link_libraries(granlc PRIVATE granlc_cli_driver granlc_map granlc_calibration granlc_solver granlc_dem granlc_stats granlc_io granlc_core
+target_link_libraries(granlc PRIVATE granlc_cli_driver granlc_cli_histogram granlc_map granlc_calibration granlc_solver granlc_dem granlc_stats granlc_io granlc_core
                       CLI11::CLI11 tomlplusplus::tomlplusplus fmt::fmt MPI::MPI_CXX granlc_warnings)
 # build/granlc, not build/cli/granlc (the README and scripts use that path).
 set_target_properties(granlc PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -1,6 +1,12 @@
-// `granlc compare-experiment --hist HIST.csv --alpha A --phi PHI [--shape rod]
-//  [--phi-uncertainty 0.1] --out fig.png`: a measured in-plane orientation histogram against
-// the equilibrium theory (paper Fig. 3c).
+// `granlc compare-experiment (--hist HIST.csv | --angles ANGLES.txt [--bins 36]) --alpha A --phi PHI
+//  [--shape rod] [--phi-uncertainty 0.1] [--clip-tol 0.01] --out fig.png`: a measured in-plane
+// orientation histogram against the equilibrium theory (paper Fig. 3c; docs/plots.md).
+//
+// The measurement: a histogram CSV (cli/histogram/AngleHistogramCsv.hpp), repaired as
+// cli/histogram/HistogramRepair.hpp says (sorted, exact duplicates merged, negatives within
+// --clip-tol × peak set to 0; what was changed goes to summary["warnings"] and
+// summary["histogram_repairs"]), or raw angles, one per grain, binned into --bins equal bins
+// of [−90°, 90°) (cli/histogram/AngleSamples.hpp). Exactly one of --hist and --angles.
 //
 // Theory: the Maier–Saupe / Parsons–Lee equilibrium at (shape, α, φ) (solver/equilibrium/EquilibriumSolver,
 // global minimum; docs/model.md §2.1), projected on a plane containing the director
@@ -8,12 +14,12 @@
 // ½ atan2(Σ p sin 2θ, Σ p cos 2θ). The band spans the projections at φ and at
 // φ·(1 + phi-uncertainty) (the paper's one-sided "+10 %" for an underestimated φ).
 // √JSD (base 2, solver/observe/JensenShannon) between the histogram's bin masses and the theory's
-// exact bin averages on the same bins. The CSV format is in cli/plot/AngleHistogramCsv.hpp.
+// exact bin averages on the same bins.
 //
 // Outputs (no HDF5 file: Command::writesResultFile() is false): the figure at --out and its
 // data as CSV beside it (same basename): the experiment's density and the theory g (and
 // g at φ(1 + u)) per degree; the numbers (sqrt_jsd, sqrt_jsd_upper, mean_angle_deg, S2eq,
-// S2eq_upper, U2, U4, phi_upper) in the JSON summary.
+// S2eq_upper, U2, U4, phi_upper, bins, input, samples, histogram_repairs) in the JSON summary.
 #include <cmath>
 #include <numbers>
 #include <ostream>
@@ -25,7 +31,8 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/Command.hpp"
-#include "cli/plot/AngleHistogramCsv.hpp"
+#include "cli/histogram/AngleHistogramCsv.hpp"
+#include "cli/histogram/AngleSamples.hpp"
 #include "cli/plot/FigureSize.hpp"
 #include "cli/plot/ImageOutput.hpp"
 #include "cli/plot/PythonRunner.hpp"
@@ -40,6 +47,7 @@
 namespace {
 
 using namespace granlc::cli::plot;
+using namespace granlc::cli::histogram;
 using granlc::io::jsonNumber;
 constexpr double kDeg = std::numbers::pi / 180.0;
 
@@ -81,7 +89,17 @@ class CompareExperimentCommand final : public granlc::cli::Command {
   }
   std::string defaultOutput() const override { return image_.path(); }
   void describe(granlc::ParameterSet& ps) override {
-    ps.add("hist", hist_, "CSV of the measured in-plane histogram: angle_deg, density (required)");
+    ps.add("hist", hist_,
+           "CSV of the measured in-plane histogram: angle_deg, density (sorted, exact duplicates merged and "
+           "small negatives clipped, with a warning; this or --angles)");
+    ps.add("angles", angles_,
+           "file of raw in-plane angles in degrees, one per line (folded modulo 180 into [-90, 90) and binned "
+           "into --bins; this or --hist)");
+    ps.add("bins", bins_, "1", "equal bins of [-90, 90) deg for --angles", granlc::Range::closed(5.0, 3600.0));
+    ps.add("clip-tol", clipTol_, "1",
+           "--hist: negative densities with |d| <= clip-tol x the peak density are set to 0 (with a warning), larger "
+           "ones refused; 0 refuses every negative",
+           granlc::Range{0.0, 1.0, false, true});
     ps.add("alpha", alpha_, "1", "aspect ratio of the grains (required, in [1, 100])",
            granlc::Range::closed(0.0, granlc::solver::kMaxAspectRatio));
     ps.add("phi", phi_, "1", "measured packing fraction (required, in (0, 1))", granlc::Range::closed(0.0, 1.0));
@@ -96,12 +114,18 @@ class CompareExperimentCommand final : public granlc::cli::Command {
   std::vector<granlc::cli::OutputFile> outputs(const std::string& out) const override {
     return {{"out", out}, {"out", ImageOutput::csvPath(out)}};
   }
-  std::vector<std::string> inputs() const override { return {hist_}; }
+  std::vector<std::string> inputs() const override { return hist_.empty() ? std::vector{angles_} : std::vector{hist_}; }
   void run(granlc::cli::RunContext& ctx) override { runWithoutResultFile(ctx); }
   void runWithoutResultFile(granlc::cli::CommandContext& ctx) override;
 
  private:
+  // The measured histogram (--hist or --angles), with its summary entries.
+  AngleHistogram measurement(nlohmann::json& summary) const;
+
   std::string hist_;
+  std::string angles_;
+  int bins_ = kDefaultAngleBins;
+  double clipTol_ = kDefaultClipTol;
   double alpha_ = 0.0;
   double phi_ = 0.0;
   std::string shape_ = "rod";
@@ -110,15 +134,42 @@ class CompareExperimentCommand final : public granlc::cli::Command {
   ImageOutput image_{"granlc-compare-experiment.png", {".png", ".pdf"}};
 };
 
+AngleHistogram CompareExperimentCommand::measurement(nlohmann::json& s) const {
+  if (!angles_.empty()) {
+    const std::vector<double> a = readAngleSamples(angles_);
+    s["input"] = "angles";
+    s["samples"] = a.size();
+    s["histogram_repairs"] = nullptr;
+    return binAngles(a, bins_);
+  }
+  HistogramRepairs r;
+  AngleHistogram h = readAngleHistogramCsv(hist_, clipTol_, r);
+  s["input"] = "hist";
+  s["samples"] = nullptr;
+  s["histogram_repairs"] = {{"clip_tol", r.clip_tol},
+                            {"rows", r.rows},
+                            {"reordered", r.reordered},
+                            {"merged_duplicates", r.merged},
+                            {"clipped", r.clipped},
+                            {"largest_clipped", r.largest_clipped},
+                            {"largest_clipped_line", r.largest_clipped_line},
+                            {"peak_density", r.peak},
+                            {"clipped_mass_fraction", r.clipped_mass_fraction}};
+  if (r.any()) s["warnings"].push_back(r.warning(hist_));
+  return h;
+}
+
 void CompareExperimentCommand::runWithoutResultFile(granlc::cli::CommandContext& ctx) {
-  if (hist_.empty()) throw granlc::ParameterError("hist", "a CSV file (angle_deg, density)", "nothing");
+  if (hist_.empty() == angles_.empty())
+    throw granlc::InputError(std::string("exactly one of --hist (a histogram CSV) and --angles (raw angles) must be "
+                                         "given, got ") + (hist_.empty() ? "neither" : "both"));
   if (!(alpha_ >= 1.0)) throw granlc::ParameterError("alpha", ">= 1 (required)", fmt::format("{}", alpha_));
   if (!(phi_ > 0.0 && phi_ < 1.0)) throw granlc::ParameterError("phi", "in (0, 1) (required)", fmt::format("{}", phi_));
   const double phiUp = phi_ * (1.0 + phiUnc_);
   if (phiUnc_ > 0.0 && !(phiUp < 1.0))
     throw granlc::ParameterError("phi-uncertainty", fmt::format("such that phi*(1+u) < 1 (u < {:.4g})", 1.0 / phi_ - 1.0),
                                  fmt::format("{}", phiUnc_));
-  const AngleHistogram h = readAngleHistogramCsv(hist_);
+  const AngleHistogram h = measurement(ctx.summary);
   const double mean = h.meanAngleDeg();
   std::vector<double> lineDeg;
   for (int i = 0; i <= 360; ++i) lineDeg.push_back(-90.0 + 0.5 * i);

@@ -4,7 +4,8 @@ include(GoogleTest)
 # are discovered by ctest under the name <part>.<Suite>.<Test> and carry two labels: the part
 # (`ctest -L dem`) and the speed, `fast` or `slow`.
 # granlc_cli_driver gives tests the command-line front end (runGranlc) and the command
-# registry, so a test can define and register its own Command.
+# registry, so a test can define and register its own Command; granlc_cli_histogram the
+# histogram inputs of compare-experiment (cli/histogram/).
 #
 # Labels: every test is `fast` or `slow`. `ctest -L fast` is the edit–test loop (≤ 60 s on
 # 2 cores); `slow` holds the tests that take seconds each (brute-force comparisons, energy
@@ -52,7 +53,7 @@ foreach(src ${GRANLC_TEST_SOURCES})
   get_filename_component(dir ${src} DIRECTORY)
   get_filename_component(part ${dir} NAME)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE granlc_cli_driver granlc_solver granlc_dem granlc_stats granlc_io granlc_core
+  target_link_libraries(${name} PRIVATE granlc_cli_driver granlc_cli_histogram granlc_solver granlc_dem granlc_stats granlc_io granlc_core
                         tomlplusplus::tomlplusplus GTest::gtest_main GTest::gmock
                         granlc_warnings)
   if(TARGET granlc_calibration)
