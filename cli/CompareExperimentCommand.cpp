@@ -85,16 +85,16 @@ class CompareExperimentCommand final : public granlc::cli::Command {
  public:
   std::string name() const override { return "compare-experiment"; }
   std::string description() const override {
-    return "measured in-plane histogram vs the projected equilibrium theory, with sqrt(JSD) (paper Fig. 3c)";
+    return "measured in-plane histogram (or raw angles) vs the projected equilibrium theory, with sqrt(JSD) (paper Fig. 3c)";
   }
   std::string defaultOutput() const override { return image_.path(); }
   void describe(granlc::ParameterSet& ps) override {
     ps.add("hist", hist_,
            "CSV of the measured in-plane histogram: angle_deg, density (sorted, exact duplicates merged and "
-           "small negatives clipped, with a warning; this or --angles)");
+           "small negatives clipped, with a warning; exactly one of --hist, --angles)");
     ps.add("angles", angles_,
            "file of raw in-plane angles in degrees, one per line (folded modulo 180 into [-90, 90) and binned "
-           "into --bins; this or --hist)");
+           "into --bins; exactly one of --hist, --angles)");
     ps.add("bins", bins_, "1", "equal bins of [-90, 90) deg for --angles", granlc::Range::closed(5.0, 3600.0));
     ps.add("clip-tol", clipTol_, "1",
            "--hist: negative densities with |d| <= clip-tol x the peak density are set to 0 (with a warning), larger "

@@ -113,7 +113,7 @@ std::string HistogramRepairs::warning(const std::string& path) const {
   if (reordered > 0) parts.push_back(fmt::format("{} of {} rows out of angle order (sorted by angle)", reordered, rows));
   if (merged > 0) parts.push_back(fmt::format("{} exact duplicate rows merged", merged));
   if (clipped > 0)
-    parts.push_back(fmt::format("{} negative densities clipped to 0 (the largest {} on line {}, {:.3g} % of the peak "
+    parts.push_back(fmt::format("{} negative densities clipped to 0 (the largest {:.6g} on line {}, {:.3g} % of the peak "
                                 "density {:.6g}; clip-tol {}), moving {:.3g} % of the probability mass",
                                 clipped, largest_clipped, largest_clipped_line, -100.0 * largest_clipped / peak, peak,
                                 clip_tol, 100.0 * clipped_mass_fraction));
