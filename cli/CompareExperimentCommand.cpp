@@ -114,7 +114,12 @@ class CompareExperimentCommand final : public granlc::cli::Command {
   std::vector<granlc::cli::OutputFile> outputs(const std::string& out) const override {
     return {{"out", out}, {"out", ImageOutput::csvPath(out)}};
   }
-  std::vector<std::string> inputs() const override { return hist_.empty() ? std::vector{angles_} : std::vector{hist_}; }
+  std::vector<std::string> inputs() const override {
+    std::vector<std::string> in;
+    for (const std::string* f : {&hist_, &angles_})
+      if (!f->empty()) in.push_back(*f);
+    return in;
+  }
   void run(granlc::cli::RunContext& ctx) override { runWithoutResultFile(ctx); }
   void runWithoutResultFile(granlc::cli::CommandContext& ctx) override;
 
