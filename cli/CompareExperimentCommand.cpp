@@ -81,6 +81,19 @@ Projected project(const std::string& shape, double alpha, double phi, const Angl
   return p;
 }
 
+// summary["histogram_repairs"] (docs/plots.md).
+nlohmann::json repairsJson(const HistogramRepairs& r) {
+  return {{"clip_tol", r.clip_tol},
+          {"rows", r.rows},
+          {"reordered", r.reordered},
+          {"merged_duplicates", r.merged},
+          {"clipped", r.clipped},
+          {"largest_clipped", r.largest_clipped},
+          {"largest_clipped_line", r.largest_clipped_line},
+          {"peak_density", r.peak},
+          {"clipped_mass_fraction", r.clipped_mass_fraction}};
+}
+
 class CompareExperimentCommand final : public granlc::cli::Command {
  public:
   std::string name() const override { return "compare-experiment"; }
@@ -151,15 +164,7 @@ AngleHistogram CompareExperimentCommand::measurement(nlohmann::json& s) const {
   AngleHistogram h = readAngleHistogramCsv(hist_, clipTol_, r);
   s["input"] = "hist";
   s["samples"] = nullptr;
-  s["histogram_repairs"] = {{"clip_tol", r.clip_tol},
-                            {"rows", r.rows},
-                            {"reordered", r.reordered},
-                            {"merged_duplicates", r.merged},
-                            {"clipped", r.clipped},
-                            {"largest_clipped", r.largest_clipped},
-                            {"largest_clipped_line", r.largest_clipped_line},
-                            {"peak_density", r.peak},
-                            {"clipped_mass_fraction", r.clipped_mass_fraction}};
+  s["histogram_repairs"] = repairsJson(r);
   if (r.any()) s["warnings"].push_back(r.warning(hist_));
   return h;
 }
