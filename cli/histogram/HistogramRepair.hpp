@@ -2,7 +2,8 @@
 // From the rows of a digitised histogram to an AngleHistogram, repairing what a careful
 // analyst would repair and refusing the rest (docs/plots.md, "Repairs"):
 //   * rows out of angle order are sorted (stable); `reordered` is the fewest rows that must
-//     move for the file to be in order (rows minus its longest non-decreasing run of angles);
+//     move for the file to be in order (rows minus its longest non-decreasing
+//     subsequence of angles);
 //   * rows repeating an angle with the same density are merged into one; the same angle
 //     with a different density is refused (which one is right is not ours to guess);
 //   * negative densities with |d| <= clip_tol × (peak density) are set to 0; a larger one
