@@ -8,12 +8,14 @@ target_link_libraries(granlc_cli_driver
   PUBLIC granlc_io granlc_core nlohmann_json::nlohmann_json CLI11::CLI11
   PRIVATE tomlplusplus::tomlplusplus fmt::fmt granlc_warnings)
 
-# The executable: main.cpp and every command (cli/*Command.cpp, each registering itself
-# with GRANLC_REGISTER_COMMAND). Keep the commands here, not in a library, so that the
-# linker never drops their registrars.
-file(GLOB GRANLC_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp
+# granlc_commands: every command (cli/*Command.cpp, each registering itself with
+# GRANLC_REGISTER_COMMAND) and its helpers. An object library, not a static one, so that
+# the linker never drops the registrars: its objects go whole into the executable and into
+# the Python module (python/, the second front end).
+file(GLOB GRANLC_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*Command.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/plot/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/sweep/*.cpp)
-add_executable(granlc ${GRANLC_CLI_SOURCES})
+add_library(granlc_commands OBJECT ${GRANLC_CLI_SOURCES})
+add_executable(granlc main.cpp)
 
 # The figure scripts (scripts/plot/*.py) are embedded into the executable, so that `granlc plot`,
 # `compare-experiment` and `report` work from build/ without installation
@@ -29,7 +31,9 @@ endforeach()
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/EmbeddedScripts.inc.tmp "${GRANLC_PLOT_SCRIPTS_INC}")
 configure_file(${CMAKE_CURRENT_BINARY_DIR}/EmbeddedScripts.inc.tmp
                ${PROJECT_BINARY_DIR}/generated/cli/plot/EmbeddedScripts.inc COPYONLY)
-target_link_libraries(granlc PRIVATE granlc_cli_driver granlc_map granlc_calibration granlc_solver granlc_dem granlc_stats granlc_io granlc_core
-                      CLI11::CLI11 tomlplusplus::tomlplusplus fmt::fmt MPI::MPI_CXX granlc_warnings)
+target_link_libraries(granlc_commands PUBLIC granlc_cli_driver granlc_map granlc_calibration granlc_solver granlc_dem
+                      granlc_stats granlc_io granlc_core CLI11::CLI11 tomlplusplus::tomlplusplus fmt::fmt MPI::MPI_CXX
+                      PRIVATE granlc_warnings)
+target_link_libraries(granlc PRIVATE granlc_commands granlc_warnings)
 # build/granlc, not build/cli/granlc (the README and scripts use that path).
 set_target_properties(granlc PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
