@@ -205,11 +205,7 @@ int execute(CommandEntry& e, std::ostream& out, std::ostream& err) {
   } else {
     e.command->runWithoutResultFile(base);
   }
-  if (!summary.is_object()) summary = nlohmann::json{{"result", summary}};
-  summary["command"] = name;
-  if (!summary.contains("output")) summary["output"] = e.outFile;
-  summary["granlc_version"] = kVersion;
-  if (!summary.contains("config")) summary["config"] = io::configToJson(*e.params);
+  completeSummary(summary, name, e.outFile, *e.params);
   printWarnings(summary, "granlc " + name, err);
   if (!e.quiet && resultFile) log << "granlc " << name << ": wrote " << e.outFile << '\n';
   if (e.json)
@@ -254,6 +250,15 @@ std::string usageError(const CLI::ParseError& pe, int argc, char** argv,
 }
 
 }  // namespace
+
+void completeSummary(nlohmann::json& summary, const std::string& command, const std::string& output,
+                     const ParameterSet& params) {
+  if (!summary.is_object()) summary = nlohmann::json{{"result", summary}};
+  summary["command"] = command;
+  if (!summary.contains("output")) summary["output"] = output;
+  summary["granlc_version"] = kVersion;
+  if (!summary.contains("config")) summary["config"] = io::configToJson(params);
+}
 
 int runGranlc(int argc, char** argv, std::ostream& out, std::ostream& err) {
   return runGranlc(argc, argv, out, err, commandRegistry());

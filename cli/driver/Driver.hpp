@@ -31,11 +31,21 @@
 //      ("granlc <cmd>: interrupted: <how to resume>"); no output file is written
 // After a non-zero status no output file exists (the temporary file is removed).
 #include <iosfwd>
+#include <string>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "cli/Command.hpp"
 
 namespace granlc::cli {
+
+// The entries every summary gets after the run: "command", "output" (unless run() set
+// it), "granlc_version" and "config" (the parameters, unless run() set it); a summary that
+// is not an object is wrapped as {"result": ...}. Also used by the Python module's direct
+// path (python/DirectEquilibrium.cpp).
+void completeSummary(nlohmann::json& summary, const std::string& command, const std::string& output,
+                     const ParameterSet& params);
 
 // With the commands registered by GRANLC_REGISTER_COMMAND.
 int runGranlc(int argc, char** argv, std::ostream& out, std::ostream& err);
