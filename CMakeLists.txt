@@ -12,6 +12,7 @@ endif()
 option(GRANLC_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(GRANLC_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(GRANLC_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(GRANLC_BUILD_PYTHON "Build the granlc Python module when Python 3 and pybind11 are found (docs/python.md)" ON)
 # sqrt/floor/… without errno: the compiler inlines them without a library fallback (no other
 # effect: granlc never reads errno). No -march=native: it did not speed up the DEM step
 # measurably here (docs/lammps.md, "Performance").
@@ -31,6 +32,27 @@ pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(MPI REQUIRED COMPONENTS CXX)  # granlc sweep (cli/SweepCommand.cpp)
 find_package(Threads REQUIRED)  # granlc map (map/RegimeMap.cpp)
+# The Python module (python/, docs/python.md): optional, skipped with a message when
+# Python 3 (interpreter and headers) or pybind11 is missing. Its static libraries are
+# linked into a shared module, so everything is then compiled position-independent.
+set(GRANLC_PYTHON OFF)
+if(GRANLC_BUILD_PYTHON)
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 COMPONENTS Interpreter Development QUIET)
+  if(Python3_FOUND)
+    find_package(pybind11 CONFIG QUIET)
+  endif()
+  if(Python3_FOUND AND pybind11_FOUND)
+    set(GRANLC_PYTHON ON)
+    set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+    message(STATUS "granlc Python module: enabled (${Python3_EXECUTABLE}, pybind11 ${pybind11_VERSION})")
+  else()
+    message(STATUS "granlc Python module: skipped (needs Python 3 with headers and pybind11: "
+                   "scripts/install-deps.sh)")
+  endif()
+endif()
 
 # SUNDIALS 6.4 exports only *_shared / *_static targets: give them plain names.
 foreach(comp cvode kinsol nvecserial sunlinsolspgmr sunlinsoldense sunmatrixdense
@@ -66,6 +88,9 @@ add_subdirectory(dem)
 add_subdirectory(calibration)
 add_subdirectory(map)
 add_subdirectory(cli)
+if(GRANLC_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(GRANLC_BUILD_TESTS)
   enable_testing()

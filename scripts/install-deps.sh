@@ -9,6 +9,7 @@ PKGS=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev libtomlplusplus-dev libfmt-dev nlohmann-json3-dev
   python3-numpy python3-scipy python3-h5py python3-matplotlib
+  python3-dev pybind11-dev python3-pytest
   chromium chromium-driver fonts-dejavu-core
 )
 missing=()

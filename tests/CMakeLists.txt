@@ -3,6 +3,8 @@ include(GoogleTest)
 # dem, calibration, map, cli, faults, golden). Every file is one GoogleTest executable; its tests
 # are discovered by ctest under the name <part>.<Suite>.<Test> and carry two labels: the part
 # (`ctest -L dem`) and the speed, `fast` or `slow`.
+# The Python module's tests (tests/python/test_*.py, pytest) are added below only when the
+# module is built (GRANLC_BUILD_PYTHON, docs/python.md), labelled `python` and `fast`.
 # granlc_cli_driver gives tests the command-line front end (runGranlc) and the command
 # registry, so a test can define and register its own Command.
 #
@@ -81,3 +83,17 @@ foreach(src ${GRANLC_TEST_SOURCES})
        "if(${name}_SLOW)\n  set_tests_properties(\${${name}_SLOW} PROPERTIES LABELS \"slow;${part}\")\nendif()\n")
   set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${labels_file})
 endforeach()
+
+# The Python module (python/, docs/python.md): one ctest test per pytest file, run against
+# build/python with the granlc executable to compare with.
+if(TARGET _granlc)
+  file(GLOB GRANLC_PYTHON_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+  foreach(src ${GRANLC_PYTHON_TESTS})
+    get_filename_component(name ${src} NAME_WE)
+    string(REGEX REPLACE "^test_" "" name ${name})
+    add_test(NAME python.${name} COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${src}
+             WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+    set_tests_properties(python.${name} PROPERTIES LABELS "fast;python" TIMEOUT 600
+      ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;GRANLC_BINARY=$<TARGET_FILE:granlc>;GRANLC_SOURCE_DIR=${PROJECT_SOURCE_DIR};MPLBACKEND=Agg")
+  endforeach()
+endif()
