@@ -22,6 +22,16 @@ def close(a, b, tol=TOL):
     return abs(a - b) <= tol * max(1.0, abs(b))
 
 
+def assert_same_config(module, cli):
+    """The module's summary "config" (lists as arrays, null as nan) against the CLI's."""
+    assert module.keys() == cli.keys()
+    for key, value in cli.items():
+        if isinstance(value, list) or value is None:
+            np.testing.assert_array_equal(module[key], np.array(value, dtype=float), err_msg=key)
+        else:
+            assert module[key] == value, key
+
+
 def h5(path, name):
     with h5py.File(path, "r") as f:
         return f[name][()]
@@ -40,8 +50,7 @@ def test_solve_equals_the_cli(cli):
                                rtol=TOL, atol=TOL)
     assert r["data"]["solution"]["attrs"]["L"] == summary["L"]
     # the parameters the module ran with are the CLI's, defaults included
-    assert r["config"].keys() == summary["config"].keys()
-    assert r["config"]["tail-tol"] == summary["config"]["tail-tol"]
+    assert_same_config(r["config"], summary["config"])
 
 
 def test_the_documented_one_liner_prints_the_clis_s2(cli):
@@ -78,6 +87,16 @@ def test_unknown_keyword_names_it():
     assert "'mu'" in str(e.value)
 
 
+def test_exit_statuses_are_exceptions_with_the_clis_message():
+    from granlc import _run
+    e = _run._error("solve", 3, b"granlc solve: warning: w\ngranlc solve: numerical error: no convergence\n")
+    assert isinstance(e, granlc.NumericalError) and isinstance(e, RuntimeError) and str(e) == "no convergence"
+    e = _run._error("jsd", 2, b"granlc jsd: error: x.csv: cannot open file\n")
+    assert isinstance(e, granlc.InputError) and isinstance(e, ValueError) and str(e) == "x.csv: cannot open file"
+    e = _run._error("solve", 4, b"granlc solve: internal error: bug\n")
+    assert type(e) is RuntimeError and str(e) == "bug"
+
+
 def test_parameters_are_the_commands():
     p = granlc.parameters("solve")
     assert p["tail_tol"]["key"] == "tail-tol" and p["tail_tol"]["type"] == "float"
@@ -111,8 +130,7 @@ def test_equilibrium_equals_the_cli(cli):
         assert close(r[key], summary[key]), key
     assert r["global"] == summary["global"] and r["kernel"] == summary["kernel"]
     assert [b["kind"] for b in r["branches"]] == [b["kind"] for b in summary["branches"]]
-    assert r["config"].keys() == summary["config"].keys()
-    assert r["config"]["alpha"] == 3.0 and r["config"]["lmax"] == summary["config"]["lmax"]
+    assert_same_config(r["config"], summary["config"])
     # the direct path's data is the file's, /config aside
     assert_same_tree(r["data"], without_config(granlc.load(path)))
 
@@ -226,3 +244,32 @@ def test_load_missing_and_foreign_files(tmp_path):
     text.write_text("not hdf5")
     with pytest.raises(ValueError):
         granlc.load(str(text))
+
+
+# ---- values --------------------------------------------------------------------------------
+
+def test_values_reach_the_command_exactly(cli):
+    """Every digit of a float, numpy scalars and arrays, booleans (`u` takes a list)."""
+    alpha = math.pi
+    summary, _ = cli.ok("jeffery", "--alpha", repr(alpha), "--strains", "0.1,0.7")
+    r = granlc.jeffery(alpha=np.float64(alpha), strains=np.array([0.1, 0.7]))
+    assert r["config"]["alpha"] == alpha and r["S2"] == summary["S2"]
+    np.testing.assert_array_equal(r["config"]["strains"], [0.1, 0.7])
+    u = [4.0 + 1 / 3, -0.1]
+    summary, _ = cli.ok("equilibrium", "--u", ",".join(map(repr, u)))
+    r = granlc.equilibrium(u=u)
+    np.testing.assert_array_equal(r["config"]["u"], u)
+    assert r["S2"] == summary["S2"]
+
+
+def test_booleans_reach_the_command(cli):
+    summary, _ = cli.ok("solve", "--calibration", CALIBRATION, "--alpha", "2", "--mu", "0.1",
+                        "--friction-switch", "false")
+    r = granlc.solve(calibration=CALIBRATION, alpha=2, mu=0.1, friction_switch=False)
+    assert_same_config(r["config"], summary["config"]) and close(r["S2"], summary["S2"])
+    from granlc._parameters import value_text
+    assert [value_text(v) for v in (True, False, np.bool_(True))] == ["true", "false", "true"]
+    expected = cli.error_message("solve", "--friction-switch", "maybe")
+    with pytest.raises(ValueError) as e:
+        granlc.solve(friction_switch="maybe")
+    assert str(e.value) == expected
