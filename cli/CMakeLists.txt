@@ -12,8 +12,9 @@ target_link_libraries(granlc_cli_driver
 # GRANLC_REGISTER_COMMAND) and its helpers. An object library, not a static one, so that
 # the linker never drops the registrars: its objects go whole into the executable and into
 # the Python module (python/, the second front end).
-file(GLOB GRANLC_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*Command.cpp
+file(GLOB GRANLC_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/plot/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/sweep/*.cpp)
+list(REMOVE_ITEM GRANLC_CLI_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
 add_library(granlc_commands OBJECT ${GRANLC_CLI_SOURCES})
 add_executable(granlc main.cpp)
 
