@@ -36,7 +36,10 @@ find_package(Threads REQUIRED)  # granlc map (map/RegimeMap.cpp)
 # Python 3 (interpreter and headers) or pybind11 is missing. Its static libraries are
 # linked into a shared module, so everything is then compiled position-independent.
 set(GRANLC_PYTHON OFF)
-if(GRANLC_BUILD_PYTHON)
+if(GRANLC_BUILD_PYTHON AND GRANLC_SANITIZE)
+  # A sanitized module would need the sanitizer runtime preloaded into the interpreter.
+  message(STATUS "granlc Python module: skipped (GRANLC_SANITIZE)")
+elseif(GRANLC_BUILD_PYTHON)
   if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
     set(Python3_EXECUTABLE /usr/bin/python3)
   endif()
