@@ -90,7 +90,7 @@ void ReportCommand::runWithoutResultFile(granlc::cli::CommandContext& ctx) {
       skipped.push_back({{"path", p.string()}, {"reason", e.what()}});
       continue;
     }
-    if (command == "solve" || command == "dem") {
+    if (command == "solve" || command == "dem" || command == "import") {
       runs.push_back(theory.describe(p.string()));
       if (runs.back()["alpha"].is_number()) alphaMax = std::max(alphaMax, runs.back()["alpha"].get<double>());
     } else {

@@ -11,6 +11,7 @@ PKGS=(
   zlib1g-dev
   lammps liggghts
   python3-numpy python3-scipy python3-h5py python3-matplotlib
+  python3-dev pybind11-dev python3-pytest
   chromium chromium-driver fonts-dejavu-core
 )
 missing=()

@@ -68,9 +68,10 @@ nlohmann::json RunTheory::equilibrium(const std::string& shape, double alpha, do
 nlohmann::json RunTheory::describe(const std::string& path) {
   io::H5Input in(path);
   if (!in.isGroup("/config")) throw InputError(path + ": no /config group (not a granlc result file)");
-  // `granlc analyze` output: the run's shape, α and μp are the attributes of /source.
+  // `granlc analyze` output and imported runs (docs/import.md): the run's shape, α and μp
+  // are the attributes of /source.
   const std::string command = attrText(in, "command");
-  const std::string runGroup = command == "analyze" && in.isGroup("/source") ? "/source" : "/config";
+  const std::string runGroup = (command == "analyze" || command == "import") && in.isGroup("/source") ? "/source" : "/config";
   nlohmann::json e = {{"path", path}, {"command", command}, {"shape", attrText(in, "shape", runGroup)}};
   // A sphere run's /config still carries the (unused) alpha default of `granlc dem`: a
   // sphere is α = 1, and its equilibrium theory is the spheroid's at α = 1 (isotropic).
@@ -81,7 +82,7 @@ nlohmann::json RunTheory::describe(const std::string& path) {
   // Unknown values are left out (the figure scripts default them to NaN; a JSON null
   // would not convert).
   if (std::isfinite(alpha)) e["alpha"] = alpha;
-  if (std::isfinite(mu)) e["mu"] = mu;
+  if (std::isfinite(mu) && mu >= 0) e["mu"] = mu;  // an imported run's −1: not stated
   if (std::isfinite(phi)) e["phi"] = phi;
   if (in.isDataset("/observables/phi")) phi = in.readDouble("/observables/phi");
   nlohmann::json theory;
