@@ -14,7 +14,7 @@ from ._parameters import keywords
 from ._run import InputError, NumericalError, run_command, run_equilibrium
 
 __version__ = _granlc.__version__
-__all__ = ["solve", "equilibrium", "jeffery", "jsd", "analyze", "load", "parameters",
+__all__ = ["solve", "equilibrium", "jeffery", "jsd", "analyze", "import_trajectory", "load", "parameters",
            "InputError", "NumericalError"]
 
 
@@ -44,6 +44,12 @@ def analyze(run, **kw):
     return run_command("analyze", [run], kw)
 
 
+def import_trajectory(*files, **kw):
+    """granlc import FILE...: a LAMMPS / LIGGGHTS / MercuryDPM trajectory as a granlc run file
+    (docs/import.md); give ``out`` to keep the run file for analyze and calibrate."""
+    return run_command("import", list(files), kw)
+
+
 def parameters(command):
     """{keyword: {"key", "type", "default", "unit", "help", "choices"}} of a command."""
     return dict(keywords(command))
@@ -56,5 +62,5 @@ def _document(function, command):
 
 
 for _function, _command in ((solve, "solve"), (equilibrium, "equilibrium"), (jeffery, "jeffery"),
-                            (jsd, "jsd"), (analyze, "analyze")):
+                            (jsd, "jsd"), (analyze, "analyze"), (import_trajectory, "import")):
     _document(_function, _command)

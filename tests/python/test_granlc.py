@@ -224,6 +224,41 @@ def test_analyze_bad_window(cli, dem_run):
     assert str(e.value) == expected and "window" in str(e.value)
 
 
+# ---- import ------------------------------------------------------------------------------
+
+def _dump(path, steps=(0, 10, 20)):
+    """Two spheroids (diameters 1, 1, 3) in a sheared LAMMPS box: strain 0.05 per frame."""
+    text = ""
+    for k, step in enumerate(steps):
+        xy = 0.5 * k
+        text += (f"ITEM: TIME\n{0.1 * k}\nITEM: TIMESTEP\n{step}\nITEM: NUMBER OF ATOMS\n2\n"
+                 f"ITEM: BOX BOUNDS xy xz yz pp pp pp\n0 {5 + xy} {xy}\n0 10 0\n0 4 0\n"
+                 "ITEM: ATOMS id quatw quati quatj quatk shapex shapey shapez omegax omegay omegaz\n"
+                 "1 1 0 0 0 1 1 3 0 0 -0.2\n2 0.6 0.8 0 0 1 1 3 0 0 0.4\n")
+    path.write_text(text)
+    return str(path)
+
+
+def test_import_equals_the_cli(cli, tmp_path):
+    dump = _dump(tmp_path / "d.dump")
+    summary, path = cli.ok("import", dump, "--mu", "0.3")
+    r = granlc.import_trajectory(dump, mu=0.3)
+    for key in ("S2", "eta_deg", "omega_tilde", "alpha", "snapshots"):
+        assert close(r[key], summary[key]), key
+    # ω̃ = −2⟨ω_z⟩/γ̇ with γ̇ = 0.05/0.1; ω/γ̇ is stored as float32 (docs/dem.md)
+    assert close(r["omega_tilde"], -2 * (-0.2 + 0.4) / 2 / 0.5, tol=1e-7)
+    np.testing.assert_allclose(r["data"]["snapshots"]["strain"], [0, 0.05, 0.1], rtol=0, atol=1e-12)
+    assert r["data"]["source"]["attrs"]["shape"] == "spheroid"
+
+
+def test_import_refusal_is_the_clis_message(cli, tmp_path):
+    dump = _dump(tmp_path / "back.dump", steps=(0, 10, 5))
+    expected = cli.error_message("import", dump)
+    with pytest.raises(ValueError) as e:
+        granlc.import_trajectory(dump)
+    assert str(e.value) == expected and "out of time order" in str(e.value)
+
+
 # ---- load ----------------------------------------------------------------------------------
 
 def test_load_reads_config_attributes_and_datasets(cli, dem_run):
