@@ -28,7 +28,7 @@ set(GRANLC_SLOW_TESTS
     "Faults.Case03CheckpointsTruncatedAtEveryObjectBoundaryAreRefused"
     "Faults.Case05ASweepStoppedBySigtermContinuesFromTheCheckpoint"
     "GranlcBinary.SolveProgressOnlyOnATerminalAndNotQuiet"
-    "ImportDemRunsTest.*"
+    "ImportCliTest.DemRunsImportToTheirOwnAnalysisAndCalibrateInAMixture"
     "JointDriveFit.*NinetyFivePercentIntervalsCoverTheTruth"
     "MapCliTest.InterruptedMapKeepsFinishedRowsAndResumesToTheSameMap"
     "OrientationalAutocorrelation.FreeRotationalDiffusionWithinTwoPercent"

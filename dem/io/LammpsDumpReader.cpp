@@ -16,6 +16,8 @@ namespace {
 
 struct Truncated {};  // the end of the file inside a snapshot
 
+constexpr std::int64_t kMaxGrains = 1'000'000'000;  // a larger count is a corrupt header
+
 class FrameParser {
  public:
   explicit FrameParser(TextLines& in) : in_(in) {}
@@ -24,6 +26,7 @@ class FrameParser {
   // (returns false when the file ends after the snapshot).
   bool parse(std::string& line, TrajectoryFrame& f) {
     bool step = false, atoms = false, box = false;
+    if (!in_.terminated()) throw Truncated{};
     for (;;) {
       const std::string_view item = header(line);
       if (item == "TIMESTEP") {
@@ -35,7 +38,7 @@ class FrameParser {
         nextLine(line);
       } else if (item == "NUMBER OF ATOMS") {
         const std::int64_t n = integer(nextLine(line), "number of atoms");
-        if (n < 0) fail(fmt::format("negative number of atoms {}", n));
+        if (n < 0 || n > kMaxGrains) fail(fmt::format("number of atoms {} is not in [0, {}]", n, kMaxGrains));
         f.atoms = static_cast<std::size_t>(n);
         atoms = true;
       } else if (item.substr(0, 10) == "BOX BOUNDS") {
@@ -50,7 +53,7 @@ class FrameParser {
       } else {
         fail(fmt::format("unknown dump item 'ITEM: {}'", item));
       }
-      if (!in_.next(line)) throw Truncated{};
+      nextLine(line);
     }
   }
 
@@ -70,8 +73,9 @@ class FrameParser {
     return s;
   }
 
+  // The next line; the end of the file, or a last line cut short, inside a snapshot is a truncation.
   const std::string& nextLine(std::string& line) {
-    if (!in_.next(line)) throw Truncated{};
+    if (!in_.next(line) || !in_.terminated()) throw Truncated{};
     return line;
   }
 
@@ -127,17 +131,18 @@ class FrameParser {
     if (tok_.empty()) fail("ITEM: ATOMS names no columns");
     f.columns.assign(tok_.begin(), tok_.end());
     const std::size_t nc = f.columns.size();
-    f.values.resize(f.atoms * nc);
+    f.values.clear();
+    f.values.reserve(std::min<std::size_t>(f.atoms, 1u << 16) * nc);  // grows with the rows actually read
     for (std::size_t i = 0; i < f.atoms; ++i) {
       nextLine(line);
       if (i == 0) f.firstAtomLine = in_.lineNumber();
       text::split(line, tok_);
-      bool parsed = tok_.size() == nc;
-      for (std::size_t k = 0; parsed && k < nc; ++k) parsed = text::toDouble(tok_[k], f.values[i * nc + k]);
-      if (parsed) continue;
-      if (in_.atEnd()) throw Truncated{};  // the last line of the file, cut short
       if (tok_.size() != nc) fail(fmt::format("atom row has {} values, ITEM: ATOMS names {} columns", tok_.size(), nc));
-      fail(fmt::format("atom row has a value that is not a number: '{}'", line.substr(0, 80)));
+      for (std::size_t k = 0; k < nc; ++k) {
+        double v = 0.0;
+        if (!text::toDouble(tok_[k], v)) fail(fmt::format("atom row has a value that is not a number: '{}'", tok_[k]));
+        f.values.push_back(v);
+      }
     }
   }
 

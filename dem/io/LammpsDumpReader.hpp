@@ -10,9 +10,11 @@
 // in any order before ATOMS. A triclinic box's bounds are LAMMPS's bounding box
 // (xlo_bound = xlo + min(0, xy, xz, xy + xz), …); the frame holds the cell's own bounds.
 //
-// A snapshot cut short by the end of the file (a run still writing, a killed job) is left
-// out and reported (TrajectoryReadReport::truncated); anything else malformed is an
-// InputError naming file:line.
+// A snapshot cut short by the end of the file (a run still writing, a killed job: the file
+// ends inside it, or its last line has no end-of-line) is left out and reported
+// (TrajectoryReadReport::truncated); anything else malformed — a complete row of the wrong
+// length or with a non-number, a count of atoms beyond 1e9 — is an InputError naming
+// file:line. Rows are stored as they are read (a corrupt count allocates nothing).
 #include <functional>
 #include <string>
 

@@ -42,12 +42,14 @@ bool TextLines::next(std::string& line) {
     if (nl != std::string::npos) {
       line.assign(buf_, pos_, nl - pos_);
       pos_ = nl + 1;
+      terminated_ = true;
       break;
     }
     if (!fill()) {
       if (pos_ >= buf_.size()) return false;
       line.assign(buf_, pos_, std::string::npos);  // last line without a newline
       pos_ = buf_.size();
+      terminated_ = false;
       break;
     }
   }

@@ -22,6 +22,9 @@ class TextLines {
   std::size_t lineNumber() const { return line_; }
   // True when the line last returned was the file's last one.
   bool atEnd();
+  // False when the line last returned ended the file without an end-of-line: a file cut
+  // short while it was written (every engine ends its lines).
+  bool terminated() const { return terminated_; }
   const std::string& path() const { return path_; }
 
  private:
@@ -32,6 +35,7 @@ class TextLines {
   std::size_t pos_ = 0;
   bool eof_ = false;
   std::size_t line_ = 0;
+  bool terminated_ = true;
 };
 
 }  // namespace granlc::dem

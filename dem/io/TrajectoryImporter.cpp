@@ -13,6 +13,7 @@
 #include "dem/io/MercuryDataReader.hpp"
 #include "dem/shape/Superellipsoid.hpp"
 #include "io/H5Output.hpp"
+#include "stats/NematicTensor.hpp"
 
 namespace granlc::dem {
 namespace {
@@ -80,6 +81,26 @@ TrajectoryImporter::Columns TrajectoryImporter::resolve(const TrajectoryFrame& f
   if (c.id < 0 && cfg_.format != "mercurydpm")
     throw InputError(fmt::format("{}: the snapshot has no '{}' column (grain ids)", where(f, f.line), cfg_.columnName("id")));
   return c;
+}
+
+// Every value the import reads is finite; ids are integers, masses positive, blockiness in [2, 100].
+void TrajectoryImporter::checkValues(const TrajectoryFrame& f, const Columns& c) const {
+  std::vector<int> cols = {c.id, c.radius, c.mass};
+  for (const int* g : {c.quat, c.shape, c.omega, c.angmom, c.euler}) cols.insert(cols.end(), g, g + (g == c.quat ? 4 : 3));
+  cols.insert(cols.end(), c.block, c.block + 2);
+  for (std::size_t r = 0; r < f.atoms; ++r)
+    for (const int col : cols) {
+      if (col < 0) continue;
+      const double v = f.at(r, col);
+      const std::string& name = f.columns[static_cast<std::size_t>(col)];
+      const bool block = col == c.block[0] || col == c.block[1];
+      const char* bad = !std::isfinite(v)                    ? "is not a finite number"
+                        : col == c.id && v != std::floor(v)  ? "is not an integer id"
+                        : col == c.mass && !(v > 0)          ? "must be > 0"
+                        : block && !(v >= 2.0 && v <= 100.0) ? "must be in [2, 100]"
+                                                             : nullptr;
+      if (bad) throw InputError(fmt::format("{}: {} = {} {}", where(f, f.firstAtomLine + r), name, v, bad));
+    }
 }
 
 void TrajectoryImporter::checkOrder(const TrajectoryFrame& f) const {
@@ -159,7 +180,7 @@ void TrajectoryImporter::firstFrame(const TrajectoryFrame& f, const Columns& c, 
   const bool sphere = alphaMax <= 1.0 + 1e-9 && run_.n1 == 2.0 && run_.n2 == 2.0;
   const std::string detected = sphere ? "sphere" : (run_.n1 != 2.0 || run_.n2 != 2.0) ? "rod" : "spheroid";
   run_.shape = cfg_.shape == "auto" ? detected : cfg_.shape;
-  if ((run_.shape == "sphere") != sphere)
+  if (run_.shape != detected)
     throw ParameterError("shape", fmt::format("{} (the files' grains: semi-axes {} {} {}, blockiness {} {})", detected,
                                               run_.semiAxes[0], run_.semiAxes[1], run_.semiAxes[2], run_.n1, run_.n2),
                          cfg_.shape);
@@ -181,6 +202,7 @@ void TrajectoryImporter::firstFrame(const TrajectoryFrame& f, const Columns& c, 
 void TrajectoryImporter::add(TrajectoryFrame&& f) {
   checkOrder(f);
   const Columns c = resolve(f);
+  checkValues(f, c);
   std::vector<std::size_t> order(f.atoms);
   std::iota(order.begin(), order.end(), std::size_t{0});
   auto idOf = [&](std::size_t r) { return c.id >= 0 ? static_cast<std::int64_t>(std::llround(f.at(r, c.id))) : static_cast<std::int64_t>(r + 1); };
@@ -261,8 +283,10 @@ std::vector<double> TrajectoryImporter::strains() {
     if (cfg_.shear_rate > 0 && times) from = "time";
     else if (tilt) from = "tilt";
     else
-      throw InputError(fmt::format("{}: no strain history: the box has no tilt; give --shear-rate{}", frames_.front().file,
-                                   times ? "" : " and --timestep (the files have no time)"));
+      throw InputError(fmt::format("{}: no strain history: the box has no tilt; give {}", frames_.front().file,
+                                   cfg_.shear_rate > 0 ? "--timestep (the files have no time)"
+                                   : times             ? "--shear-rate"
+                                                       : "--shear-rate and --timestep (the files have no time)"));
   }
   if (from == "tilt" && !tilt)
     throw ParameterError("strain-from", "time (the box of the files has no xy tilt)", "tilt");
@@ -308,7 +332,8 @@ double TrajectoryImporter::shearRate(const std::vector<double>& strain) const {
 
 ImportedRun TrajectoryImporter::finish() {
   if (frames_.empty())
-    throw InputError(fmt::format("{}: no complete snapshot", run_.files.empty() ? std::string("import") : run_.files.front()));
+    throw InputError(fmt::format("{}: no complete snapshot{}", run_.files.empty() ? std::string("import") : run_.files.front(),
+                                 run_.warnings.empty() ? std::string() : " (" + run_.warnings.back() + ")"));
   const std::vector<double> g = strains();
   run_.shearRate = shearRate(g);
   if (haveOmega_ && !(std::isfinite(run_.shearRate) && run_.shearRate > 0))
@@ -334,6 +359,22 @@ ImportedRun TrajectoryImporter::finish() {
   ts["Lx"] = column([](const FrameData& d) { return d.Lx; });
   ts["Ly"] = column([](const FrameData& d) { return d.Ly; });
   ts["Lz"] = column([](const FrameData& d) { return d.Lz; });
+  const std::size_t n = run_.snapshots.grains;
+  std::vector<double> S2, eta, r;
+  std::vector<Eigen::Vector3d> u(n);
+  for (std::size_t k = 0; k < frames_.size(); ++k) {  // the order of each snapshot, as dem samples it
+    for (std::size_t i = 0; i < n; ++i) {
+      const float* v = run_.snapshots.u(k, i);
+      u[i] = Eigen::Vector3d(v[0], v[1], v[2]);
+    }
+    const stats::NematicOrder o = stats::nematicOrder(u);
+    S2.push_back(o.S2);
+    eta.push_back(o.eta_deg);
+    r.push_back(o.r);
+  }
+  ts["S2"] = S2;
+  ts["eta_deg"] = eta;
+  ts["r"] = r;
   if (cfg_.pressure > 0) {
     if (!(cfg_.density > 0)) throw ParameterError("density", "> 0 with pressure (the inertial number needs it)", "0");
     const double I = run_.shearRate * run_.diameter * std::sqrt(cfg_.density / cfg_.pressure);
@@ -345,11 +386,14 @@ ImportedRun TrajectoryImporter::finish() {
 ImportedRun importTrajectory(const std::vector<std::string>& files, const ImportConfig& config) {
   if (files.empty()) throw InputError("import: no files given");
   TrajectoryImporter importer(config);
+  std::size_t snapshots = 0;
   for (const std::string& path : files) {
     importer.addFile(path);
     const FrameSink sink = [&](TrajectoryFrame&& f) { importer.add(std::move(f)); };
-    const TrajectoryReadReport rep =
-        config.format == "mercurydpm" ? MercuryDataReader::read(path, sink) : LammpsDumpReader::read(path, sink);
+    const TrajectoryReadReport rep = config.format == "mercurydpm"
+                                         ? MercuryDataReader::read(path, sink, static_cast<std::int64_t>(snapshots))
+                                         : LammpsDumpReader::read(path, sink);
+    snapshots += rep.frames;
     if (!rep.truncated.empty()) importer.warn(rep.truncated);
   }
   return importer.finish();

@@ -4,8 +4,9 @@
 //   grains     id order; semi-axes (a, a, c) with the symmetry axis as body z, as granlc's
 //              own grains (dem/Particles.hpp); the long axis from the shape columns
 //   snapshots  u = R(q)·e_long (unit), ω/γ̇ in the lab frame, strain per snapshot
-//   timeseries strain, time (when known), stage = 2, phi (Σ grain volumes / box volume),
-//              Lx, Ly, Lz, and a constant inertial_number when pressure and density are stated
+//   timeseries one sample per snapshot: strain, time (when known), stage = 2, phi (Σ grain
+//              volumes / box volume), Lx, Ly, Lz, the snapshot's S2, eta_deg, r, and a
+//              constant inertial_number when pressure and density are stated
 // Strain: from the tilt, γ_k = γ_0 + Σ Δxy/⟨Ly⟩ with each Δxy unwrapped by the multiple
 // of Lx that brings it into [−Lx/2, Lx/2) (LAMMPS's box flips; snapshots must be less than
 // half a flip apart), or from the time, γ_k = γ_0 + γ̇ (t_k − t_0); γ_0 = strain-offset.
@@ -15,7 +16,8 @@
 // least-squares slope of strain against time.
 //
 // Every refusal is an InputError naming file:line and the quantity: a missing column, a
-// non-unit quaternion (|‖q‖ − 1| > 1e-6), a snapshot out of time order or with other
+// value that is not finite (or an id that is not an integer, a mass ≤ 0, a blockiness
+// outside [2, 100]), a non-unit quaternion (|‖q‖ − 1| > 1e-6), a snapshot out of time order or with other
 // grains, a non-axisymmetric or oblate grain, a strain that does not increase.
 #include <cstdint>
 #include <map>
@@ -68,6 +70,7 @@ class TrajectoryImporter {
   Columns resolve(const TrajectoryFrame& f);
   void firstFrame(const TrajectoryFrame& f, const Columns& c, const std::vector<std::size_t>& order);
   void checkOrder(const TrajectoryFrame& f) const;
+  void checkValues(const TrajectoryFrame& f, const Columns& c) const;
   std::vector<double> strains();  // sets run_.strainFrom
   double shearRate(const std::vector<double>& strain) const;
 

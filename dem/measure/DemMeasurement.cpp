@@ -222,6 +222,23 @@ void transients(const TimeSeriesColumns& series, const std::vector<std::size_t>&
   m.transientR = full("r");
 }
 
+
+// A run without angular velocities (every ω NaN: an imported trajectory without them,
+// docs/import.md): the profile's bins and counts from the orientations, every rate NaN.
+bool hasAngularVelocities(const SnapshotSeries& s) {
+  return std::any_of(s.omega.begin(), s.omega.end(), [](float w) { return std::isfinite(w); });
+}
+
+RotationStatisticsResult unmeasuredRotation(const SnapshotSeries& s, std::size_t first, std::size_t last, int bins) {
+  SnapshotSeries still = s;
+  std::fill(still.omega.begin(), still.omega.end(), 0.0f);
+  RotationStatisticsResult r = RotationStatistics::compute(still, first, last, bins);
+  for (double* v : {&r.omega_tilde, &r.omega_tilde_err, &r.omega_tilde_axis, &r.omega_tilde_axis_err}) *v = kNaN;
+  for (auto* v : {&r.frame_omega_tilde, &r.frame_omega_tilde_axis, &r.omega_tilde_profile, &r.omega_tilde_profile_err})
+    std::fill(v->begin(), v->end(), kNaN);
+  return r;
+}
+
 }  // namespace
 
 DemMeasurement measure(const SnapshotSeries& s, const TimeSeriesColumns& series, const MeasurementOptions& opt) {
@@ -232,7 +249,12 @@ DemMeasurement measure(const SnapshotSeries& s, const TimeSeriesColumns& series,
   chooseWindow(s, series, opt, m);
   const std::size_t first = m.firstFrame, last = m.lastFrame;
   m.orientation = OrientationStatistics::compute(s, first, last, opt.thetaBins);
-  m.rotation = RotationStatistics::compute(s, first, last, opt.profileBins);
+  if (hasAngularVelocities(s)) {
+    m.rotation = RotationStatistics::compute(s, first, last, opt.profileBins);
+  } else {
+    m.rotation = unmeasuredRotation(s, first, last, opt.profileBins);
+    m.warnings.push_back("omega_tilde not measured: the run has no angular velocities");
+  }
   m.autocorrelation = OrientationalAutocorrelation::compute(s, first, last, opt.autocorrelation);
   if (!m.autocorrelation.fitted) m.warnings.push_back("D_r not measured: " + m.autocorrelation.message);
   std::vector<std::size_t> shear, inWindow;

@@ -325,6 +325,20 @@ TEST_F(ImportCliTest, BadInputIsOneLineNamingTheProblemAndLeavesNoFile) {
   EXPECT_TRUE(contains(r.err, "cut.dump: the snapshot starting at line 23 is incomplete")) << r.err;
   EXPECT_TRUE(contains(r.err, "imported up to timestep 1")) << r.err;
   EXPECT_EQ(granlc::io::H5Input((dir_ / "cut.h5").string()).readDoubles("/snapshots/strain").size(), 2u);
+  // no angular velocities: imported with a warning, omega_tilde NaN, and calibrate names it
+  std::string still;
+  for (int k = 0; k < 12; ++k)
+    still += frame(10 * k, 0.25 * k, "id quatw quati quatj quatk shapex shapey shapez",
+                   "1 1 0 0 0 1 1 3\n2 0 1 0 0 1 1 3\n");
+  std::ofstream(dir_ / "still.dump") << still;
+  const CliRun w = runGranlc(dir_, "import still.dump --timestep 0.01 --mu 0.1 --out still.h5 --json");
+  ASSERT_EQ(w.code, 0) << w.err;
+  EXPECT_TRUE(contains(w.err, "omega_tilde not measured: the run has no angular velocities")) << w.err;
+  EXPECT_TRUE(std::isnan(observable(dir_ / "still.h5", "omega_tilde")));
+  EXPECT_NEAR(granlc::io::H5Input((dir_ / "still.h5").string()).readDouble("/observables/S2"), 1.0, 1e-12);
+  const CliRun cal = runGranlc(dir_, "calibrate still.h5 --out x.h5");
+  EXPECT_EQ(cal.code, 2);
+  EXPECT_TRUE(contains(cal.err, "still.h5: omega_tilde was not measured (the run has no angular velocities)")) << cal.err;
   // bad flags name the parameter
   const CliRun f = runGranlc(dir_, "import cut.dump --format vtk --out x.h5");
   EXPECT_EQ(f.code, 2);
@@ -335,26 +349,9 @@ TEST_F(ImportCliTest, BadInputIsOneLineNamingTheProblemAndLeavesNoFile) {
   EXPECT_FALSE(fs::exists(dir_ / "x.h5"));
 }
 
-// granlc dem runs (a dilute spheroid gas, a few seconds each) with a dump at every snapshot,
-// shared by the round trip and the calibration.
-class ImportDemRunsTest : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    dir_ = granlc::testsupport::makeTempDir("granlc-import-dem");
-    for (const std::string mu : {"0", "0.01", "0.05", "0.2", "1", "3", "10", "100"}) {
-      const CliRun r = runGranlc(dir_, fmt::format("dem --shape spheroid --alpha 2 --grains 250 --mode volume --phi 0.3 "
-                                                "--phi-insert 0.3 --strain-end 3 --strain-stats 1 --snapshots 100 --mu {} "
-                                                "--seed 2 --threads 1 --dump d{}.dump --dump-every 0 --out r{}.h5 --quiet",
-                                                mu, mu, mu));
-      ASSERT_EQ(r.code, 0) << r.err;
-    }
-  }
-  static void TearDownTestSuite() { fs::remove_all(dir_); }
-  static fs::path dir_;
-};
-fs::path ImportDemRunsTest::dir_;
+namespace {
 
-TEST_F(ImportDemRunsTest, ADumpOfADemRunImportsToTheRunsOwnAnalysis) {
+void roundTrip(const fs::path& dir_) {
   const double rate = granlc::io::H5Input((dir_ / "r0.2.h5").string()).readDouble("/run/shear_rate");
   const CliRun r = runGranlc(dir_, fmt::format("import d0.2.dump --mu 0.2 --shear-rate {:.17g} --out i0.2.h5 --quiet", rate));
   ASSERT_EQ(r.code, 0) << r.err;
@@ -366,8 +363,7 @@ TEST_F(ImportDemRunsTest, ADumpOfADemRunImportsToTheRunsOwnAnalysis) {
   EXPECT_EQ(a.readDoubles("/snapshots/omega"), b.readDoubles("/snapshots/omega"));
 }
 
-TEST_F(ImportDemRunsTest, CalibrateTakesAMixtureOfImportedAndNativeRuns) {
-  const std::vector<std::string> mus{"0", "0.01", "0.05", "0.2", "1", "3", "10", "100"};
+void mixedCalibration(const fs::path& dir_, const std::vector<std::string>& mus) {
   std::string native, mixed;
   for (std::size_t i = 0; i < mus.size(); ++i) {
     native += fmt::format(" r{}.h5", mus[i]);
@@ -417,4 +413,21 @@ TEST_F(ImportDemRunsTest, CalibrateTakesAMixtureOfImportedAndNativeRuns) {
   EXPECT_EQ(nm.code, 2);
   EXPECT_TRUE(contains(nm.err, "nomu.h5: the run's friction coefficient is not stated (import it with --mu)")) << nm.err;
   EXPECT_FALSE(fs::exists(dir_ / "x.h5"));
+}
+
+}  // namespace
+
+// granlc dem runs (a dilute spheroid gas, a few seconds each) with a dump at every snapshot:
+// one test, so that ctest (a process per test) makes the eight runs once.
+TEST_F(ImportCliTest, DemRunsImportToTheirOwnAnalysisAndCalibrateInAMixture) {
+  const std::vector<std::string> mus{"0", "0.01", "0.05", "0.2", "1", "3", "10", "100"};
+  for (const std::string& mu : mus) {
+    const CliRun r = runGranlc(dir_, fmt::format("dem --shape spheroid --alpha 2 --grains 250 --mode volume --phi 0.3 "
+                                              "--phi-insert 0.3 --strain-end 3 --strain-stats 1 --snapshots 100 --mu {} "
+                                              "--seed 2 --threads 1 --dump d{}.dump --dump-every 0 --out r{}.h5 --quiet",
+                                              mu, mu, mu));
+    ASSERT_EQ(r.code, 0) << r.err;
+  }
+  roundTrip(dir_);
+  mixedCalibration(dir_, mus);
 }

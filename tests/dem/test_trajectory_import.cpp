@@ -201,6 +201,14 @@ TEST(TrajectoryImport, AxesStrainThroughBoxFlipsAndOmega) {
       EXPECT_NEAR(r.snapshots.w(7, i)[c], gs[i].w[c] / 0.5, 1e-6 * std::abs(gs[i].w[c] / 0.5) + 1e-7);
     }
   }
+  // each snapshot's S2 = (3/2)(λ_max⟨uu⟩ − 1/3) from the test's axes (frame 7)
+  Eigen::Matrix3d M = Eigen::Matrix3d::Zero();
+  for (const Grain& g : gs) {
+    const Vec3 u = axisOf(g.q[0], g.q[1], g.q[2], g.q[3], 2);
+    M += u * u.transpose() / static_cast<double>(gs.size());
+  }
+  const double lmax = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(M).eigenvalues().maxCoeff();
+  EXPECT_NEAR(r.timeSeries.at("S2")[7], 1.5 * (lmax - 1.0 / 3.0), 1e-6);
   // phi = Σ (4/3) π a² c / V
   const double phi = 6 * 4.0 / 3.0 * M_PI * 0.25 * 1.5 / 200.0;
   EXPECT_NEAR(r.timeSeries.at("phi")[3], phi, 1e-12);
@@ -414,3 +422,81 @@ TEST(MercuryDataReader, EulerAnglesTimeAndDomain) {
   // a 2D file
   EXPECT_NE(errorOf("2 0 0 0 5 10\n1 2 0 0 0.5 0 0 0\n", cfg, "m2.data").find("a 2D MercuryDPM data file"), std::string::npos);
 }
+
+TEST(LammpsDumpReader, ACutLastLineIsATruncationAndACompleteBadRowAnError) {
+  const auto gs = randomGrains(5, 10);
+  const std::string full = shearedDump(gs, 3);
+  // the last three bytes gone: the last row still parses ("…-0.123" → "…-0.1") but has no end-of-line
+  const ImportedRun r = importText(full.substr(0, full.size() - 3), ImportConfig{}, "cut3.dump");
+  EXPECT_EQ(r.snapshots.frames(), 2u);
+  ASSERT_FALSE(r.warnings.empty());
+  EXPECT_NE(r.warnings.front().find("incomplete"), std::string::npos);
+  // a complete last row with one value too many, or a word, is not a truncation
+  std::string extra = full;
+  extra.insert(extra.size() - 1, " 7");
+  EXPECT_NE(errorOf(extra, ImportConfig{}, "extra.dump").find("atom row has 16 values, ITEM: ATOMS names 15 columns"),
+            std::string::npos);
+  std::string word = full;
+  const auto last = word.rfind(' ') + 1;  // the last value of the last row
+  word.replace(last, word.size() - 1 - last, "abc");
+  EXPECT_NE(errorOf(word, ImportConfig{}, "word.dump").find("not a number: 'abc'"), std::string::npos);
+}
+
+TEST(LammpsDumpReader, ACorruptAtomCountIsRefusedWithoutAllocating) {
+  const std::string head = "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n{}\nITEM: BOX BOUNDS pp pp pp\n0 5\n0 10\n0 4\n"
+                           "ITEM: ATOMS id radius omegax omegay omegaz\n1 0.5 0 0 1\n";
+  std::string e = errorOf(fmt::format(fmt::runtime(head), "2305843009213693952"), ImportConfig{}, "huge.dump");
+  EXPECT_NE(e.find("huge.dump:4: number of atoms 2305843009213693952 is not in [0, 1000000000]"), std::string::npos) << e;
+  // a count far above the rows present: one truncated snapshot, named in the refusal
+  e = errorOf(fmt::format(fmt::runtime(head), "10000000"), ImportConfig{}, "short.dump");
+  EXPECT_NE(e.find("short.dump: no complete snapshot (") , std::string::npos) << e;
+  EXPECT_NE(e.find("is incomplete"), std::string::npos) << e;
+  ImportConfig m;
+  m.format = "mercurydpm";
+  e = errorOf("1e300 0 0 0 0 5 10 4\n", m, "huge.data");
+  EXPECT_NE(e.find("huge.data:1: particle count '1e300' is not an integer in [0, 1000000000]"), std::string::npos) << e;
+}
+
+TEST(TrajectoryImport, NonFiniteValuesAndBadMassesNameTheLineAndColumn) {
+  const auto gs = randomGrains(4, 11);
+  std::string text = shearedDump(gs, 2);
+  const auto at = text.rfind(" 1 1 3 ");  // the last row: its omegax follows the shape
+  const auto sp = text.find(' ', at + 7);
+  text.replace(at + 7, sp - (at + 7), "nan");
+  std::string e = errorOf(text, ImportConfig{}, "nan.dump");
+  EXPECT_NE(e.find("nan.dump:30: omegax = nan is not a finite number"), std::string::npos) << e;
+  // a fractional id
+  std::string id = shearedDump(gs, 1);
+  id.replace(id.find("\n10 1 "), 7, "\n10.5 1 ");
+  EXPECT_NE(errorOf(id, ImportConfig{}, "id.dump").find("id = 10.5 is not an integer id"), std::string::npos);
+}
+
+TEST(TrajectoryImport, AStatedShapeMustBeTheGrainsOwn) {
+  const auto gs = randomGrains(3, 12);
+  ImportConfig rod;
+  rod.shape = "rod";  // blockiness 2 (none given): a spheroid
+  try {
+    importText(shearedDump(gs, 2), rod);
+    ADD_FAILURE() << "shape rod accepted for spheroids";
+  } catch (const granlc::ParameterError& p) {
+    EXPECT_EQ(p.name(), "shape");
+    EXPECT_NE(std::string(p.what()).find("must be spheroid"), std::string::npos) << p.what();
+  }
+}
+
+TEST(MercuryDataReader, OneFilePerSnapshotContinuesTheTrajectory) {
+  ImportConfig cfg;
+  cfg.format = "mercurydpm";
+  cfg.shear_rate = 0.5;
+  std::vector<std::string> files;
+  for (int k = 0; k < 3; ++k) {
+    const fs::path p = tempFile(fmt::format("m.data.{}", k));
+    writeText(p, fmt::format("1 {} 0 0 0 5 10 4\n1 2 3 0 0 0 0.5 0 0 0 0 0 0.25 0\n", 0.2 * k));
+    files.push_back(p.string());
+  }
+  const ImportedRun r = importTrajectory(files, cfg);
+  ASSERT_EQ(r.snapshots.frames(), 3u);
+  EXPECT_NEAR(r.snapshots.strain[2], 0.5 * 0.4, 1e-12);
+  EXPECT_NEAR(r.snapshots.w(2, 0)[2], 0.25 / 0.5, 1e-7);
+}
+

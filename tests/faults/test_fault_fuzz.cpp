@@ -278,6 +278,7 @@ class Fixtures {
         {"jsd", {d + "/solveA.h5", d + "/solveB.h5", "--quiet"}, "out.h5"},
         {"dem", dem, "out.h5"},
         {"analyze", {d + "/dem.h5", "--quiet"}, "out.h5"},
+        {"import", {d + "/dem.dump", "--mu", "0.1", "--quiet"}, "out.h5"},
         {"calibrate", calibrate, "out.h5"},
         {"sweep",
          {"--alphas", "1", "--mus", "0.1", "--grains", "100", "--strain-end", "0.1", "--strain-stats", "0",
@@ -315,7 +316,7 @@ class Fixtures {
         {"solve", "--drive", "none", "--diffusivity", "constant", "--dr", "0.1", "--L", "48", "--quiet", "--out",
          d + "/report/solve.h5"},
         {"dem", "--shape", "sphere", "--grains", "150", "--strain-end", "3", "--strain-stats", "1", "--snapshots",
-         "100", "--mu", "0.1", "--quiet", "--out", d + "/dem.h5"},
+         "100", "--mu", "0.1", "--dump", d + "/dem.dump", "--dump-every", "0", "--quiet", "--out", d + "/dem.h5"},
     };
     for (const auto& s : steps) {
       const ProcessResult r = granlc(s, options(dir_));
