@@ -116,14 +116,48 @@ void TrajectoryImporter::checkOrder(const TrajectoryFrame& f) const {
                                  last.line));
 }
 
+// Grain i (row r) of the first snapshot: its symmetry axis in the dump's body frame, its
+// semi-axes a (transverse) and c, its blockiness.
+TrajectoryImporter::GrainShape TrajectoryImporter::grainShape(const TrajectoryFrame& f, const Columns& c, std::size_t r,
+                                                              std::size_t i) const {
+  const std::size_t line = f.firstAtomLine + r;
+  const double scale = cfg_.shapeColumns() == "diameters" ? 0.5 : 1.0;
+  double s[3];
+  for (int d = 0; d < 3; ++d)
+    s[d] = !cfg_.semi_axes.empty() ? cfg_.semi_axes[static_cast<std::size_t>(d)]
+           : c.shape[0] >= 0       ? scale * f.at(r, c.shape[d])
+                                   : f.at(r, c.radius);
+  if (!(s[0] > 0 && s[1] > 0 && s[2] > 0))
+    throw InputError(fmt::format("{}: grain {} has semi-axes {} {} {}; they must be positive", where(f, line),
+                                 run_.ids[i], s[0], s[1], s[2]));
+  GrainShape g;
+  g.axis = cfg_.long_axis == "auto" ? symmetryAxis(s) : cfg_.long_axis[0] - 'x';
+  const double a1 = s[(g.axis + 1) % 3], a2 = s[(g.axis + 2) % 3];
+  g.c = s[g.axis];
+  g.a = 0.5 * (a1 + a2);
+  if (!nearlyEqual(a1, a2))
+    throw InputError(fmt::format("{}: grain {} is not axisymmetric about its {} axis (semi-axes {} {} {}); granlc models "
+                                 "axisymmetric grains (--long-axis names the symmetry axis)",
+                                 where(f, line), run_.ids[i], "xyz"[g.axis], s[0], s[1], s[2]));
+  if (g.c < g.a * (1.0 - 1e-9))
+    throw InputError(fmt::format("{}: grain {} is oblate about its {} axis (semi-axes {} {} {}); granlc models prolate grains",
+                                 where(f, line), run_.ids[i], "xyz"[g.axis], s[0], s[1], s[2]));
+  g.n1 = c.block[0] >= 0 ? f.at(r, c.block[0]) : 2.0;
+  g.n2 = c.block[1] >= 0 ? f.at(r, c.block[1]) : 2.0;
+  if ((g.n1 != 2.0 || g.n2 != 2.0) && g.axis != 2)
+    throw InputError(fmt::format("{}: grain {} has blockiness but its long axis is body {}; blockiness1/2 refer to body z",
+                                 where(f, line), run_.ids[i], "xyz"[g.axis]));
+  return g;
+}
+
+// The grains of the first snapshot (id order): shape, mass and inertia of each, the run's
+// shape, alpha and diameter, and what the columns hold.
 void TrajectoryImporter::firstFrame(const TrajectoryFrame& f, const Columns& c, const std::vector<std::size_t>& order) {
   const std::size_t n = order.size();
-  const bool fromFlag = !cfg_.semi_axes.empty();
-  if (!fromFlag && c.shape[0] < 0 && c.radius < 0)
+  if (cfg_.semi_axes.empty() && c.shape[0] < 0 && c.radius < 0)
     throw InputError(fmt::format("{}: no grain size: the snapshot has neither shape columns ({} {} {}) nor '{}'; give --semi-axes a,b,c",
                                  where(f, f.line), cfg_.columnName("shapex"), cfg_.columnName("shapey"),
                                  cfg_.columnName("shapez"), cfg_.columnName("radius")));
-  const double scale = cfg_.shapeColumns() == "diameters" ? 0.5 : 1.0;
   run_.semiAxes.assign(3 * n, 0.0);
   run_.mass.assign(n, kNaN);
   longAxisOf_.assign(n, 2);
@@ -131,72 +165,56 @@ void TrajectoryImporter::firstFrame(const TrajectoryFrame& f, const Columns& c, 
   double alphaMin = 1e300, alphaMax = 0.0, dSum = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     const std::size_t r = order[i];
-    const std::size_t line = f.firstAtomLine + r;
-    double s[3];
-    for (int d = 0; d < 3; ++d)
-      s[d] = fromFlag ? cfg_.semi_axes[static_cast<std::size_t>(d)]
-                      : c.shape[0] >= 0 ? scale * f.at(r, c.shape[d]) : f.at(r, c.radius);
-    if (!(s[0] > 0 && s[1] > 0 && s[2] > 0) || !std::isfinite(s[0] + s[1] + s[2]))
-      throw InputError(fmt::format("{}: grain {} has semi-axes {} {} {}; they must be positive", where(f, line),
-                                   run_.ids[i], s[0], s[1], s[2]));
-    const int k = cfg_.long_axis == "auto" ? symmetryAxis(s) : cfg_.long_axis[0] - 'x';
-    const double cl = s[k], a1 = s[(k + 1) % 3], a2 = s[(k + 2) % 3];
-    if (!nearlyEqual(a1, a2))
-      throw InputError(fmt::format("{}: grain {} is not axisymmetric about its {} axis (semi-axes {} {} {}); granlc models "
-                                   "axisymmetric grains (--long-axis names the symmetry axis)",
-                                   where(f, line), run_.ids[i], "xyz"[k], s[0], s[1], s[2]));
-    const double a = 0.5 * (a1 + a2);
-    if (cl < a * (1.0 - 1e-9))
-      throw InputError(fmt::format("{}: grain {} is oblate about its {} axis (semi-axes {} {} {}); granlc models prolate grains",
-                                   where(f, line), run_.ids[i], "xyz"[k], s[0], s[1], s[2]));
-    const double n1 = c.block[0] >= 0 ? f.at(r, c.block[0]) : 2.0, n2 = c.block[1] >= 0 ? f.at(r, c.block[1]) : 2.0;
+    const GrainShape g = grainShape(f, c, r, i);
     if (i == 0) {
-      run_.n1 = n1;
-      run_.n2 = n2;
-    } else if (n1 != run_.n1 || n2 != run_.n2) {
+      run_.n1 = g.n1;
+      run_.n2 = g.n2;
+    } else if (g.n1 != run_.n1 || g.n2 != run_.n2) {
       throw InputError(fmt::format("{}: grain {} has blockiness {} {}, the first grain {} {}; granlc imports one shape",
-                                   where(f, line), run_.ids[i], n1, n2, run_.n1, run_.n2));
+                                   where(f, f.firstAtomLine + r), run_.ids[i], g.n1, g.n2, run_.n1, run_.n2));
     }
-    if ((n1 != 2.0 || n2 != 2.0) && k != 2)
-      throw InputError(fmt::format("{}: grain {} has blockiness but its long axis is body {}; blockiness1/2 refer to body z",
-                                   where(f, line), run_.ids[i], "xyz"[k]));
-    const Superellipsoid shape(a, cl, n1, n2);
-    longAxisOf_[i] = k;
-    run_.semiAxes[3 * i] = run_.semiAxes[3 * i + 1] = a;
-    run_.semiAxes[3 * i + 2] = cl;
+    const Superellipsoid shape(g.a, g.c, g.n1, g.n2);
+    longAxisOf_[i] = g.axis;
+    run_.semiAxes[3 * i] = run_.semiAxes[3 * i + 1] = g.a;
+    run_.semiAxes[3 * i + 2] = g.c;
     const double density = c.mass >= 0 ? f.at(r, c.mass) / shape.volume() : cfg_.density > 0 ? cfg_.density : kNaN;
     run_.mass[i] = density * shape.volume();
     const Vec3 moments = shape.principalMoments(density);  // transverse, transverse, axial
-    for (int d = 0; d < 3; ++d) inertia_[3 * i + static_cast<std::size_t>(d)] = d == k ? moments.z() : moments.x();
+    for (int d = 0; d < 3; ++d) inertia_[3 * i + static_cast<std::size_t>(d)] = d == g.axis ? moments.z() : moments.x();
     solidVolume_ += shape.volume();
-    alphaMin = std::min(alphaMin, cl / a);
-    alphaMax = std::max(alphaMax, cl / a);
-    dSum += cfg_.diameter_convention == "authors" ? 2.0 * (2.0 * a + cl) / 3.0 : 2.0 * std::cbrt(a * a * cl);
+    alphaMin = std::min(alphaMin, g.c / g.a);
+    alphaMax = std::max(alphaMax, g.c / g.a);
+    dSum += cfg_.diameter_convention == "authors" ? 2.0 * (2.0 * g.a + g.c) / 3.0 : 2.0 * std::cbrt(g.a * g.a * g.c);
   }
   run_.diameter = dSum / static_cast<double>(n);
+  classify(alphaMin, alphaMax);
+  run_.longAxis = cfg_.long_axis == "auto" ? std::string(1, "xyz"[longAxisOf_[0]]) : cfg_.long_axis;
+  hasOrientation_ = c.quat[0] >= 0 || c.euler[0] >= 0;
+  haveOmega_ = c.omega[0] >= 0 || c.angmom[0] >= 0;
+  if (!hasOrientation_ && run_.shape != "sphere")
+    throw InputError(fmt::format("{}: the snapshot has no orientation columns ({} {} {} {}); --columns maps other names",
+                                 where(f, f.line), cfg_.columnName("quatw"), cfg_.columnName("quati"),
+                                 cfg_.columnName("quatj"), cfg_.columnName("quatk")));
+  if (!haveOmega_)
+    warn("the files have no angular velocities (omegax omegay omegaz or angmomx angmomy angmomz): omega_tilde, the "
+         "rotation profile and Pi are not measured");
+  if (!hasOrientation_)
+    warn("the files have no orientations: every sphere's axis is taken as z, so S2, eta and D_r describe nothing");
+}
+
+// The run's shape (auto: from the grains; a stated one must be theirs) and alpha.
+void TrajectoryImporter::classify(double alphaMin, double alphaMax) {
   run_.alpha = 0.5 * (alphaMin + alphaMax);
   if (alphaMax > alphaMin * (1.0 + 1e-6))
     warn(fmt::format("aspect ratios range from {:.6g} to {:.6g}; alpha = {:.6g} (their midpoint)", alphaMin, alphaMax, run_.alpha));
-  const bool sphere = alphaMax <= 1.0 + 1e-9 && run_.n1 == 2.0 && run_.n2 == 2.0;
-  const std::string detected = sphere ? "sphere" : (run_.n1 != 2.0 || run_.n2 != 2.0) ? "rod" : "spheroid";
+  const bool blocky = run_.n1 != 2.0 || run_.n2 != 2.0;
+  const std::string detected = alphaMax <= 1.0 + 1e-9 && !blocky ? "sphere" : blocky ? "rod" : "spheroid";
   run_.shape = cfg_.shape == "auto" ? detected : cfg_.shape;
   if (run_.shape != detected)
     throw ParameterError("shape", fmt::format("{} (the files' grains: semi-axes {} {} {}, blockiness {} {})", detected,
                                               run_.semiAxes[0], run_.semiAxes[1], run_.semiAxes[2], run_.n1, run_.n2),
                          cfg_.shape);
   if (run_.shape == "sphere") run_.alpha = 1.0;
-  run_.longAxis = cfg_.long_axis == "auto" ? std::string(1, "xyz"[longAxisOf_[0]]) : cfg_.long_axis;
-  if (c.quat[0] < 0 && c.euler[0] < 0 && run_.shape != "sphere")
-    throw InputError(fmt::format("{}: the snapshot has no orientation columns ({} {} {} {}); --columns maps other names",
-                                 where(f, f.line), cfg_.columnName("quatw"), cfg_.columnName("quati"),
-                                 cfg_.columnName("quatj"), cfg_.columnName("quatk")));
-  haveOmega_ = c.omega[0] >= 0 || c.angmom[0] >= 0;
-  hasOrientation_ = c.quat[0] >= 0 || c.euler[0] >= 0;
-  if (!haveOmega_)
-    warn("the files have no angular velocities (omegax omegay omegaz or angmomx angmomy angmomz): omega_tilde, the "
-         "rotation profile and Pi are not measured");
-  if (c.quat[0] < 0 && c.euler[0] < 0)
-    warn("the files have no orientations: every sphere's axis is taken as z, so S2, eta and D_r describe nothing");
 }
 
 void TrajectoryImporter::add(TrajectoryFrame&& f) {

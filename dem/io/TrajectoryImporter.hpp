@@ -67,6 +67,12 @@ class TrajectoryImporter {
     bool triclinic = false;
   };
   struct Columns;  // the resolved column indices of one frame
+  struct GrainShape {
+    int axis = 2;  // the symmetry axis in the dump's body frame
+    double a = 0.0, c = 0.0, n1 = 2.0, n2 = 2.0;
+  };
+  GrainShape grainShape(const TrajectoryFrame& f, const Columns& c, std::size_t row, std::size_t grain) const;
+  void classify(double alphaMin, double alphaMax);
   Columns resolve(const TrajectoryFrame& f);
   void firstFrame(const TrajectoryFrame& f, const Columns& c, const std::vector<std::size_t>& order);
   void checkOrder(const TrajectoryFrame& f) const;
