@@ -1,4 +1,4 @@
-// `granlc analyze RUN.h5`: re-measure a granlc dem run (dem/io/RunFileReader.hpp,
+// `granlc analyze RUN.h5`: re-measure a granlc dem or imported run (dem/io/RunFileReader.hpp,
 // dem/measure/DemMeasurement.hpp) over a statistics window — the configured strain range
 // (window-start/window-end; both 0: from the run's own strain-stats to its end) or a
 // detected plateau of S2, η and φ (--window detect) — and add the paper's diagnostics
@@ -41,13 +41,13 @@ class AnalyzeCommand final : public granlc::cli::Command {
  public:
   std::string name() const override { return "analyze"; }
   std::string description() const override {
-    return "re-measure a granlc dem run over a statistics window, with the paper's diagnostics";
+    return "re-measure a granlc dem (or imported) run over a statistics window, with the paper's diagnostics";
   }
   std::string defaultOutput() const override { return "granlc-analyze.h5"; }
   void describe(granlc::ParameterSet& ps) override { cfg_.describe(ps, true); }
   std::vector<std::string> inputs() const override { return {run_}; }
   void positionals(CLI::App& sub) override {
-    sub.add_option("run", run_, "a granlc dem run file (.h5)")->required();
+    sub.add_option("run", run_, "a granlc dem or import run file (.h5)")->required();
   }
   void run(granlc::cli::RunContext& ctx) override {
     using granlc::io::jsonNumber;

@@ -29,7 +29,7 @@ class CalibrateCommand final : public granlc::cli::Command {
  public:
   std::string name() const override { return "calibrate"; }
   std::string description() const override {
-    return "calibrate the continuum closures (drive, two-state switch, tube model) from granlc dem runs";
+    return "calibrate the continuum closures (drive, two-state switch, tube model) from granlc dem (or imported) runs";
   }
   std::string defaultOutput() const override { return "granlc-calibration.h5"; }
   void describe(granlc::ParameterSet& ps) override {

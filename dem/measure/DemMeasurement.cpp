@@ -77,8 +77,9 @@ void validate(const MeasurementOptions& o) {
 
 void MeasurementConfig::describe(ParameterSet& ps, bool withRange) {
   ps.add("window", window,
-         "statistics window: range (window-start .. window-end) or detect (plateau of S2, eta, phi in the time "
-         "series, dem/measure/SteadyWindow.hpp)",
+         std::string("statistics window: range (") +
+             (withRange ? "window-start .. window-end" : "strain-stats to the end") +
+             ") or detect (plateau of S2, eta, phi in the time series, dem/measure/SteadyWindow.hpp)",
          {"range", "detect"});
   if (withRange) {
     ps.add("window-start", window_start, "strain", "window range: first strain", Range::nonnegative());
