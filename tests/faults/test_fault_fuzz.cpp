@@ -12,7 +12,9 @@
 // --max-grain-steps 2000000 (the same for the base's 100 grains) when it has that one. Each run gets its own fresh directory
 // and output path. The contract checked (docs/contract.md):
 //   * the run ends (safety timeout 120 s; after the first hang 25 s) and takes at most
-//     20 s: the cost limits, not the timeout, must bound it;
+//     kSlowRun = 30 s: the cost limits, not the timeout, must bound it (the slowest
+//     legitimate run, calibrate with a large --identified-ratio on the fixtures, takes 15 s
+//     on an idle 2-core machine and 21 s when ctest runs heavy tests beside it);
 //   * the exit status is 0, 2 or 3 (never 4, 130, another code, or a signal; dem's
 //     --stop-after-steps N > 0 is documented to exit 130 and is allowed to);
 //   * after a non-zero exit there is no file at --out, no `<out>.tmp.*` and (drawing
@@ -58,9 +60,9 @@ using granlc::testsupport::commandLine;
 using granlc::testsupport::runProcess;
 
 constexpr double kSafetyTimeout = 120.0;  // seconds: the run is killed after this
-constexpr double kLaterTimeout = 25.0;    // after kHangBudget hangs (keeps the test bounded)
+constexpr double kLaterTimeout = 35.0;    // after kHangBudget hangs (keeps the test bounded; > kSlowRun)
 constexpr int kHangBudget = 1;
-constexpr double kSlowRun = 20.0;         // seconds: a run longer than this is a violation
+constexpr double kSlowRun = 30.0;         // seconds: a run longer than this is a violation (2x the slowest)
 
 // ---- the binary (it may be rebuilt while the tests run) ------------------------------
 
