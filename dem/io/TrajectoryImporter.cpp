@@ -47,7 +47,10 @@ struct TrajectoryImporter::Columns {
   int omega[3] = {-1, -1, -1}, angmom[3] = {-1, -1, -1}, euler[3] = {-1, -1, -1};
 };
 
-TrajectoryImporter::TrajectoryImporter(ImportConfig config) : cfg_(std::move(config)) { cfg_.validate(); }
+TrajectoryImporter::TrajectoryImporter(ImportConfig config) : cfg_(std::move(config)) {
+  cfg_.validate();
+  for (const std::string& q : importQuantities()) columns_[q] = cfg_.columnName(q);  // --columns parsed once
+}
 
 TrajectoryImporter::Columns TrajectoryImporter::resolve(const TrajectoryFrame& f) {
   Columns c;
@@ -55,18 +58,18 @@ TrajectoryImporter::Columns TrajectoryImporter::resolve(const TrajectoryFrame& f
     std::vector<std::string> missing, found;
     int k = 0;
     for (const char* q : names) {
-      const std::string col = cfg_.columnName(q);
+      const std::string col = column(q);
       out[k++] = f.column(col);
       (out[k - 1] < 0 ? missing : found).push_back(col);
     }
     if (!found.empty() && !missing.empty())
       throw InputError(fmt::format("{}: the snapshot has the columns {} but not {} (--columns maps other names)",
                                    where(f, f.line), fmt::join(found, " "), fmt::join(missing, " ")));
-    for (const char* q : names) run_.columnsUsed[q] = found.empty() ? std::string() : cfg_.columnName(q);
+    for (const char* q : names) run_.columnsUsed[q] = found.empty() ? std::string() : column(q);
   };
   auto single = [&](const char* q) {
-    const int i = f.column(cfg_.columnName(q));
-    if (i >= 0) run_.columnsUsed[q] = cfg_.columnName(q);
+    const int i = f.column(column(q));
+    if (i >= 0) run_.columnsUsed[q] = column(q);
     return i;
   };
   c.id = single("id");
@@ -79,7 +82,7 @@ TrajectoryImporter::Columns TrajectoryImporter::resolve(const TrajectoryFrame& f
   group({"angmomx", "angmomy", "angmomz"}, c.angmom);
   group({"roll", "pitch", "yaw"}, c.euler);
   if (c.id < 0 && cfg_.format != "mercurydpm")
-    throw InputError(fmt::format("{}: the snapshot has no '{}' column (grain ids)", where(f, f.line), cfg_.columnName("id")));
+    throw InputError(fmt::format("{}: the snapshot has no '{}' column (grain ids)", where(f, f.line), column("id")));
   return c;
 }
 
@@ -156,8 +159,8 @@ void TrajectoryImporter::firstFrame(const TrajectoryFrame& f, const Columns& c, 
   const std::size_t n = order.size();
   if (cfg_.semi_axes.empty() && c.shape[0] < 0 && c.radius < 0)
     throw InputError(fmt::format("{}: no grain size: the snapshot has neither shape columns ({} {} {}) nor '{}'; give --semi-axes a,b,c",
-                                 where(f, f.line), cfg_.columnName("shapex"), cfg_.columnName("shapey"),
-                                 cfg_.columnName("shapez"), cfg_.columnName("radius")));
+                                 where(f, f.line), column("shapex"), column("shapey"),
+                                 column("shapez"), column("radius")));
   run_.semiAxes.assign(3 * n, 0.0);
   run_.mass.assign(n, kNaN);
   longAxisOf_.assign(n, 2);
@@ -193,8 +196,8 @@ void TrajectoryImporter::firstFrame(const TrajectoryFrame& f, const Columns& c, 
   haveOmega_ = c.omega[0] >= 0 || c.angmom[0] >= 0;
   if (!hasOrientation_ && run_.shape != "sphere")
     throw InputError(fmt::format("{}: the snapshot has no orientation columns ({} {} {} {}); --columns maps other names",
-                                 where(f, f.line), cfg_.columnName("quatw"), cfg_.columnName("quati"),
-                                 cfg_.columnName("quatj"), cfg_.columnName("quatk")));
+                                 where(f, f.line), column("quatw"), column("quati"),
+                                 column("quatj"), column("quatk")));
   if (!haveOmega_)
     warn("the files have no angular velocities (omegax omegay omegaz or angmomx angmomy angmomz): omega_tilde, the "
          "rotation profile and Pi are not measured");
@@ -271,7 +274,7 @@ void TrajectoryImporter::add(TrajectoryFrame&& f) {
       const Vec3 I(inertia_[3 * i], inertia_[3 * i + 1], inertia_[3 * i + 2]);
       if (!std::isfinite(I.sum()))
         throw InputError(fmt::format("{}: angular momenta need the grains' masses: dump a '{}' column or give --density",
-                                     where(f, f.line), cfg_.columnName("mass")));
+                                     where(f, f.line), column("mass")));
       w = q * (q.conjugate() * L).cwiseQuotient(I);
     }
     for (int d = 0; d < 3; ++d) {

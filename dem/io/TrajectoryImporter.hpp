@@ -80,7 +80,11 @@ class TrajectoryImporter {
   std::vector<double> strains();  // sets run_.strainFrom
   double shearRate(const std::vector<double>& strain) const;
 
+  // The dump column of a quantity (importQuantities()), resolved once from the config.
+  const std::string& column(const std::string& quantity) const { return columns_.at(quantity); }
+
   ImportConfig cfg_;
+  std::map<std::string, std::string> columns_;
   ImportedRun run_;
   std::vector<FrameData> frames_;
   std::vector<double> omega_;  // lab ω, frames × grains × 3 (divided by γ̇ in finish())
