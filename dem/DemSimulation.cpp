@@ -68,22 +68,22 @@ std::map<std::string, std::string> DemSimulation::configMap(const DemConfig& con
 
 DemSimulation::~DemSimulation() = default;
 
-// The neighbour list needs every box length >= 2 (2 r_max + skin). The box shrinks during the
-// compression, so check the compressed box (at phi in mode volume; at an estimated dense
-// packing fraction of 0.65 in mode stress) before any time is spent, and name the number
-// of grains that would do.
+// The neighbour list needs every box length >= the cutoff 2 r_max + skin (docs/dem.md "Small
+// boxes"). The box shrinks during the compression, so check the compressed box (at phi in
+// mode volume; at an estimated dense packing fraction of 0.65 in mode stress) before any
+// time is spent, and name the number of grains that would do.
 void DemSimulation::requireRoomForNeighbourCutoff(const Particles& p) const {
   constexpr double kDensePhi = 0.65;
   const double phiEnd = config_.mode == "volume" ? config_.phi : kDensePhi;
   const double lx = std::cbrt(solidVolume_ / phiEnd / (2.0 * std::sqrt(2.0)));  // L = (1, 2√2, 1) L_x
   const double rmax = *std::max_element(p.radius.begin(), p.radius.end());
-  const double need = 2.0 * (2.0 * rmax + config_.skin);
+  const double need = 2.0 * rmax + config_.skin;
   if (lx >= need) return;
   const auto nMin = static_cast<long>(std::ceil(static_cast<double>(p.size()) * std::pow(need / lx, 3.0)));
   throw ParameterError("grains",
                        fmt::format(">= {} for this shape and skin (the compressed box, L_x ≈ {:.3g} at phi {:.2f}, "
-                                   "must be at least twice the neighbour cutoff 2 r_max + skin = {:.3g})",
-                                   nMin, lx, phiEnd, 0.5 * need),
+                                   "must be at least the neighbour cutoff 2 r_max + skin = {:.3g})",
+                                   nMin, lx, phiEnd, need),
                        std::to_string(config_.grains));
 }
 

@@ -1,6 +1,7 @@
 #include "dem/LeesEdwardsBox.hpp"
 
 #include <cmath>
+#include <cstdint>
 
 #include "core/Error.hpp"
 #include "dem/Particles.hpp"
@@ -23,10 +24,17 @@ void LeesEdwardsBox::advance(double dt) {
 }
 
 void LeesEdwardsBox::wrap(Vec3& x, Vec3& v) const {
+  Lattice3 unused = Lattice3::Zero();
+  wrap(x, v, unused);
+}
+
+void LeesEdwardsBox::wrap(Vec3& x, Vec3& v, Lattice3& image) const {
   // y first (it moves x), then x and z. A coordinate many box heights away (a blown-up
   // state) is brought back in one step, never by an endless loop; a non-finite one is left
   // for the engine's state check (dem/integrate/StateCheck.hpp) to report.
+  // ny, kx, kz: the lattice crossed, x_old = x_new + (kx L_x + ny offset, ny L_y, kz L_z).
   if (!std::isfinite(x.y())) return;
+  std::int64_t ny = 0;
   if (std::abs(x.y()) > 8.0 * L_.y()) {
     double r = std::fmod(x.y(), L_.y());  // exact, in (-L_y, L_y)
     if (r < 0.0) r += L_.y();
@@ -35,27 +43,39 @@ void LeesEdwardsBox::wrap(Vec3& x, Vec3& v) const {
     x.y() = r;
     x.x() -= n * offset_;
     v.x() -= n * velocityJump();
+    ny += static_cast<std::int64_t>(n);
   }
   while (x.y() >= L_.y()) {
     x.y() -= L_.y();
     x.x() -= offset_;
     v.x() -= velocityJump();
+    ++ny;
   }
   while (x.y() < 0.0) {
     x.y() += L_.y();
     x.x() += offset_;
     v.x() += velocityJump();
+    --ny;
   }
-  if (x.x() >= 0.0 && x.x() < L_.x() && x.z() >= 0.0 && x.z() < L_.z()) return;  // the common case
-  x.x() -= L_.x() * std::floor(x.x() / L_.x());
-  x.z() -= L_.z() * std::floor(x.z() / L_.z());
-  // floor can round a tiny negative value up to exactly L.
-  if (x.x() >= L_.x()) x.x() -= L_.x();
-  if (x.z() >= L_.z()) x.z() -= L_.z();
+  std::int64_t kx = 0, kz = 0;
+  if (!(x.x() >= 0.0 && x.x() < L_.x() && x.z() >= 0.0 && x.z() < L_.z())) {
+    const double fx = std::floor(x.x() / L_.x()), fz = std::floor(x.z() / L_.z());
+    x.x() -= L_.x() * fx;
+    x.z() -= L_.z() * fz;
+    kx = static_cast<std::int64_t>(fx);
+    kz = static_cast<std::int64_t>(fz);
+    // floor can round a tiny negative value up to exactly L.
+    if (x.x() >= L_.x()) x.x() -= L_.x(), ++kx;
+    if (x.z() >= L_.z()) x.z() -= L_.z(), ++kz;
+  }
+  if (ny == 0 && kx == 0 && kz == 0) return;
+  // In the frame of the shift (offset = shift − turns L_x): x_old = x_new + Λ_S(kx − ny turns, ny, kz).
+  image += Lattice3(kx - ny * offsetTurns(), ny, kz);
 }
 
 void LeesEdwardsBox::wrapAll(Particles& p) const {
-  for (std::size_t i = 0; i < p.size(); ++i) wrap(p.x[i], p.v[i]);
+  if (p.image.size() != p.size()) p.image.resize(p.size(), Lattice3::Zero());
+  for (std::size_t i = 0; i < p.size(); ++i) wrap(p.x[i], p.v[i], p.image[i]);
 }
 
 void LeesEdwardsBox::remapHeight(double newLy, Particles& p) {

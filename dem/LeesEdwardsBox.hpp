@@ -56,8 +56,13 @@ class LeesEdwardsBox {
   double velocityCorrection(int n) const { return -n * velocityJump(); }
 
   // Wrap a grain into [0, L): crossing y applies the offset to x and the jump to v_x.
+  // With `image`, its image flags (Particles::image) are counted so that the unwrapped
+  // position x + (n_x L_x + n_y shift, n_y L_y, n_z L_z) does not change.
   void wrap(Vec3& x, Vec3& v) const;
-  void wrapAll(Particles& p) const;
+  void wrap(Vec3& x, Vec3& v, Lattice3& image) const;
+  void wrapAll(Particles& p) const;  // also sizes and counts p.image
+  // The whole turns of the offset: shift = offset + turns·L_x (an integer, rounded).
+  std::int64_t offsetTurns() const { return static_cast<std::int64_t>(std::llround((shift_ - offset_) / L_.x())); }
 
   // Change Ly to newLy by an affine remap y → y newLy/Ly of every grain, keeping each
   // grain's velocity relative to the local streaming flow (the barostat's move).

@@ -5,6 +5,7 @@ namespace granlc::dem {
 void Particles::resize(std::size_t n) {
   id.resize(n, 0);
   x.resize(n, Vec3::Zero());
+  image.resize(n, Lattice3::Zero());
   v.resize(n, Vec3::Zero());
   omega.resize(n, Vec3::Zero());
   q.resize(n, Quat::Identity());

@@ -4,6 +4,9 @@
 //
 // Conventions (docs/model.md §1):
 //   x      lab-frame position, kept inside the primary box [0, L) by LeesEdwardsBox::wrap;
+//   image  the periodic image flags of x: the grain's unwrapped (continuous) position is
+//          x + (n_x L_x + n_y S, n_y L_y, n_z L_z), S = LeesEdwardsBox::shift() (docs/dem.md
+//          "Small boxes"); counted by LeesEdwardsBox::wrap;
 //   v      lab-frame (total) velocity, including the streaming part γ̇ y x̂;
 //   omega  lab-frame angular velocity;
 //   q      body → lab rotation; the body z axis is the grain's symmetry axis u = q·ẑ;
@@ -26,6 +29,7 @@ namespace granlc::dem {
 struct Particles {
   std::vector<std::uint64_t> id;
   std::vector<Vec3> x, v, omega;
+  std::vector<Lattice3> image;
   std::vector<Quat> q;
   std::vector<Vec3> semiAxes;
   std::vector<double> radius, mass;

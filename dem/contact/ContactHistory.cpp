@@ -11,7 +11,7 @@
 namespace granlc::dem {
 
 void ContactHistory::bind(const Particles& p, const PairListView& list) {
-  if (bound_ && pending_.empty() && list.version == version_ && list.pairs == flags_.size() && list.rows == rows_)
+  if (bound_ && pending_.empty() && pendingLegacy_.empty() && list.version == version_ && list.pairs == flags_.size() && list.rows == rows_)
     return;
   remap(p, list);
 }
@@ -28,8 +28,11 @@ void ContactHistory::remap(const Particles& p, const PairListView& list) {
       throw InputError(fmt::format("contact history: neighbour index {} out of range (N = {})", list.neighbors[k], p.size()));
   Map carry = std::move(pending_);
   pending_ = Map{};
+  LegacyMap legacy = std::move(pendingLegacy_);
+  pendingLegacy_ = LegacyMap{};
   // Old slots → canonical carried entries (imports take precedence: emplace keeps them).
   const bool warmOld = warmEnabled_ && warmNormal_.size() == flags_.size() && rowId_.size() == flags_.size();
+  const bool imagesOld = slotImage_.size() == flags_.size();
   for (std::size_t k = 0; k < flags_.size(); ++k) {
     const bool w = warmOld && warmValid(k);
     if (!active(k) && !w) continue;
@@ -49,12 +52,14 @@ void ContactHistory::remap(const Particles& p, const PairListView& list) {
       c.warm = warm(k);
       c.warmOwner = rowId_[k];
     }
-    carry.emplace(std::make_pair(std::min(a, b), std::max(a, b)), c);
+    carry.emplace(canonicalKey(a, b, imagesOld ? slotImage_[k] : Lattice3::Zero()), c);
   }
   state_.assign(list.pairs, ContactState{});
   flags_.assign(list.pairs, 0);
   keyI_.assign(list.pairs, 0);
   keyJ_.assign(list.pairs, 0);
+  slotImage_.resize(list.pairs);
+  for (std::size_t k = 0; k < list.pairs; ++k) slotImage_[k] = list.key(k);
   if (warmEnabled_) {
     warmNormal_.assign(list.pairs, Vec3::UnitX());
     rowId_.assign(list.pairs, 0);
@@ -65,31 +70,40 @@ void ContactHistory::remap(const Particles& p, const PairListView& list) {
         colId_[k] = p.id[list.neighbors[k]];
       }
   }
-  std::size_t found = 0;
-  if (!carry.empty()) {
+  auto place = [&](std::uint32_t k, std::uint64_t a, std::uint64_t b, const Carried& c) {
+    if (c.active) {
+      flags_[k] |= kActive;
+      keyI_[k] = a;
+      keyJ_[k] = b;
+      state_[k] = c.state;
+      if (a > b) state_[k].spring = -state_[k].spring;
+    }
+    // the warm point lives in the body frame of its owner: kept only if that is still i
+    if (warmEnabled_ && c.warm.valid && c.warmOwner == a) setWarm(k, c.warm);
+  };
+  if (!carry.empty() || !legacy.empty()) {
     for (std::size_t i = 0; i < list.rows; ++i) {
       for (std::uint32_t k = list.offsets[i]; k < list.offsets[i + 1]; ++k) {
         const std::size_t j = list.neighbors[k];
         const std::uint64_t a = p.id[i], b = p.id[j];
-        auto it = carry.find(std::make_pair(std::min(a, b), std::max(a, b)));
-        if (it == carry.end()) continue;
-        const Carried& c = it->second;
-        if (c.active) {
-          ++found;
-          flags_[k] |= kActive;
-          keyI_[k] = a;
-          keyJ_[k] = b;
-          state_[k] = c.state;
-          if (a > b) state_[k].spring = -state_[k].spring;
+        auto it = carry.find(canonicalKey(a, b, slotImage_[k]));
+        if (it != carry.end()) {
+          place(k, a, b, it->second);
+          it->second.active = false;  // placed (counted once)
+          it->second.warm.valid = false;
+          continue;
         }
-        // the warm point lives in the body frame of its owner: kept only if that is still i
-        if (warmEnabled_ && c.warm.valid && c.warmOwner == a) setWarm(k, c.warm);
+        auto lt = legacy.find(std::make_pair(std::min(a, b), std::max(a, b)));
+        if (lt == legacy.end()) continue;
+        place(k, a, b, lt->second);
+        legacy.erase(lt);  // the first slot of the pair takes it
       }
     }
   }
-  std::size_t activeCarried = 0;
-  for (const auto& kv : carry) activeCarried += kv.second.active ? 1u : 0u;
-  dropped_ = activeCarried - std::min(found, activeCarried);
+  std::size_t activeLeft = 0;
+  for (const auto& kv : carry) activeLeft += kv.second.active ? 1u : 0u;
+  for (const auto& kv : legacy) activeLeft += kv.second.active ? 1u : 0u;
+  dropped_ = activeLeft;
   bound_ = true;
   version_ = list.version;
   rows_ = list.rows;
@@ -127,19 +141,28 @@ std::vector<ContactHistory::Entry> ContactHistory::entries() const {
       e.warm = warm(k);
       e.warmOwner = rowId_[k];
     }
+    e.image = slotImage_.size() == flags_.size() ? slotImage_[k] : Lattice3::Zero();
     if (e.idI > e.idJ) {
       std::swap(e.idI, e.idJ);
       e.state.spring = -e.state.spring;
+      e.image = -e.image;
     }
     // Pending imports replace the active entry at the next bind().
-    if (!pending_.count(std::make_pair(e.idI, e.idJ))) out.push_back(e);
+    if (!pending_.count(canonicalKey(e.idI, e.idJ, e.image)) && !pendingLegacy_.count(std::make_pair(e.idI, e.idJ)))
+      out.push_back(e);
   }
   for (const auto& [key, c] : pending_) {
-    Entry e{key.first, key.second, c.state, c.active, c.warm, c.warmOwner};
+    Entry e{key.a, key.b, c.state, c.active, c.warm, c.warmOwner, Lattice3(key.kx, key.ky, key.kz), true};
+    out.push_back(e);
+  }
+  for (const auto& [key, c] : pendingLegacy_) {
+    Entry e{key.first, key.second, c.state, c.active, c.warm, c.warmOwner, Lattice3::Zero(), false};
     out.push_back(e);
   }
   std::sort(out.begin(), out.end(), [](const Entry& x, const Entry& y) {
-    return x.idI != y.idI ? x.idI < y.idI : x.idJ < y.idJ;
+    if (x.idI != y.idI) return x.idI < y.idI;
+    if (x.idJ != y.idJ) return x.idJ < y.idJ;
+    return std::lexicographical_compare(x.image.data(), x.image.data() + 3, y.image.data(), y.image.data() + 3);
   });
   return out;
 }
@@ -156,7 +179,10 @@ void ContactHistory::insert(const Entry& e) {
     c.warmOwner = e.warmOwner;
   }
   if (e.idI > e.idJ) c.state.spring = -c.state.spring;
-  pending_[std::make_pair(std::min(e.idI, e.idJ), std::max(e.idI, e.idJ))] = c;
+  if (e.imageKnown)
+    pending_[canonicalKey(e.idI, e.idJ, e.image)] = c;
+  else
+    pendingLegacy_[std::make_pair(std::min(e.idI, e.idJ), std::max(e.idI, e.idJ))] = c;
 }
 
 void ContactHistory::clear() {
@@ -164,7 +190,9 @@ void ContactHistory::clear() {
   flags_.clear();
   keyI_.clear();
   keyJ_.clear();
+  slotImage_.clear();
   pending_.clear();
+  pendingLegacy_.clear();
   warmNormal_.clear();
   rowId_.clear();
   colId_.clear();

@@ -1,5 +1,7 @@
 #pragma once
-// Per-contact state keyed by the pair of grain ids (docs/dem.md "Contact history").
+// Per-contact state keyed by the pair of grain ids and the image through which they touch
+// (docs/dem.md "Contact history", "Small boxes": PairListView::key, constant while the grains
+// move, so a contact keeps its spring through rebuilds, wraps and Lees–Edwards turns).
 //
 // Storage is aligned with the neighbour half list: one slot per listed pair (slot k is
 // the k-th entry of the CSR list, O(1) in the force loop). A slot is *active* while its
@@ -10,9 +12,11 @@
 //
 // Orientation: the spring ξ of slot k is the displacement of the list's j relative to its
 // i. The key remembers which grain id was i; when a rebuild (e.g. after a spatial sort)
-// lists the pair the other way round, the spring changes sign. entries() exports the
-// canonical form id_i < id_j (ξ = displacement of id_j relative to id_i); insert()
-// imports the same (for checkpoints) and takes effect at the next bind().
+// lists the pair the other way round, the spring and the image key change sign. entries()
+// exports the canonical form id_i < id_j (ξ = displacement of id_j relative to id_i, the
+// image key from id_i to id_j); insert() imports the same (for checkpoints) and takes
+// effect at the next bind(). An imported entry without an image key (a checkpoint written
+// before image keys existed, Entry::imageKnown = false) goes to the first slot of its pair.
 //
 // Warm starts (non-spherical grains, docs/dem-shapes.md): enableWarmStarts() allocates a
 // separate array of ContactWarmStart, one per slot, independent of `active` (a pair that
@@ -26,34 +30,13 @@
 #include <unordered_map>
 #include <vector>
 
-#include "dem/forces/NeighborList.hpp"
+#include "dem/forces/PairListView.hpp"
 #include "dem/shape/ShapeContact.hpp"
 #include "dem/Vec3.hpp"
 
 namespace granlc::dem {
 
 struct Particles;
-
-// A non-owning view of a CSR half list (what NeighborList provides): partners of row i are
-// neighbors[offsets[i] … offsets[i+1]), slot index = position in neighbors.
-struct PairListView {
-  const std::uint32_t* offsets = nullptr;  // rows + 1 entries
-  const std::uint32_t* neighbors = nullptr;
-  std::size_t rows = 0;
-  std::size_t pairs = 0;
-  std::uint64_t version = 0;
-
-  static PairListView of(const NeighborList& list) {
-    const auto& o = list.offsets();
-    const auto& nb = list.neighbors();
-    return {o.data(), nb.data(), o.empty() ? 0 : o.size() - 1, nb.size(), list.version()};
-  }
-  // For hand-built lists (tests, benchmarks): offsets.size() = rows + 1.
-  static PairListView of(const std::vector<std::uint32_t>& offsets, const std::vector<std::uint32_t>& neighbors,
-                         std::uint64_t version) {
-    return {offsets.data(), neighbors.data(), offsets.empty() ? 0 : offsets.size() - 1, neighbors.size(), version};
-  }
-};
 
 // The state of one contact. Non-spheres add the warm start of the common normal (ContactWarmStart).
 struct ContactState {
@@ -68,6 +51,8 @@ class ContactHistory {
     bool active = true;            // false: only a warm start is carried (no spring)
     ContactWarmStart warm;         // valid only with warm starts enabled
     std::uint64_t warmOwner = 0;   // id of the grain whose body frame holds warm.normalInBodyI
+    Lattice3 image = Lattice3::Zero();  // image key from idI to idJ (PairListView::key)
+    bool imageKnown = true;
   };
 
   // Make the slots match the list (remap by key when list.version/size changed or imports
@@ -125,7 +110,24 @@ class ContactHistory {
   std::size_t droppedAtLastBind() const { return dropped_; }
 
  private:
+  // (smaller id, larger id, image key from the smaller to the larger)
+  struct Key {
+    std::uint64_t a = 0, b = 0;
+    std::int64_t kx = 0, ky = 0, kz = 0;
+    bool operator==(const Key& o) const { return a == o.a && b == o.b && kx == o.kx && ky == o.ky && kz == o.kz; }
+  };
+  static Key canonicalKey(std::uint64_t idI, std::uint64_t idJ, const Lattice3& image) {
+    return idI < idJ ? Key{idI, idJ, image.x(), image.y(), image.z()}
+                     : Key{idJ, idI, -image.x(), -image.y(), -image.z()};
+  }
   struct KeyHash {
+    std::size_t operator()(const Key& k) const {
+      std::uint64_t h = k.a * 0x9E3779B97F4A7C15ull ^ k.b;
+      for (std::int64_t c : {k.kx, k.ky, k.kz}) h = (h ^ static_cast<std::uint64_t>(c)) * 0x100000001B3ull;
+      return std::hash<std::uint64_t>()(h);
+    }
+  };
+  struct PairHash {
     std::size_t operator()(const std::pair<std::uint64_t, std::uint64_t>& k) const {
       return std::hash<std::uint64_t>()(k.first * 0x9E3779B97F4A7C15ull ^ k.second);
     }
@@ -136,7 +138,8 @@ class ContactHistory {
     ContactWarmStart warm;
     std::uint64_t warmOwner = 0;
   };
-  using Map = std::unordered_map<std::pair<std::uint64_t, std::uint64_t>, Carried, KeyHash>;
+  using Map = std::unordered_map<Key, Carried, KeyHash>;
+  using LegacyMap = std::unordered_map<std::pair<std::uint64_t, std::uint64_t>, Carried, PairHash>;
 
   void remap(const Particles& p, const PairListView& list);
 
@@ -144,11 +147,13 @@ class ContactHistory {
   std::vector<ContactState> state_;
   std::vector<std::uint8_t> flags_;  // kActive: spring in use; kWarm: warm start valid
   std::vector<std::uint64_t> keyI_, keyJ_;
+  std::vector<Lattice3> slotImage_;  // the list's image key of each slot at the last bind
   // warm starts: per slot, and the ids of the slot's row i and partner j at the last bind
   bool warmEnabled_ = false;
   std::vector<Vec3> warmNormal_;
   std::vector<std::uint64_t> rowId_, colId_;
   Map pending_;
+  LegacyMap pendingLegacy_;  // imports without an image key
   bool bound_ = false;
   std::uint64_t version_ = 0;
   std::size_t rows_ = 0;

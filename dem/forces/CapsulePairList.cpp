@@ -64,8 +64,8 @@ bool CapsulePairList::update(const Particles& p, const Mat3* rotation, const Lee
       const Vec3 ui = rotation[i].col(2);
       for (std::uint32_t k = po[i]; k < po[i + 1]; ++k) {
         const std::size_t j = nbr[k];
-        Vec3 d = p.x[j] - p.x[i];
-        box.minimumImage(d);  // as the force loop
+        Vec3 d;
+        parent.separation(box, p.x.data(), i, j, k, d);  // as the force loop
         keep_[k] = ShapePrefilter::test(p.shape[i], ui, p.shape[j], rotation[j].col(2), d, m) ==
                            ShapePrefilter::Result::Candidate
                        ? 1

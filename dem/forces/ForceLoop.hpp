@@ -10,7 +10,7 @@
 //   3. the buffers are added into Particles in thread order, the statistics summed in
 //      thread order — so a run is bitwise reproducible for a given thread count.
 //
-// Stress: the contact virial W_αβ = Σ_contacts d_α F_β, d = x_j − x_i (minimum image), F the
+// Stress: the contact virial W_αβ = Σ_contacts d_α F_β, d = x_j − x_i (the slot's image), F the
 // force on j; the contact part of the pressure tensor is W/V (docs/dem.md, pressure sign:
 // compressive positive).
 //
@@ -60,8 +60,8 @@ class ForceLoop : public Pairs {
 
   // One step: zeroes p.force and p.torque and accumulates all contact forces and torques;
   // updates the contact history (springs advance by dt) and statistics().
-  void compute(Particles& p, const LeesEdwardsBox& box, const NeighborList& list, double dt) {
-    compute(p, box, PairListView::of(list), dt);
+  void compute(Particles& p, const LeesEdwardsBox& box, NeighborList& list, double dt) {
+    compute(p, box, list.view(p, box), dt);
   }
   void compute(Particles& p, const LeesEdwardsBox& box, const PairListView& list, double dt);
 

@@ -15,15 +15,12 @@ namespace granlc::dem {
 
 namespace {
 
-int wrapIndex(int k, int n) {
-  k %= n;
-  return k < 0 ? k + n : k;
-}
-
 int cellCoord(double x, double width, int n) {
   const int k = static_cast<int>(std::floor(x / width));
   return std::clamp(k, 0, n - 1);
 }
+
+int floorDiv(int k, int n) { return k >= 0 ? k / n : -((-k + n - 1) / n); }
 
 // The cell grid: cells at least `cutoff` wide in every direction.
 struct CellGrid {
@@ -36,11 +33,11 @@ struct CellGrid {
 };
 
 CellGrid makeGrid(const Vec3& L, double cutoff) {
-  if (L.minCoeff() < 2.0 * cutoff)
-    throw InputError(fmt::format(
-        "box {:.4g} x {:.4g} x {:.4g} is too small for the neighbour cutoff {:.4g} (2 r_max + skin): "
-        "every length must be >= {:.4g}; use more grains or a smaller skin",
-        L.x(), L.y(), L.z(), cutoff, 2.0 * cutoff));
+  if (!(L.minCoeff() >= cutoff))
+    throw NumericalError(fmt::format(
+        "box {:.4g} x {:.4g} x {:.4g} is smaller than the neighbour cutoff {:.4g} (2 r_max + skin): every length "
+        "must be >= {:.4g} (a grain would reach its own image); use more grains",
+        L.x(), L.y(), L.z(), cutoff, cutoff));
   CellGrid g;
   g.nx = std::max(1, static_cast<int>(std::floor(L.x() / cutoff)));
   g.ny = std::max(1, static_cast<int>(std::floor(L.y() / cutoff)));
@@ -68,32 +65,40 @@ void sortIntoCells(const std::vector<Vec3>& x, const CellGrid& g, std::vector<st
   for (std::size_t i = 0; i < n; ++i) items[fill[cellOf[i]]++] = static_cast<std::uint32_t>(i);
 }
 
-// The cells around cell c (sorted, each once), with the Lees–Edwards shift of the rows seen
-// through the images below and above (offsetCells = box offset / cell width).
-void stencilOf(std::uint32_t c, const CellGrid& g, double offsetCells, std::vector<std::uint32_t>& stencil) {
+// A cell of the stencil and the lattice vector its grains are seen through.
+struct StencilCell {
+  std::uint32_t cell;
+  std::uint32_t code;  // packImage(M)
+};
+
+// The cells around cell c with their images: rows seen through the image below or above are
+// shifted by the Lees–Edwards offset (offsetCells = offset / cell width). Each (cell, image)
+// appears once: the unwrapped cell coordinates are distinct.
+void stencilOf(std::uint32_t c, const CellGrid& g, double offsetCells, std::vector<StencilCell>& stencil) {
   const int nx = g.nx, ny = g.ny, nz = g.nz;
   const int cx = static_cast<int>(c % static_cast<std::uint32_t>(nx));
   const int cz = static_cast<int>((c / static_cast<std::uint32_t>(nx)) % static_cast<std::uint32_t>(nz));
   const int cy = static_cast<int>(c / static_cast<std::uint32_t>(nx * nz));
   stencil.clear();
   for (int dy = -1; dy <= 1; ++dy) {
-    const int ry = cy + dy;
+    const int ry = cy + dy, my = floorDiv(ry, ny);
     int x0 = cx - 1, x1 = cx + 1;
-    if (ry < 0) {  // the partner is seen through the image below: x_j − offset
+    if (my < 0) {  // the partner is seen through the image below: x_j − offset
       x0 = static_cast<int>(std::floor(cx - 1 + offsetCells));
       x1 = x0 + 3;
-    } else if (ry >= ny) {  // through the image above: x_j + offset
+    } else if (my > 0) {  // through the image above: x_j + offset
       x0 = static_cast<int>(std::floor(cx - 1 - offsetCells));
       x1 = x0 + 3;
     }
-    const int wy = wrapIndex(ry, ny);
+    const int wy = ry - my * ny;
     for (int dz = -1; dz <= 1; ++dz) {
-      const int wz = wrapIndex(cz + dz, nz);
-      for (int kx = x0; kx <= x1; ++kx) stencil.push_back(g.index(wrapIndex(kx, nx), wy, wz));
+      const int rz = cz + dz, mz = floorDiv(rz, nz), wz = rz - mz * nz;
+      for (int kx = x0; kx <= x1; ++kx) {
+        const int mx = floorDiv(kx, nx);
+        stencil.push_back({g.index(kx - mx * nx, wy, wz), packImage(mx, my, mz)});
+      }
     }
   }
-  std::sort(stencil.begin(), stencil.end());
-  stencil.erase(std::unique(stencil.begin(), stencil.end()), stencil.end());
 }
 
 }  // namespace
@@ -102,42 +107,66 @@ NeighborList::NeighborList(double skin) : skin_(skin) {
   if (!(skin > 0.0) || !std::isfinite(skin)) throw ParameterError("skin", "> 0", fmt::format("{}", skin));
 }
 
-void NeighborList::build(const Particles& p, const LeesEdwardsBox& box) { buildFrom(p.x, p.radius, box); }
+void NeighborList::build(const Particles& p, const LeesEdwardsBox& box) {
+  buildFrom(p.x, p.radius, p.image, box);
+}
 
 void NeighborList::buildFrom(const std::vector<Vec3>& x, const std::vector<double>& radius,
-                             const LeesEdwardsBox& box) {
+                             const std::vector<Lattice3>& image, const LeesEdwardsBox& box) {
   const std::size_t n = x.size();
   maxRadius_ = 0.0;
   for (double r : radius) maxRadius_ = std::max(maxRadius_, r);
   const Vec3& L = box.lengths();
-  const CellGrid grid = makeGrid(L, 2.0 * maxRadius_ + skin_);
+  cutoff_ = 2.0 * maxRadius_ + skin_;
+  const CellGrid grid = makeGrid(L, cutoff_);
+  explicit_ = L.minCoeff() < 2.0 * cutoff_;
   sortIntoCells(x, grid, cellOf_, cellStart_, cellItems_);
+  if (image.size() == n)
+    imageAtBuild_ = image;
+  else
+    imageAtBuild_.assign(n, Lattice3::Zero());
+  turnsAtBuild_ = box.offsetTurns();
 
   offsets_.assign(n + 1, 0);
   neighbors_.clear();
-  std::vector<std::uint32_t> stencil;
+  codes_.clear();
+  std::vector<StencilCell> stencil;
   stencil.reserve(64);
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> row;  // (j, image code)
   const double offsetCells = box.offset() / grid.w.x();
   for (std::size_t i = 0; i < n; ++i) {
     stencilOf(cellOf_[i], grid, offsetCells, stencil);
-    const std::size_t rowStart = neighbors_.size();
-    for (std::uint32_t cell : stencil) {
-      for (std::uint32_t k = cellStart_[cell]; k < cellStart_[cell + 1]; ++k) {
+    row.clear();
+    for (const StencilCell& sc : stencil) {
+      const int mx = imageX(sc.code), my = imageY(sc.code), mz = imageZ(sc.code);
+      const Vec3 shift(mx * L.x() + my * box.offset(), my * L.y(), mz * L.z());
+      for (std::uint32_t k = cellStart_[sc.cell]; k < cellStart_[sc.cell + 1]; ++k) {
         const std::uint32_t j = cellItems_[k];
         // Each pair once, in row i if i < j and i + j is odd or i > j and i + j is even:
         // every row holds about half of its grain's partners, so a static split of the
         // rows over threads is balanced (a plain j > i list gives row 0 all its partners
-        // and the last row none).
+        // and the last row none). A grain never reaches its own image (L >= cutoff).
         if (j == i || ((j > i) != (((i + j) & 1u) == 1))) continue;
-        Vec3 d = x[j] - x[i];
-        box.minimumImage(d);
+        const Vec3 d = x[j] - x[i] + shift;
         const double rc = radius[i] + radius[j] + skin_;
-        if (d.squaredNorm() < rc * rc) neighbors_.push_back(j);
+        if (d.squaredNorm() < rc * rc) row.emplace_back(j, sc.code);
       }
     }
-    std::sort(neighbors_.begin() + static_cast<std::ptrdiff_t>(rowStart), neighbors_.end());
+    std::sort(row.begin(), row.end());
+    for (const auto& [j, code] : row) {
+      neighbors_.push_back(j);
+      codes_.push_back(code);
+    }
     offsets_[i + 1] = static_cast<std::uint32_t>(neighbors_.size());
   }
+  // Image keys: K = (M_x − M_y turns, M_y, M_z) − I_j + I_i (docs/dem.md "Small boxes").
+  keys_.resize(neighbors_.size());
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::uint32_t k = offsets_[i]; k < offsets_[i + 1]; ++k) {
+      const std::uint32_t c = codes_[k];
+      keys_[k] = Lattice3(imageX(c) - imageY(c) * turnsAtBuild_, imageY(c), imageZ(c)) -
+                 imageAtBuild_[neighbors_[k]] + imageAtBuild_[i];
+    }
 
   xAtBuild_ = x;
   lengthsAtBuild_ = L;
@@ -145,6 +174,38 @@ void NeighborList::buildFrom(const std::vector<Vec3>& x, const std::vector<doubl
   shiftAtBuild_ = box.shift();
   shearRateAtBuild_ = box.shearRate();
   ++version_;
+}
+
+PairListView NeighborList::view(const Particles& p, const LeesEdwardsBox& box) {
+  PairListView v;
+  v.offsets = offsets_.data();
+  v.neighbors = neighbors_.data();
+  v.rows = offsets_.empty() ? 0 : offsets_.size() - 1;
+  v.pairs = neighbors_.size();
+  v.version = version_;
+  v.imageKey = keys_.data();
+  if (!explicit_) return v;
+  const std::size_t n = p.size();
+  if (n != imageAtBuild_.size()) throw InputError("neighbour list: the grain count changed since the build");
+  // c_i = (J_x + J_y turns, J_y, J_z), J = I − I_build: the wraps since the build in the
+  // frame of the current offset; X_i = x_i + Λ(c_i).
+  const std::int64_t turns = box.offsetTurns();
+  const Vec3& L = box.lengths();
+  stepX_.resize(n);
+  stepRow_.resize(n);
+  const bool flags = p.image.size() == n;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Lattice3 J = flags ? Lattice3(p.image[i] - imageAtBuild_[i]) : Lattice3(-imageAtBuild_[i]);
+    const double cx = static_cast<double>(J.x() + J.y() * turns);
+    const double cy = static_cast<double>(J.y()), cz = static_cast<double>(J.z());
+    stepX_[i] = p.x[i] + Vec3(cx * L.x() + cy * box.offset(), cy * L.y(), cz * L.z());
+    stepRow_[i] = static_cast<int>(J.y());
+  }
+  v.imageCode = codes_.data();
+  v.imagePositions = stepX_.data();
+  v.imageRows = stepRow_.data();
+  v.offsetTurns = static_cast<int>(turns - turnsAtBuild_);
+  return v;
 }
 
 bool NeighborList::needsRebuild(const Particles& p, const LeesEdwardsBox& box) const {
@@ -172,6 +233,7 @@ NeighborList::BuildState NeighborList::buildState() const {
   s.shift = shiftAtBuild_;
   s.shearRate = shearRateAtBuild_;
   s.version = version_;
+  s.image = imageAtBuild_;
   return s;
 }
 
@@ -179,7 +241,7 @@ void NeighborList::restore(const Particles& p, const BuildState& s) {
   if (s.x.size() != p.size()) throw InputError("neighbour-list state: grain count differs from the particles");
   LeesEdwardsBox box(s.lengths, s.shearRate, s.offset);
   box.setShift(s.shift);
-  buildFrom(s.x, p.radius, box);
+  buildFrom(s.x, p.radius, s.image, box);
   offsetAtBuild_ = s.offset;  // exactly as stored (the box constructor reduces modulo Lx)
   version_ = s.version;
 }

@@ -114,18 +114,14 @@ void ShapePairs::visitRows(std::size_t rowBegin, std::size_t rowEnd, const Parti
   ContactHistory& hist = history_;
   const GrainView gr{p.x.data(), p.v.data(), p.omega.data(), p.radius.data(), p.mass.data(), p.shape.data(),
                      p.id.data()};
-  const Vec3& L = box.lengths();
   for (std::size_t i = rowBegin; i < rowEnd; ++i) {
-    const Vec3 xi = gr.x[i];
     const double ri = gr.r[i];
     Vec3 fi = Vec3::Zero(), ti = Vec3::Zero();
     for (std::uint32_t e = offsets[i]; e < offsets[i + 1]; ++e) {
       const std::uint32_t k = slot[e];  // slot of the neighbour list (and the history)
       const std::size_t j = nbr[k];
-      Vec3 d = gr.x[j] - xi;
-      int images = 0;
-      if (!(std::abs(d.x()) < 0.5 * L.x() && std::abs(d.y()) < 0.5 * L.y() && std::abs(d.z()) < 0.5 * L.z()))
-        images = box.minimumImage(d);
+      Vec3 d;
+      const int images = list.separation(box, gr.x, i, j, k, d);
       // bounding spheres first, inline (most listed pairs stop here); then the exact capsule
       // test, except for pairs that touched at the previous step (they mostly still do, and
       // the detection decides exactly either way)

@@ -134,6 +134,36 @@ void screenKernel(std::size_t k0, std::size_t count, const std::uint32_t* __rest
   }
 }
 
+// The same for a list with explicit images (PairListView): the slot's image instead of the
+// minimum image; images[l] = n in LeesEdwardsBox::minimumImage's convention.
+struct ImageBox {
+  double Lx, Ly, Lz, offset;
+  int offsetTurns;
+};
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#endif
+void screenImagesKernel(std::size_t k0, std::size_t count, const std::uint32_t* __restrict row,
+                        const std::uint32_t* __restrict nbr, const double* __restrict rs2,
+                        const std::uint32_t* __restrict code, const double* __restrict x,
+                        const int* __restrict imageRow, const ImageBox bx, Screen& out) {
+  const int m = static_cast<int>(count);
+  for (int l = 0; l < m; ++l) {
+    const std::size_t k = k0 + static_cast<std::size_t>(l);
+    const std::size_t ii = row[k], jj = nbr[k];
+    const std::size_t i = 3 * ii, j = 3 * jj;
+    const std::uint32_t c = code[k];
+    const int my = imageY(c), mx = imageX(c) + my * bx.offsetTurns, mz = imageZ(c);
+    const double dx = x[j] - x[i] + (mx * bx.Lx + my * bx.offset);
+    const double dy = x[j + 1] - x[i + 1] + my * bx.Ly;
+    const double dz = x[j + 2] - x[i + 2] + mz * bx.Lz;
+    const double d2 = dx * dx + dy * dy + dz * dz;
+    out.dx[l] = dx, out.dy[l] = dy, out.dz[l] = dz, out.d2[l] = d2;
+    out.images[l] = -(my + imageRow[jj] - imageRow[ii]);
+    out.touching[l] = d2 < rs2[k] ? 1.0 : 0.0;
+  }
+}
+
 }  // namespace
 
 void SpherePairs::visitRows(std::size_t rowBegin, std::size_t rowEnd, const Particles& p, const LeesEdwardsBox& box,
@@ -192,11 +222,16 @@ void SpherePairs::visitRows(std::size_t rowBegin, std::size_t rowEnd, const Part
   const std::size_t kBegin = rowEnd > rowBegin ? offsets[rowBegin] : 0;
   const std::size_t kEnd = rowEnd > rowBegin ? offsets[rowEnd] : 0;
   const ScreenBox sbox{L.x(), L.y(), L.z(), box.offset()};
-  const double* xs = p.x.data()->data();
+  const ImageBox ibox{L.x(), L.y(), L.z(), box.offset(), list.offsetTurns};
+  const double* xs = list.explicitImages() ? list.imagePositions->data() : p.x.data()->data();
   Screen scr;
   for (std::size_t k0 = kBegin; k0 < kEnd; k0 += Screen::kLength) {
     const std::size_t m = std::min(Screen::kLength, kEnd - k0);
-    screenKernel(k0, m, pairRow_.data(), nbr, pairRadiusSum2_.data(), xs, sbox, scr);
+    if (list.explicitImages())
+      screenImagesKernel(k0, m, pairRow_.data(), nbr, pairRadiusSum2_.data(), list.imageCode, xs, list.imageRows, ibox,
+                         scr);
+    else
+      screenKernel(k0, m, pairRow_.data(), nbr, pairRadiusSum2_.data(), xs, sbox, scr);
     // Pack the touching pairs (no branch on "touching").
     for (std::size_t l = 0; l < m; ++l) {
       const auto k = static_cast<std::uint32_t>(k0 + l);

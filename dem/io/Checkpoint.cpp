@@ -124,10 +124,31 @@ std::string Checkpoint::checksum(const CheckpointData& d) {
   h.array(d.snapshots.strain);
   h.array(d.snapshots.orientation);
   h.array(d.snapshots.omega);
+  if (d.images) {  // (absent from checkpoints of an earlier granlc, whose checksums stay valid)
+    for (const Lattice3& c : d.particles.image) h.bytes(c.data(), 3 * sizeof(std::int64_t));
+    for (const Lattice3& c : d.neighbor.image) h.bytes(c.data(), 3 * sizeof(std::int64_t));
+    for (const auto& e : d.contacts) h.bytes(e.image.data(), 3 * sizeof(std::int64_t));
+  }
   return h.hex();
 }
 
 namespace {
+
+void writeLattice(io::H5Output& out, const std::string& name, const std::vector<Lattice3>& v) {
+  std::vector<std::int64_t> flat;
+  flat.reserve(3 * v.size());
+  for (const Lattice3& c : v) flat.insert(flat.end(), {c.x(), c.y(), c.z()});
+  out.write(name, flat, {v.size(), 3});
+}
+
+std::vector<Lattice3> readLattice(const io::H5Input& in, const std::string& name, std::size_t n,
+                                  const std::string& path) {
+  const std::vector<std::int64_t> flat = in.readInts(name);
+  if (flat.size() != 3 * n) throw InputError(path + ": checkpoint dataset " + name + " has the wrong size");
+  std::vector<Lattice3> v(n);
+  for (std::size_t i = 0; i < n; ++i) v[i] = Lattice3(flat[3 * i], flat[3 * i + 1], flat[3 * i + 2]);
+  return v;
+}
 
 }  // namespace
 
@@ -185,6 +206,13 @@ void Checkpoint::write(const std::string& path, const CheckpointData& d) {
     warmNormal.push_back(e.warm.normalInBodyI);
     anyWarm = anyWarm || e.warm.valid || !e.active;
   }
+  std::vector<Lattice3> flags = p.image, build = d.neighbor.image, keys;
+  flags.resize(n, Lattice3::Zero());
+  build.resize(d.neighbor.x.size(), Lattice3::Zero());
+  for (const auto& e : d.contacts) keys.push_back(e.image);
+  writeLattice(out, "particles/image", flags);
+  writeLattice(out, "neighbor/image", build);
+  writeLattice(out, "contacts/image", keys);
   out.write("contacts/id_i", idI);
   out.write("contacts/id_j", idJ);
   writeVec3(out, "contacts/spring", spring);
@@ -334,6 +362,15 @@ CheckpointData Checkpoint::read(const std::string& path) {
   d.particles = readParticles(in, path);
   readBoxAndNeighbors(in, path, d.particles.size(), d);
   d.contacts = readContacts(in, path);
+  d.images = in.exists("particles/image");
+  if (d.images) {
+    d.particles.image = readLattice(in, "particles/image", d.particles.size(), path);
+    d.neighbor.image = readLattice(in, "neighbor/image", d.neighbor.x.size(), path);
+    const std::vector<Lattice3> keys = readLattice(in, "contacts/image", d.contacts.size(), path);
+    for (std::size_t k = 0; k < keys.size(); ++k) d.contacts[k].image = keys[k];
+  } else {
+    for (auto& e : d.contacts) e.imageKnown = false;
+  }
   readProtocolState(in, d);
   d.series = TimeSeries::read(in, "timeseries");
   d.snapshots = readSnapshots(in, path);

@@ -43,6 +43,10 @@ struct CheckpointData {
   std::string rng;
   TimeSeries series;
   SnapshotSeries snapshots;
+  // Image flags and keys stored (particles/image, neighbor/image, contacts/image). A
+  // checkpoint of an earlier granlc has none: the flags are zero and the contacts go to the
+  // first image of their pair (ContactHistory::Entry::imageKnown).
+  bool images = true;
 };
 
 class Checkpoint {

@@ -189,6 +189,8 @@ TEST_F(DemCliTest, BadInputIsOneLineExit2AndNothingOverwritten) {
       {"--insertion sequential --phi-insert 0.5", "phi-insert"},
       {"--phi-insert 0.7", "phi-insert"},
       {"--grains 1", "grains"},
+      // the compressed box below one neighbour cutoff (docs/dem.md "Small boxes"): the number that would do
+      {"--shape spheroid --alpha 5 --grains 60", "grains: must be >= "},
       {"--mu -0.1", "mu"},
       {"--mu 101", "mu"},
       {"--restitution 0", "restitution"},
@@ -234,3 +236,32 @@ TEST_F(DemCliTest, ResumeWithAnotherConfigurationIsRefused) {
   EXPECT_TRUE(contains(other.err, "mu = 0.5")) << other.err;
   EXPECT_FALSE(fs::exists(dir_ / "a.h5"));
 }
+
+namespace {
+
+// A box the barostat compresses below one neighbour cutoff during the run (soft grains,
+// docs/dem.md "Small boxes"): the run stops with exit 3, one line naming the box and the
+// cutoff, and writes no result.
+TEST_F(DemCliTest, BoxCompressedBelowTheCutoffStopsWithExit3) {
+  const CliRun r = run("--grains 14 --kappa 10 --force-kappa true --strain-end 2 --strain-stats 1 --snapshots 5 "
+                       "--threads 1 --out tiny.h5");
+  EXPECT_EQ(r.code, 3) << r.err;
+  EXPECT_TRUE(contains(r.err, "smaller than the neighbour cutoff")) << r.err;
+  EXPECT_EQ(lines(r.err).size(), 1u) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "tiny.h5"));
+}
+
+// A box between one and two cutoffs (explicit images) runs, stops and resumes bit for bit.
+TEST_F(DemCliTest, SmallBoxStopAndResumeEqualsTheUninterruptedRun) {
+  const std::string args = "--grains 40 --strain-end 0.4 --strain-stats 0.2 --snapshots 10 --compress-tol 0.05 "
+                           "--sample-strain 0.01 --threads 1 --mu 0.5 ";
+  ASSERT_EQ(run(args + "--out whole.h5").code, 0);
+  ASSERT_EQ(run(args + "--out part.h5 --stop-after-steps 9000").code, 130);
+  ASSERT_EQ(run(args + "--out part.h5 --resume part.h5.checkpoint.h5").code, 0);
+  granlc::io::H5Input a((dir_ / "whole.h5").string()), b((dir_ / "part.h5").string());
+  EXPECT_EQ(a.readDoubles("snapshots/orientation"), b.readDoubles("snapshots/orientation"));
+  EXPECT_EQ(a.readDoubles("timeseries/Pyy"), b.readDoubles("timeseries/Pyy"));
+  EXPECT_EQ(a.readDoubles("observables/S2"), b.readDoubles("observables/S2"));
+}
+
+}  // namespace
