@@ -25,7 +25,14 @@ void DemConfig::describe(ParameterSet& ps) {
          "R* of non-spherical contacts: curvature (Gaussian curvature, capped; the authors' choice), "
          "mean-curvature, or volume-equivalent (constant per pair; the force is still a gradient only to first order in the overlap, docs/dem-shapes.md)",
          {"curvature", "mean-curvature", "volume-equivalent"});
-  ps.add("radius-cap", radius_cap, "1", "local contact radius <= radius-cap x the long semi-axis", Range::positive());
+  ps.add("radius-cap", radius_cap, "1",
+         "cap of the curvature radius: each grain's local radius <= radius-cap x its long semi-axis, or (radius-cap-basis "
+         "pair-volume-equivalent) R* <= radius-cap x the pair's volume-equivalent R*",
+         Range::positive());
+  ps.add("radius-cap-basis", radius_cap_basis,
+         "what radius-cap multiplies: long-semi-axis (granlc) or pair-volume-equivalent (LIGGGHTS's curvatureLimitFactor, "
+         "the authors' 100; docs/dem-shapes.md)",
+         {"long-semi-axis", "pair-volume-equivalent"});
   ps.add("newton-tolerance", newton_tolerance, "1", "contact-detection Newton tolerance (lateral offset of the support points / min semi-axis; midway start: scaled residual)",
          Range::open(0.0, 1e-3));
   ps.add("newton-max-iterations", newton_max_iterations, "1", "contact-detection Newton iterations per stage (midway start, common normal) before a failure",
@@ -119,6 +126,13 @@ void DemConfig::validate() const {
     throw ParameterError("polydispersity", "-1 (automatic) or in [0, 1)", fmt::format("{}", polydispersity));
   if (!read_data.empty() && shape != "sphere")
     throw ParameterError("shape", "sphere with read-data", shape);
+  // The curvature options of non-spherical contacts mean nothing for spheres (R* is
+  // r_i r_j/(r_i + r_j)): refused rather than silently ignored.
+  const char* sphereOnly = "its default for shape sphere (it applies to spheroids, superellipsoids and rods)";
+  if (shape == "sphere" && radius_model != "curvature") throw ParameterError("radius-model", sphereOnly, radius_model);
+  if (shape == "sphere" && radius_cap_basis != "long-semi-axis")
+    throw ParameterError("radius-cap-basis", sphereOnly, radius_cap_basis);
+  if (shape == "sphere" && radius_cap != 1.0) throw ParameterError("radius-cap", sphereOnly, fmt::format("{}", radius_cap));
   // What the stored series may cost in memory (docs/contract.md): at most kMaxSamples
   // time-series rows and kMaxSnapshotValues grain-frames of snapshots.
   if (sample_strain > strain_end)

@@ -26,7 +26,8 @@ struct DemConfig {
   double alpha = 3.0;                  // aspect ratio c/a of spheroids and rods, [1, 10]
   double n1 = 5.0, n2 = 2.0;           // superellipsoid exponents (rods: 5, 2), [2, 100]
   std::string radius_model = "curvature";  // R*: curvature (Gaussian, capped) | mean-curvature | volume-equivalent
-  double radius_cap = 1.0;             // local radius ≤ cap × max(a, c)
+  double radius_cap = 1.0;             // local radius ≤ cap × max(a, c), or R* ≤ cap × R*_v (radius_cap_basis)
+  std::string radius_cap_basis = "long-semi-axis";  // long-semi-axis | pair-volume-equivalent (LIGGGHTS)
   double newton_tolerance = 1e-7;      // ShapeContactOptions::tolerance
   int newton_max_iterations = 40;      // ShapeContactOptions::maxIterations
   int grains = 2000;                   // N >= 2

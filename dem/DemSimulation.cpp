@@ -28,6 +28,8 @@ ShapeContactOptions shapeOptions(const DemConfig& c) {
   o.tolerance = c.newton_tolerance;
   o.maxIterations = c.newton_max_iterations;
   o.radiusCap = c.radius_cap;
+  o.capBasis = c.radius_cap_basis == "pair-volume-equivalent" ? RadiusCapBasis::PairVolumeEquivalent
+                                                               : RadiusCapBasis::LongSemiAxis;
   o.radius = c.radius_model == "volume-equivalent" ? EffectiveRadiusModel::VolumeEquivalent
              : c.radius_model == "mean-curvature"  ? EffectiveRadiusModel::MeanCurvature
                                                    : EffectiveRadiusModel::GaussianCurvature;

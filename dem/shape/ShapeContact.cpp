@@ -220,8 +220,8 @@ Outcome solveCommonNormal(const PairFrame& P, CommonNormal& c, int maxIt, double
 }
 
 double localRadius(const Superellipsoid& shape, const Vec3& Xbody, EffectiveRadiusModel model,
-                   double cap) {
-  const double rmax = cap * std::max(shape.a(), shape.c());
+                   const RadiusCap& cap) {
+  const double rmax = cap.grainLimit(shape);
   switch (model) {
     case EffectiveRadiusModel::VolumeEquivalent:
       return shape.volumeEquivalentRadius();
@@ -240,7 +240,7 @@ double localRadius(const Superellipsoid& shape, const Vec3& Xbody, EffectiveRadi
       } else {
         K = shape.curvatures(Xbody).gaussian;
       }
-      return K > 1.0 / (rmax * rmax) ? 1.0 / std::sqrt(K) : rmax;
+      return K > 1.0 / (rmax * rmax) ? 1.0 / std::sqrt(K) : rmax;  // (rmax = ∞: K > 0 → 1/√K, K = 0 → ∞)
     }
   }
 }
@@ -469,7 +469,8 @@ void separatedAlongAxis(double phi, const Vec3& nBody, ShapeContactResult& out) 
 // pI, pJ relative to x_i; radii(R_I, R_J) sets the local radii (called when touching).
 template <class Radii>
 void fillConverged(const Vec3& n, const Vec3& nBodyI, const Vec3& pI, const Vec3& pJ, double phi,
-                   const Vec3& d, Radii&& radii, ShapeContactResult& out) {
+                   const Vec3& d, Radii&& radii, const RadiusCap& cap, const Superellipsoid& shapeI,
+                   const Superellipsoid& shapeJ, ShapeContactResult& out) {
   out.warm.normalInBodyI = nBodyI;
   out.warm.valid = true;
   out.separation = phi;
@@ -486,7 +487,7 @@ void fillConverged(const Vec3& n, const Vec3& nBodyI, const Vec3& pI, const Vec3
     out.status = ShapeContactStatus::Touching;
     g.touching = true;
     radii(out.radiusI, out.radiusJ);
-    g.effectiveRadius = out.radiusI * out.radiusJ / (out.radiusI + out.radiusJ);
+    g.effectiveRadius = cap.effective(out.radiusI, out.radiusJ, shapeI, shapeJ);
   } else {
     out.status = ShapeContactStatus::Separated;
     g.touching = false;
@@ -544,10 +545,10 @@ ShapeContactResult ShapeContact::detectCandidate(const Superellipsoid& shapeI, c
   }
   fillConverged(RI * c.n, c.n, RI * c.pA, RI * c.pB, c.phi, d,
                 [&](double& rI, double& rJ) {
-                  rI = localRadius(shapeI, c.pA, opt_.radius, opt_.radiusCap);
-                  rJ = localRadius(shapeJ, P.R.transpose() * (c.pB - P.dJ), opt_.radius, opt_.radiusCap);
+                  rI = localRadius(shapeI, c.pA, opt_.radius, opt_.cap());
+                  rJ = localRadius(shapeJ, P.R.transpose() * (c.pB - P.dJ), opt_.radius, opt_.cap());
                 },
-                out);
+                opt_.cap(), shapeI, shapeJ, out);
   return out;
 }
 
@@ -589,17 +590,17 @@ ShapeContactResult ShapeContact::detectSpheroids(const Superellipsoid& shapeI, c
                   if (opt_.radius == EffectiveRadiusModel::GaussianCurvature) {
                     // at the support point of direction s, K = h(s)⁴/(a⁴c²): R = a²c/h², capped
                     rI = std::min(shapeI.a() * shapeI.a() * shapeI.c() / (c.hI * c.hI),
-                                  opt_.radiusCap * std::max(shapeI.a(), shapeI.c()));
+                                  opt_.cap().grainLimit(shapeI));
                     rJ = std::min(shapeJ.a() * shapeJ.a() * shapeJ.c() / (c.hJ * c.hJ),
-                                  opt_.radiusCap * std::max(shapeJ.a(), shapeJ.c()));
+                                  opt_.cap().grainLimit(shapeJ));
                   } else {
                     rI = localRadius(shapeI, axisymmetricBodyPoint(c.pI, S.axisI()), opt_.radius,
-                                     opt_.radiusCap);
+                                     opt_.cap());
                     rJ = localRadius(shapeJ, axisymmetricBodyPoint(c.pJ - d, S.axisJ()), opt_.radius,
-                                     opt_.radiusCap);
+                                     opt_.cap());
                   }
                 },
-                out);
+                opt_.cap(), shapeI, shapeJ, out);
   return out;
 }
 

@@ -31,6 +31,7 @@
 // curvature, or the volume-equivalent radii (constant per pair).
 // No allocation; safe to call concurrently.
 #include "dem/contact/ContactGeometry.hpp"
+#include "dem/shape/RadiusCap.hpp"
 #include "dem/shape/Superellipsoid.hpp"
 #include "dem/Vec3.hpp"
 
@@ -77,9 +78,12 @@ struct ShapeContactOptions {
   // body-frame solver that superellipsoids use, kept so that a test can hold the two equal.
   bool spheroidLabFrame = true;
   EffectiveRadiusModel radius = EffectiveRadiusModel::GaussianCurvature;
-  // Cap of the local radius of each grain: R ≤ radiusCap × max(a, c) of that grain
-  // (flat faces of rods have K → 0). Must be > 0.
+  // Cap of the curvature radius (flat faces of rods have K → 0), dem/shape/RadiusCap.hpp:
+  // R ≤ radiusCap × max(a, c) of each grain, or R* ≤ radiusCap × the pair's
+  // volume-equivalent R* (capBasis PairVolumeEquivalent, LIGGGHTS's rule). Must be > 0.
   double radiusCap = 1.0;
+  RadiusCapBasis capBasis = RadiusCapBasis::LongSemiAxis;
+  RadiusCap cap() const { return RadiusCap{capBasis, radiusCap}; }
 };
 
 struct ShapeContactResult {

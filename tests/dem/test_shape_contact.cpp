@@ -659,4 +659,68 @@ TEST(ShapeContact, EffectiveRadiusModelsAndCap) {
   EXPECT_THROW(ShapeContact{bad}, granlc::ParameterError);
 }
 
+// The two rules of the curvature cap (dem/shape/RadiusCap.hpp). Spheroids: 1/√K lies in
+// [a²/c, c], so granlc's per-grain cap (f · max(a, c) = c at f = 1) and LIGGGHTS's pair cap
+// (100 · the volume-equivalent R*) give the same R* on random touching pairs — the cap rule is
+// not a difference between the engines for spheroids. Rods: on the flank K → 0; the pair rule
+// gives R* = f · R*_v there, the per-grain rule R* = c/2, and under the pair rule R* is
+// 1/(√K_i + √K_j) wherever that is below the cap.
+TEST(ShapeContact, RadiusCapRulesAgreeOnSpheroidsAndDifferOnRodFlanks) {
+  ShapeContactOptions grain, pair;
+  pair.capBasis = RadiusCapBasis::PairVolumeEquivalent;
+  pair.radiusCap = 100.0;
+  const ShapeContact G(grain), P(pair);
+  std::mt19937_64 rng(77);
+  long failures = 0, detections = 0, touching = 0;
+  double worst = 0.0;
+  for (const double alpha : {1.5, 3.0, 5.0, 9.0}) {
+    const ShapeClass k{"spheroid", alpha, 2.0};
+    for (int m = 0; m < 80; ++m) {
+      Pair p = makePair(k, rng, G, 1e-3, failures, detections);
+      const auto a = G.detect(p.A, p.qA, p.B, p.qB, p.d);
+      const auto b = P.detect(p.A, p.qA, p.B, p.qB, p.d);
+      ASSERT_EQ(a.status, b.status);
+      if (a.status != ShapeContactStatus::Touching) continue;
+      ++touching;
+      // the local radii lie within [a²/c, c] of each grain
+      EXPECT_GE(a.radiusI, p.A.a() * p.A.a() / p.A.c() * (1 - 1e-9));
+      EXPECT_LE(a.radiusI, p.A.c() * (1 + 1e-9));
+      worst = std::max(worst, std::abs(a.geometry.effectiveRadius / b.geometry.effectiveRadius - 1.0));
+    }
+  }
+  EXPECT_EQ(failures, 0);
+  EXPECT_GT(touching, 200);
+  EXPECT_LT(worst, 1e-12);
+
+  const double a = 0.3, alpha = 5.0, c = alpha * a;
+  const Superellipsoid r = Superellipsoid::rod(a, alpha);
+  const Quat q = Quat::Identity();
+  const Vec3 side(2 * a - 1e-3, 0, 0);
+  const double rv = r.volumeEquivalentRadius();
+  for (const double f : {1.0, 3.0}) {
+    pair.radiusCap = f;
+    const auto flank = ShapeContact(pair).detect(r, q, r, q, side);
+    ASSERT_EQ(flank.status, ShapeContactStatus::Touching);
+    EXPECT_NEAR(flank.geometry.effectiveRadius, f * 0.5 * rv, 1e-12 * rv) << f;
+  }
+  EXPECT_NEAR(G.detect(r, q, r, q, side).geometry.effectiveRadius, 0.5 * c, 1e-12);
+  // random rod pairs: the pair rule is min(1/(1/R_i + 1/R_j), f · R*_v) of the uncapped local
+  // radii, and some pairs are below the cap (curved parts), some at it (flanks)
+  pair.radiusCap = 3.0;
+  const ShapeContact P3(pair);
+  long below = 0, atCap = 0;
+  for (int m = 0; m < 200; ++m) {
+    Pair p = makePair({"rod", 3.3, 5.0}, rng, P3, 1e-3, failures, detections);
+    const auto res = P3.detect(p.A, p.qA, p.B, p.qB, p.d);
+    if (res.status != ShapeContactStatus::Touching) continue;
+    const double vA = p.A.volumeEquivalentRadius(), vB = p.B.volumeEquivalentRadius();
+    const double capR = 3.0 * vA * vB / (vA + vB), free = 1.0 / (1.0 / res.radiusI + 1.0 / res.radiusJ);
+    EXPECT_NEAR(res.geometry.effectiveRadius, std::min(free, capR), 1e-12 * capR);
+    (free < capR ? below : atCap) += 1;
+  }
+  EXPECT_GT(below, 10);
+  EXPECT_GT(atCap, 10);
+  EXPECT_EQ(failures, 0);
+}
+
 }  // namespace
