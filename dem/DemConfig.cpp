@@ -55,9 +55,19 @@ void DemConfig::describe(ParameterSet& ps) {
          "d of the inertial number: volume (volume-equivalent, d = 1) or authors (d = 2(2a+c)/3)",
          {"volume", "authors"});
   ps.add("insertion", insertion,
-         "random (overlaps allowed, pushed apart) or sequential (no overlap; stalls near phi 0.3-0.38)",
-         {"random", "sequential"});
+         "random (overlaps allowed, pushed apart; shapes at a bounding-sphere phi-insert), sequential (no overlap; "
+         "stalls near phi 0.3-0.38) or overlapping (random positions and orientations at the true phi-insert, overlaps "
+         "kept for relax-steps to relax: the authors' insertion)",
+         {"random", "sequential", "overlapping"});
   ps.add("phi-insert", phi_insert, "1", "packing fraction of the insertion", Range{0.0, 0.58, true, false});
+  ps.add("relax-steps", relax_steps, "1",
+         "DEM steps without deformation after the insertion, before the compression (the authors: 3000)",
+         Range::closed(0, 100000000));
+  ps.add("compression", compression,
+         "isotropic (the box is compressed to the pressure, or to phi, before the shear) or none (mode stress: the "
+         "shear starts after the relaxation and the P_yy barostat compacts the packing while it shears, the authors' "
+         "protocol)",
+         {"isotropic", "none"});
   ps.add("compress-rate", compress_rate, "1/time", "mode volume: compression strain rate", Range::positive());
   ps.add("compress-tol", compress_tol, "1", "mode stress: compression ends at |P/pressure - 1| below this",
          Range::open(0.0, 1.0));
@@ -65,6 +75,10 @@ void DemConfig::describe(ParameterSet& ps) {
   ps.add("barostat-gain", barostat_gain, "1/time", "(1/L) dL/dt = gain (P - pressure)/pressure",
          Range{0.0, 1e6, true, false});
   ps.add("barostat-max-rate", barostat_max_rate, "1/time", "limit of |(1/L) dL/dt|", Range{0.0, 10.0, true, false});
+  ps.add("barostat-remap", barostat_remap,
+         "how the shear-stage barostat changes L_y: affine (every grain's y scaled with L_y) or none (L_y alone changes, "
+         "the grains follow by contact: LIGGGHTS's fix deform without remapping positions)",
+         {"affine", "none"});
   ps.add("strain-end", strain_end, "strain", "total shear strain", Range::positive());
   ps.add("strain-stats", strain_stats, "strain", "statistics (snapshots) from this strain on", Range::nonnegative());
   ps.add("snapshots", snapshots, "1", "snapshots in [strain-stats, strain-end)", Range::atLeast(0));
@@ -126,6 +140,9 @@ void DemConfig::validate() const {
     throw ParameterError("polydispersity", "-1 (automatic) or in [0, 1)", fmt::format("{}", polydispersity));
   if (!read_data.empty() && shape != "sphere")
     throw ParameterError("shape", "sphere with read-data", shape);
+  if (compression == "none" && mode != "stress")
+    throw ParameterError("compression", "isotropic in mode volume (none needs the P_yy barostat of mode stress)",
+                         compression);
   // The curvature options of non-spherical contacts mean nothing for spheres (R* is
   // r_i r_j/(r_i + r_j)): refused rather than silently ignored.
   const char* sphereOnly = "its default for shape sphere (it applies to spheroids, superellipsoids and rods)";

@@ -42,8 +42,11 @@ struct DemConfig {
   double shear_rate = 0.0;             // γ̇ directly (0: from the inertial number)
   std::string diameter_convention = "volume";  // volume (d = 1) | authors (d = 2(2a + c)/3)
   // Insertion and compression.
-  std::string insertion = "random";    // random (overlaps pushed apart) | sequential
+  std::string insertion = "random";    // random (overlaps pushed apart) | sequential | overlapping (kept)
   double phi_insert = 0.4;
+  int relax_steps = 0;                 // DEM steps without deformation after the insertion (authors: 3000)
+  std::string compression = "isotropic";  // isotropic | none (shear at once, the P_yy barostat compacts)
+  std::string barostat_remap = "affine";  // affine | none (L_y changes, the grains follow by contact)
   double compress_rate = 0.02;         // mode volume: compression strain rate [1/time]
   double compress_tol = 0.02;          // mode stress: |P/P0 − 1| ending the compression
   double compress_time_max = 500.0;    // longest compression [time]

@@ -161,14 +161,17 @@ DemSimulation::DemSimulation(const DemConfig& config) : config_(config), rng_(st
     GrainGenerator gen(static_cast<std::size_t>(config_.grains), config_.effectivePolydispersity());
     if (config_.shaped()) gen.withShape(config_.alpha, config_.shapeN1(), config_.shapeN2());
     p = gen.generate(rng_);
-    L = config_.shaped() ? Insertion::boxForBoundingPackingFraction(p, config_.phi_insert)
-                         : Insertion::boxForPackingFraction(p, config_.phi_insert);
+    L = config_.shaped() && config_.insertion != "overlapping"
+            ? Insertion::boxForBoundingPackingFraction(p, config_.phi_insert)
+            : Insertion::boxForPackingFraction(p, config_.phi_insert);
     solidVolume_ = GrainGenerator::solidVolume(p);
     requireRoomForNeighbourCutoff(p);
     dt = ratesAndTimeStep(p, L);
     const LeesEdwardsBox box(L, 0.0);
     if (config_.insertion == "sequential") {
       Insertion::sequential(p, box, rng_);
+    } else if (config_.insertion == "overlapping") {
+      Insertion::random(p, box, rng_);  // overlaps kept (relax-steps relaxes them)
     } else {
       Insertion::random(p, box, rng_);
       const Insertion::RelaxResult r = Insertion::relaxOverlaps(p, box);
@@ -190,9 +193,10 @@ DemSimulation::DemSimulation(const DemConfig& config) : config_(config), rng_(st
   sample();
   if (!config_.read_data.empty() && config_.mode == "volume") {
     beginShear();
+  } else if (config_.relax_steps > 0) {
+    stageStep_ = 0;  // stage Relax: relax-steps steps without deformation
   } else {
-    stage_ = DemStage::Compress;
-    stageStep_ = 0;
+    endRelaxation();
   }
   if (!config_.dump.empty()) {
     dump_ = std::make_unique<LammpsDumpWriter>(config_.dump, false);
@@ -204,11 +208,17 @@ DemSimulation::DemSimulation(const DemConfig& config) : config_(config), rng_(st
 DemSimulation::DemSimulation(const DemConfig& config, const CheckpointData& ck) : config_(config) {
   config_.validate();
   const auto mine = configMap(config_);
+  const auto defaults = configMap(DemConfig{});
   for (const auto& [key, value] : mine) {
     if (DemConfig::isRunControlKey(key)) continue;
     const auto it = ck.config.find(key);
+    // A key the checkpoint lacks was added after it was written: the granlc that wrote it
+    // behaved as the key's default, so only that value continues the same run.
+    if (it == ck.config.end() && value == defaults.at(key)) continue;
     if (it == ck.config.end())
-      throw InputError(fmt::format("resume: the checkpoint has no value of '{}' (written by another granlc version?)", key));
+      throw InputError(fmt::format("resume: the checkpoint has no value of '{}' (written by an earlier granlc, which "
+                                   "ran with its default {}; this run has {})",
+                                   key, defaults.at(key), value));
     if (it->second != value)
       throw InputError(fmt::format(
           "resume: the checkpoint was written with {} = {}, this run has {} = {} (a resumed run must use the same "
@@ -283,6 +293,16 @@ void DemSimulation::setupCommon() {
 
 double DemSimulation::packingFraction() const { return solidVolume_ / engine_->box().volume(); }
 
+// After the insertion (and relax-steps): the compression, or at once the shear (compression none).
+void DemSimulation::endRelaxation() {
+  if (config_.compression == "none") {
+    beginShear();
+  } else {
+    stage_ = DemStage::Compress;
+    stageStep_ = 0;
+  }
+}
+
 void DemSimulation::beginShear() {
   stage_ = DemStage::Shear;
   stageStep_ = 0;
@@ -297,17 +317,16 @@ void DemSimulation::beginShear() {
 
 void DemSimulation::advance() {
   if (stage_ == DemStage::Done) return;
-  if (stage_ == DemStage::Relax) {  // (only reached when constructed by hand)
-    stage_ = DemStage::Compress;
-    stageStep_ = 0;
-  }
   DemEngine& e = *engine_;
   LeesEdwardsBox& box = e.box();
   const double dt = e.dt();
   e.step();
   ++step_;
   ++stageStep_;
-  if (stage_ == DemStage::Compress) {
+  if (stage_ == DemStage::Relax) {
+    if (stageStep_ % sampleEvery_ == 0) sample();
+    if (stageStep_ >= config_.relax_steps) endRelaxation();
+  } else if (stage_ == DemStage::Compress) {
     bool done = false;
     if (barostat_) {
       const double pm = e.pressureMean();
@@ -333,7 +352,13 @@ void DemSimulation::advance() {
   } else {
     ++shearStep_;
     strain_ = static_cast<double>(shearStep_) * shearRate_ * dt;
-    if (barostat_) box.remapHeight(box.lengths().y() * barostat_->scale(e.pressureYY(), dt), e.particles());
+    if (barostat_) {
+      const double ly = box.lengths().y() * barostat_->scale(e.pressureYY(), dt);
+      if (config_.barostat_remap == "none")
+        box.setHeight(ly);
+      else
+        box.remapHeight(ly, e.particles());
+    }
     const bool end = shearSteps_ > 0 ? shearStep_ >= shearSteps_ : strain_ >= strainEnd_ * (1.0 - 1e-12);
     if (shearStep_ % sampleEvery_ == 0 || end) sample();
     const std::int64_t nsnap = config_.snapshots;

@@ -104,6 +104,7 @@ class DemSimulation {
   void requireRoomForNeighbourCutoff(const Particles& p) const;
   void requireAffordable(double dt, std::size_t grains) const;
   double ratesAndTimeStep(const Particles& p, const Vec3& L);
+  void endRelaxation();
   void beginShear();
   void sample();
   void snapshot();

@@ -82,6 +82,11 @@ void LeesEdwardsBox::remapHeight(double newLy, Particles& p) {
   remapLengths(Vec3(L_.x(), newLy, L_.z()), p);
 }
 
+void LeesEdwardsBox::setHeight(double newLy) {
+  if (!(newLy > 0.0) || !std::isfinite(newLy)) throw InputError("box lengths must be finite and > 0");
+  L_.y() = newLy;
+}
+
 void LeesEdwardsBox::remapLengths(const Vec3& newL, Particles& p) {
   if (!(newL.minCoeff() > 0.0) || !newL.allFinite()) throw InputError("box lengths must be finite and > 0");
   const Vec3 s = newL.cwiseQuotient(L_);

@@ -67,6 +67,9 @@ class LeesEdwardsBox {
   // Change Ly to newLy by an affine remap y → y newLy/Ly of every grain, keeping each
   // grain's velocity relative to the local streaming flow (the barostat's move).
   void remapHeight(double newLy, Particles& p);
+  // Change Ly alone, leaving the grains where they are (a moving boundary: grains beyond the
+  // new height are wrapped at the next step).
+  void setHeight(double newLy);
   // Change all lengths by an affine remap (compression stage); same velocity rule.
   void remapLengths(const Vec3& newL, Particles& p);
 

@@ -189,6 +189,8 @@ TEST_F(DemCliTest, BadInputIsOneLineExit2AndNothingOverwritten) {
       {"--insertion sequential --phi-insert 0.5", "phi-insert"},
       {"--phi-insert 0.7", "phi-insert"},
       {"--grains 1", "grains"},
+      {"--mode volume --compression none", "compression"},
+      {"--radius-cap-basis pair-volume-equivalent", "radius-cap-basis"},  // spheres: R* is their radius
       // the compressed box below one neighbour cutoff (docs/dem.md "Small boxes"): the number that would do
       {"--shape spheroid --alpha 5 --grains 60", "grains: must be >= "},
       {"--mu -0.1", "mu"},
@@ -262,6 +264,35 @@ TEST_F(DemCliTest, SmallBoxStopAndResumeEqualsTheUninterruptedRun) {
   EXPECT_EQ(a.readDoubles("snapshots/orientation"), b.readDoubles("snapshots/orientation"));
   EXPECT_EQ(a.readDoubles("timeseries/Pyy"), b.readDoubles("timeseries/Pyy"));
   EXPECT_EQ(a.readDoubles("observables/S2"), b.readDoubles("observables/S2"));
+}
+
+// The authors' protocol as options (docs/dem.md "Protocol"): overlapping insertion at the true
+// packing fraction, relax-steps without deformation, no isotropic compression (the shear
+// starts at once, the P_yy barostat compacts), the barostat moving L_y alone; recorded in /config.
+TEST_F(DemCliTest, AuthorsProtocolRelaxesThenShearsWithoutCompression) {
+  const CliRun r = run("--shape spheroid --alpha 2 --grains 150 --insertion overlapping --relax-steps 400 "
+                       "--compression none --barostat-remap none --diameter-convention authors --strain-end 0.2 "
+                       "--strain-stats 0.1 --snapshots 4 --sample-strain 0.01 --threads 1 --out a.h5");
+  ASSERT_EQ(r.code, 0) << r.err;
+  granlc::io::H5Input in((dir_ / "a.h5").string());
+  EXPECT_EQ(in.attributeString("/config", "insertion"), "overlapping");
+  EXPECT_EQ(in.attributeString("/config", "compression"), "none");
+  EXPECT_EQ(in.attributeString("/config", "barostat-remap"), "none");
+  EXPECT_EQ(in.attributeInt("/config", "relax-steps"), 400);
+  const std::vector<double> stage = in.readDoubles("timeseries/stage"), phi = in.readDoubles("timeseries/phi"),
+                            ly = in.readDoubles("timeseries/Ly");
+  ASSERT_GT(stage.size(), 3u);
+  EXPECT_EQ(stage.front(), 0.0);  // relax
+  EXPECT_NEAR(phi.front(), 0.4, 1e-9);  // the true packing fraction of the insertion
+  std::size_t relaxRows = 0, compressRows = 0;
+  for (double s : stage) {
+    relaxRows += s == 0.0 ? 1u : 0u;
+    compressRows += s == 1.0 ? 1u : 0u;
+  }
+  EXPECT_GE(relaxRows, 2u);
+  EXPECT_EQ(compressRows, 0u);
+  EXPECT_EQ(stage.back(), 2.0);  // the shear
+  EXPECT_LT(ly.back(), ly.front());  // the barostat compacts while shearing
 }
 
 }  // namespace
