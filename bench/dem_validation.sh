@@ -8,7 +8,7 @@
 # usage: bench/dem_validation.sh [--out DIR] [--grains N] [--strain-end G] [--strain-stats G]
 #                                [--snapshots S] [--threads T] [--only "LABEL ..."] [--table-only]
 #   labels: s1.5-0.001 … s7-10 (spheroids), r2-0.4, r3.3-0.4, r5-0.4 (rods)
-# N is raised where the box would be narrower than two neighbour cutoffs (NeighborList;
+# N is raised where the box would be narrower than one neighbour cutoff (NeighborList;
 # docs/dem-shapes.md "Limits": elongated grains need larger N); the N used is in the table.
 set -euo pipefail
 here="$(cd "$(dirname "$0")/.." && pwd)"
@@ -34,7 +34,7 @@ cases=()
 for a in 1.5 3 5 7; do for m in 0.001 0.1 10; do cases+=("s$a-$m"); done; done
 for a in 2 3.3 5; do cases+=("r$a-0.4"); done
 
-# smallest N whose dense box (aspect 1 : 2√2 : 1, phi <= 0.65) is two cutoffs wide in x and z
+# smallest N whose dense box (aspect 1 : 2√2 : 1, phi <= 0.65) is one cutoff wide in x and z
 min_grains() {  # shape alpha
   /usr/bin/python3 - "$1" "$2" <<'PY'
 import math, sys
@@ -47,7 +47,7 @@ else:  # superellipsoid n1 = 5, n2 = 2: V = 2 a^2 c * 2 * pi * Gamma(1+1/5) Gamm
     vol_unit = 2 * math.pi * g(1 + 1 / 5) * g(1 + 2 / 2) / g(1 + 1 / 5 + 2 / 2) * 1.0  # V/(a^2 c)
     a = (math.pi / 6 / (vol_unit * alpha)) ** (1 / 3); rb = math.hypot(a, alpha * a)
 cut = 2 * (1 + poly) * rb + 0.3
-L = 2 * cut * 1.05
+L = cut * 1.05
 print(math.ceil(0.65 * 2 * math.sqrt(2) * L ** 3 / (math.pi / 6)))
 PY
 }

@@ -93,6 +93,10 @@ void DemConfig::describe(ParameterSet& ps) {
   ps.add("force-kappa", force_kappa, "accept kappa < 2000");
   ps.add("tensile", tensile, "normal force: keep (tensile part kept, as LAMMPS) or clamp (>= 0); e is returned either way",
          {"keep", "clamp"});
+  ps.add("coulomb-normal", coulomb_normal,
+         "normal force of the Coulomb limit |F_t| <= mu F_c: positive (F_c = max(F_n, 0), no friction while the damped "
+         "force is tensile) or absolute (F_c = |F_n|, LIGGGHTS's tangential history model)",
+         {"positive", "absolute"});
   ps.add("dt-fraction", dt_fraction, "1", "time step as a fraction of min(Rayleigh, Hertz) time of the smallest grain",
          Range{0.0, 0.5, true, false});
   ps.add("dt", dt, "time", "time step (0: automatic from dt-fraction)", Range::nonnegative());

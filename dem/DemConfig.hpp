@@ -66,6 +66,7 @@ struct DemConfig {
   double kappa = 2150.0;               // E = κ^{3/2} P
   bool force_kappa = false;
   std::string tensile = "keep";        // keep | clamp
+  std::string coulomb_normal = "positive";  // F_c of the Coulomb limit: positive (max(F_n, 0)) | absolute (|F_n|, LIGGGHTS)
   // Integration.
   double dt_fraction = 0.12;           // of min(Rayleigh, Hertz) time of the smallest grain
   double dt = 0.0;                     // 0: automatic

@@ -42,9 +42,10 @@ DemEngine::Options engineOptions(const DemConfig& c, double dt) {
 }
 
 HertzMindlinContact::Params contactParams(const DemConfig& c) {
-  const MaterialParams material(c.youngsModulus(), c.poisson);
-  return HertzMindlinContact::Params::fromMaterial(material, c.restitution, c.mu,
-                                                   c.tensile == "clamp" ? TensileMode::Clamp : TensileMode::Keep);
+  ContactInputs in{MaterialParams(c.youngsModulus(), c.poisson), c.restitution, c.mu,
+                   c.tensile == "clamp" ? TensileMode::Clamp : TensileMode::Keep, 0.0,
+                   c.coulomb_normal == "absolute" ? CoulombNormal::Absolute : CoulombNormal::Positive};
+  return HertzMindlinContact::Params::from(in);
 }
 
 // The grain size of the time step: the smallest radius (spheres) or semi-axis a (shapes).

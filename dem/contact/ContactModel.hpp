@@ -51,7 +51,7 @@ struct ContactLane {
   double sx, sy, sz;
   // out: force on j, torques, F_n, elastic part, k_t, Coulomb limit active
   double fx, fy, fz, tIx, tIy, tIz, tJx, tJy, tJz, fn, fel, ktOut;
-  double sliding;  // 1 at the Coulomb limit, else 0 (a double: SIMD-friendly)
+  double sliding;  // 1 when |F_t| ≥ (1 − 1e-6) μp |F_n|, else 0 (a double: SIMD-friendly)
 };
 
 template <class Normal, class Damping, class Tangential, class Rolling>
@@ -111,11 +111,12 @@ class ContactModel {
   // The law's constants as plain values (hoisted out of SIMD loops).
   struct LaneParams {
     double friction, dampingRatio, clamp;  // μp, η_t/η_n, 1 when the damping clamps F_n ≥ 0 else 0
+    double coulombAbsolute;                // 1: F_c = |F_n| (LIGGGHTS), 0: max(F_n, 0)
     [[no_unique_address]] typename Rolling::LaneParams rolling;
   };
   LaneParams laneParams() const {
     return {tangential_.params().friction, tangential_.params().dampingRatio, damping_.clampsTensile() ? 1.0 : 0.0,
-            rolling_.laneParams()};
+            tangential_.params().coulomb == CoulombNormal::Absolute ? 1.0 : 0.0, rolling_.laneParams()};
   }
   // The whole law on one lane, without data-dependent branches; forced inline (GCC would
   // not inline it into the SIMD loop, and the call costs ~7 % of the DEM step).
@@ -131,13 +132,17 @@ class ContactModel {
     c.fel = Normal::elasticLane(c.kn, delta, sqrtD);
     const double etaN = Damping::coefficientLane(c.eta, sqrtD);
     double fn = c.fel - etaN * vn;
-    const double fcoul = fn > 0.0 ? fn : 0.0;
-    fn = lp.clamp != 0.0 ? fcoul : fn;
+    const double fpos = fn > 0.0 ? fn : 0.0;
+    fn = lp.clamp != 0.0 ? fpos : fn;
+    const double fabsn = fn < 0.0 ? -fn : fn;
+    const double fcoul = lp.coulombAbsolute != 0.0 ? fabsn : fpos;
     c.ktOut = Tangential::stiffnessLane(c.kt, sqrtD);
     double ftx, fty, ftz;
-    const bool sliding = Tangential::updateLane(lp.friction, lp.dampingRatio, c.sx, c.sy, c.sz, c.nx, c.ny, c.nz,
-                                                vtx, vty, vtz, c.ktOut, etaN, fcoul, dt, ftx, fty, ftz);
-    c.sliding = sliding ? 1.0 : 0.0;
+    (void)Tangential::updateLane(lp.friction, lp.dampingRatio, c.sx, c.sy, c.sz, c.nx, c.ny, c.nz, vtx, vty, vtz,
+                                 c.ktOut, etaN, fcoul, dt, ftx, fty, ftz);
+    // sliding: |F_t| ≥ (1 − 1e-6) μp |F_n| (docs/dem.md "Contact law")
+    const double slideAt = (1.0 - 1e-6) * lp.friction * fabsn;
+    c.sliding = ftx * ftx + fty * fty + ftz * ftz >= slideAt * slideAt ? 1.0 : 0.0;
     c.fn = fn;
     c.fx = fn * c.nx + ftx;
     c.fy = fn * c.ny + fty;

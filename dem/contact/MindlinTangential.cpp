@@ -8,7 +8,7 @@ namespace granlc::dem {
 
 MindlinTangential::Params MindlinTangential::Params::fromMaterial(const MaterialParams& m, double friction,
                                                                   double dampingRatio) {
-  Params p{m.effectiveShear(), friction, dampingRatio};
+  Params p{m.effectiveShear(), friction, dampingRatio, CoulombNormal::Positive};
   if (!(friction >= 0.0 && friction <= 100.0)) throw ParameterError("friction", "in [0, 100]", fmt::format("{}", friction));
   if (!(std::isfinite(dampingRatio) && dampingRatio >= 0.0))
     throw ParameterError("tangential_damping", "finite and >= 0", fmt::format("{}", dampingRatio));

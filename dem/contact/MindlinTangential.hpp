@@ -8,9 +8,12 @@
 //   2. ξ += v_t dt, v_t = tangential part of the contact-point relative velocity;
 //   3. F_t = −k_t ξ − η_t v_t (force on j; i gets −F_t), η_t = dampingRatio · η_n
 //      (η_n the normal damping coefficient of the contact; default dampingRatio = 0);
-//   4. Coulomb: if |F_t| > μp F_c, with F_c = max(total normal force (elastic + damping), 0),
+//   4. Coulomb: if |F_t| > μp F_c, with F_c = max(F_n, 0) (coulomb Positive, default) or
+//      |F_n| (Absolute, as LIGGGHTS) of the total normal force F_n (elastic + damping),
 //      F_t is scaled to μp F_c and the spring reset to the sliding value
-//      ξ = −(F_t + η_t v_t)/k_t; the contact is then "sliding".
+//      ξ = −(F_t + η_t v_t)/k_t.
+// A contact is reported as sliding when |F_t| ≥ (1 − 1e-6) μp |F_n| (the same definition
+// for either choice of F_c; ContactModel::computeLane).
 // μp ∈ [0, 100]. ½ k_t |ξ|² is reported as the tangential spring energy (not an exact
 // potential for Mindlin since k_t depends on δ).
 // The tangential part of a composed contact law (dem/contact/ContactModel.hpp).
@@ -26,10 +29,13 @@ class MindlinTangential {
     double effectiveShear = 0.0;  // G*
     double friction = 0.5;        // μp ∈ [0, 100]
     double dampingRatio = 0.0;    // η_t / η_n ≥ 0 (0: no tangential damping, the default)
+    CoulombNormal coulomb = CoulombNormal::Positive;  // F_c of the Coulomb limit
     // Throws ParameterError for μp outside [0, 100] or dampingRatio < 0.
     static Params fromMaterial(const MaterialParams& m, double friction, double dampingRatio = 0.0);
     static Params from(const ContactInputs& in) {
-      return fromMaterial(in.material, in.friction, in.tangentialDamping);
+      Params p = fromMaterial(in.material, in.friction, in.tangentialDamping);
+      p.coulomb = in.coulomb;
+      return p;
     }
   };
 
@@ -44,7 +50,7 @@ class MindlinTangential {
 
   // One step of the spring on plain scalars: updates ξ = (sx, sy, sz) in place and returns
   // "sliding". n unit normal (i → j), vt tangential contact-point velocity of j relative to i
-  // (vt·n = 0), kt = k_t, etaN the normal damping coefficient, fnCoulomb = max(F_n total, 0).
+  // (vt·n = 0), kt = k_t, etaN the normal damping coefficient, fnCoulomb = F_c ≥ 0.
   // Without data-dependent branches (selects only), so a SIMD loop over many contacts can
   // inline it (SpherePairs).
   // (Static, with μp and the damping ratio as values: no member load inside a SIMD loop.)

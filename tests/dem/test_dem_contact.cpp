@@ -77,7 +77,7 @@ const MaterialParams kMaterial = MaterialParams::fromKappa(2150.0);  // E = 2150
 
 struct Impact {
   double restitution, duration, maxOverlap;
-  int contactSteps, slidingSteps;
+  int contactSteps, slidingSteps, tensileSteps;  // tensile: F_n < 0 (TensileMode::Keep, e < 1)
   double sumFn, sumFt;  // Σ F_n, Σ |F_t| over contact steps (force on j)
   double sumFnSliding, sumFtSliding;  // Σ max(F_n, 0), Σ |F_t| over the sliding steps
   Vec3 slipStart, slipEnd;  // contact-point tangential relative velocity (j − i)
@@ -122,6 +122,7 @@ Impact collide(const HertzMindlinContact::Params& params, double vn, double vt, 
       const Vec3 F = s.p.force[1];
       out.sumFn += F.dot(n);
       out.sumFt += (F - F.dot(n) * n).norm();
+      out.tensileSteps += F.dot(n) < 0.0 ? 1 : 0;
       if (s.loop.statistics().sliding == 1) {
         out.sumFnSliding += std::max(F.dot(n), 0.0);  // the Coulomb limit uses max(F_n, 0)
         out.sumFtSliding += (F - F.dot(n) * n).norm();
@@ -253,6 +254,50 @@ TEST(DemContact, TsujiFormReturnsEOnlyWhenTensileForcesAreKept) {
   }
 }
 
+// The normal force of the Coulomb limit (coulomb-normal) and the sliding statistic
+// |F_t| ≥ (1 − 1e-6) μp |F_n|, on one contact with a tangential slip and a normal velocity
+// that makes the damped force compressive (approach) or tensile (separation).
+TEST(DemContact, CoulombNormalPositiveOrAbsoluteAndTheSlidingStatistic) {
+  ContactGeometry g;
+  g.touching = true;
+  g.normal = Vec3::UnitX();
+  g.overlap = 1e-3;
+  g.armI = Vec3(0.5, 0, 0);
+  g.armJ = Vec3(-0.5, 0, 0);
+  g.effectiveRadius = 0.25;
+  const double mu = 0.5, mStar = 0.26, dt = 1e-4;
+  ContactInputs in{kMaterial, 0.1, mu};
+  const HertzMindlinContact positive(HertzMindlinContact::Params::from(in));
+  in.coulomb = CoulombNormal::Absolute;
+  const HertzMindlinContact absolute(HertzMindlinContact::Params::from(in));
+  for (const double vn : {-0.05, 2.0}) {  // approaching: F_n > 0; separating fast: F_n < 0 (damping)
+    const Vec3 vRel(vn, 3.0, 0.0);
+    Vec3 sp(0.0, 0.05, 0.0), sa = sp;  // a loaded spring: k_t |ξ| exceeds μ |F_n|
+    const ContactForce p = positive.compute(g, vRel, Vec3::Zero(), Vec3::Zero(), mStar, sp, dt);
+    const ContactForce a = absolute.compute(g, vRel, Vec3::Zero(), Vec3::Zero(), mStar, sa, dt);
+    const double ftP = (p.forceJ - p.normalForce * g.normal).norm(), ftA = (a.forceJ - a.normalForce * g.normal).norm();
+    EXPECT_EQ(p.normalForce, a.normalForce);
+    if (vn < 0) {
+      ASSERT_GT(p.normalForce, 0.0);
+      EXPECT_NEAR(ftP, mu * p.normalForce, 1e-12 * p.normalForce);
+      EXPECT_EQ(ftP, ftA);
+      EXPECT_TRUE(p.sliding);
+      EXPECT_TRUE(a.sliding);
+    } else {
+      ASSERT_LT(p.normalForce, 0.0);
+      EXPECT_EQ(ftP, 0.0);  // no friction while tensile
+      EXPECT_FALSE(p.sliding);  // |F_t| = 0 < μ |F_n|
+      EXPECT_NEAR(ftA, mu * std::abs(a.normalForce), 1e-12 * std::abs(a.normalForce));
+      EXPECT_TRUE(a.sliding);
+    }
+  }
+  // a small slip sticks: F_t = −k_t ξ below the limit, not sliding
+  Vec3 s = Vec3::Zero();
+  const ContactForce stick = positive.compute(g, Vec3(-0.05, 1e-3, 0.0), Vec3::Zero(), Vec3::Zero(), mStar, s, dt);
+  EXPECT_FALSE(stick.sliding);
+  EXPECT_NEAR((stick.forceJ - stick.normalForce * g.normal).norm(), stick.tangentialStiffness * s.norm(), 1e-12);
+}
+
 TEST(DemContact, ObliqueGrossSlidingIsExactCoulomb) {
   // Every sliding step is at the Coulomb limit: Σ|F_t| = μ ΣF_n over those steps to
   // round-off. In gross sliding throughout (undamped, e = 1, ψ = w₀/(μ v_n) > ψ_c) the
@@ -263,7 +308,9 @@ TEST(DemContact, ObliqueGrossSlidingIsExactCoulomb) {
   // line of centres turns by only ~1e-3 rad during the contact (the formula assumes fixed n).
   // In TensileMode::Keep with e < 1 the normal force turns attractive near separation while
   // the Coulomb limit uses max(F_n, 0), so μ × (normal impulse) is not the tangential
-  // impulse there: only the per-step identity is tested for that case (tolerance < 0).
+  // impulse there: only the per-step identity is tested for that case (tolerance < 0). Those
+  // tensile steps have F_t = 0 < μ|F_n| and do not count as sliding (|F_t| ≥ (1 − 1e-6) μ|F_n|):
+  // every other step slides.
   const double vn = 1e-3, mu = 0.3;
   struct Case {
     double e;
@@ -285,7 +332,10 @@ TEST(DemContact, ObliqueGrossSlidingIsExactCoulomb) {
     if (c.e == 1.0) {
       EXPECT_EQ(imp.slidingSteps, imp.contactSteps);
     }
-    EXPECT_GT(imp.slidingSteps, 0.95 * imp.contactSteps);
+    EXPECT_GT(imp.slidingSteps + imp.tensileSteps, 0.95 * imp.contactSteps);
+    if (c.mode == TensileMode::Clamp || c.e == 1.0) {
+      EXPECT_EQ(imp.tensileSteps, 0);
+    }
     EXPECT_NEAR(imp.sumFtSliding / (mu * imp.sumFnSliding), 1.0, 1e-12);
     if (c.tolerance > 0.0) {
       EXPECT_NEAR(dSlip / analytic, 1.0, c.tolerance);

@@ -12,9 +12,10 @@
 // --max-grain-steps 2000000 (the same for the base's 100 grains) when it has that one. Each run gets its own fresh directory
 // and output path. The contract checked (docs/contract.md):
 //   * the run ends (safety timeout 120 s; after the first hang 25 s) and takes at most
-//     kSlowRun = 30 s: the cost limits, not the timeout, must bound it (the slowest
-//     legitimate run, calibrate with a large --identified-ratio on the fixtures, takes 15 s
-//     on an idle 2-core machine and 21 s when ctest runs heavy tests beside it);
+//     max(kSlowRun = 30 s, twice the command's base run): the cost limits, not the timeout,
+//     must bound it (the slowest legitimate fuzzed run, calibrate with a large
+//     --identified-ratio on the fixtures, takes 15 s on an idle 2-core machine and 21 s
+//     when ctest runs heavy tests beside it; report's base run 27 s);
 //   * the exit status is 0, 2 or 3 (never 4, 130, another code, or a signal; dem's
 //     --stop-after-steps N > 0 is documented to exit 130 and is allowed to);
 //   * after a non-zero exit there is no file at --out, no `<out>.tmp.*` and (drawing
@@ -417,8 +418,13 @@ class Fuzzer {
     } else if (r.exitCode != 0 && r.exitCode != 2 && r.exitCode != 3 && !stopAfterSteps) {
       causes.push_back("exit " + std::to_string(r.exitCode));
     }
-    if (!r.timedOut && r.seconds > kSlowRun)
-      causes.push_back("slow: over " + std::to_string(static_cast<int>(kSlowRun)) + " s");
+    // Slow: beyond kSlowRun or twice the command's own base run, whichever is longer (the base
+    // run of report draws every figure of the fixtures and takes 27 s on an idle machine,
+    // 34 s beside ctest -j2 and a background campaign). The base run is the reference.
+    if (key.empty()) baseSeconds_[spec.name] = r.seconds;
+    const double slowAt = std::max(kSlowRun, 2.0 * baseSeconds_[spec.name]);
+    if (!key.empty() && !r.timedOut && r.seconds > slowAt)
+      causes.push_back("slow: over " + std::to_string(static_cast<int>(slowAt)) + " s");
     if (r.exitCode > 0) {  // (a killed process cannot clean up: not checked)
       if (fs::exists(out)) causes.push_back("--out file left after a failure");
       if (spec.csvBeside && fs::exists(fs::path(out).replace_extension(".csv")))
@@ -505,6 +511,7 @@ class Fuzzer {
   }
 
  private:
+  std::map<std::string, double> baseSeconds_;  // wall time of each command's base run
   fs::path root_;
   int runs_ = 0;
   std::vector<Violation> violations_;
