@@ -37,6 +37,7 @@ std::vector<std::pair<std::string, ScalarEstimate>> observables(const DemMeasure
       {"omega_tilde", {w.omega_tilde, w.omega_tilde_err}},
       {"omega_tilde_axis", {w.omega_tilde_axis, w.omega_tilde_axis_err}},
       {"dr", {a.dr, a.dr_err}},
+      {"dr_exp", {a.dr_exp, a.dr_exp_err}},
       {"A_inf", {a.A_inf, a.A_inf_err}},
       {"gamma_r", {a.gamma_r, a.gamma_r_err}},
   };
@@ -257,7 +258,13 @@ DemMeasurement measure(const SnapshotSeries& s, const TimeSeriesColumns& series,
     m.warnings.push_back("omega_tilde not measured: the run has no angular velocities");
   }
   m.autocorrelation = OrientationalAutocorrelation::compute(s, first, last, opt.autocorrelation);
-  if (!m.autocorrelation.fitted) m.warnings.push_back("D_r not measured: " + m.autocorrelation.message);
+  if (!m.autocorrelation.initialRate.measured)
+    m.warnings.push_back("D_r not measured: " + m.autocorrelation.initialRate.message);
+  else if (m.autocorrelation.initialRate.truncated)
+    m.warnings.push_back("D_r: " + m.autocorrelation.initialRate.message);
+  if (!m.autocorrelation.fitted)
+    m.warnings.push_back("dr_exp (exponential fit of the autocorrelation) not measured: " +
+                         m.autocorrelation.message);
   std::vector<std::size_t> shear, inWindow;
   shearSamples(series, m.window, shear, inWindow);
   averageTimeSeries(series, inWindow, opt, m);
@@ -290,8 +297,8 @@ void writeMeasurement(io::H5Output& out, const DemMeasurement& m) {
   out.attribute("/observables", "timeseries_samples", static_cast<std::int64_t>(m.timeSeriesSamples));
   out.attribute("/observables", "errors",
                 std::string("X_err: block-averaged standard error (Flyvbjerg-Petersen, Jonsson's test) of the "
-                            "per-frame/per-sample series; dr/A_inf/gamma_r errors: delete-one-block jackknife "
-                            "over blocks of time origins"));
+                            "per-frame/per-sample series; dr (initial decay rate), dr_exp/A_inf/gamma_r (exponential "
+                            "fit) errors: delete-one-block jackknife over blocks of time origins"));
 
   out.write("/distribution/theta_deg", o.theta_deg);
   out.write("/distribution/theta_edges_deg", o.theta_edges_deg);
@@ -320,8 +327,37 @@ void writeMeasurement(io::H5Output& out, const DemMeasurement& m) {
   out.attribute("/autocorrelation", "jackknife_replicates", static_cast<std::int64_t>(a.jackknifeReplicates));
   out.attribute("/autocorrelation", "A_inf_fit_err", a.A_inf_fit_err);
   out.attribute("/autocorrelation", "gamma_r_fit_err", a.gamma_r_fit_err);
-  out.attribute("/autocorrelation", "dr_fit_err", a.dr_fit_err);
+  out.attribute("/autocorrelation", "dr_exp_fit_err", a.dr_exp_fit_err);
   out.attribute("/autocorrelation", "message", a.message);
+  const auto& ir = a.initialRate;
+  const std::string g = "/autocorrelation/initial_rate";
+  out.write(g + "/dgamma", ir.dgamma);
+  out.write(g + "/C", ir.C);
+  out.write(g + "/C_local", ir.C_local);
+  out.attribute(g, "estimator", std::string("initial-rate"));
+  out.attribute(g, "definition",
+                std::string("D_r = rate/4, rate = -dC/ddgamma at max(delay, 0) of the local model "
+                            "C ~ c0 - slope (1 - exp(-kappa dgamma))/kappa fitted on the window "
+                            "(docs/rotational-diffusion.md)"));
+  out.attribute(g, "measured", std::int64_t{ir.measured ? 1 : 0});
+  out.attribute(g, "message", ir.message);
+  out.attribute(g, "rate", ir.rate);
+  out.attribute(g, "rate_err", ir.rate_err);
+  out.attribute(g, "slope", ir.slope);
+  out.attribute(g, "delay", ir.delay);
+  out.attribute(g, "intercept", ir.intercept);
+  out.attribute(g, "kappa", ir.kappa);
+  out.attribute(g, "rms_residual", ir.rms_residual);
+  out.attribute(g, "window_start", ir.window_start);
+  out.attribute(g, "window_end", ir.window_end);
+  out.attribute(g, "lag_first", static_cast<std::int64_t>(ir.lag_first));
+  out.attribute(g, "lag_last", static_cast<std::int64_t>(ir.lag_last));
+  out.attribute(g, "window_factor", ir.windowFactor);
+  out.attribute(g, "truncated", std::int64_t{ir.truncated ? 1 : 0});
+  out.attribute(g, "points", static_cast<std::int64_t>(ir.points));
+  out.attribute(g, "origins", static_cast<std::int64_t>(ir.origins));
+  out.attribute(g, "jackknife_replicates", static_cast<std::int64_t>(ir.jackknifeReplicates));
+  out.attribute(g, "iterations", static_cast<std::int64_t>(ir.iterations));
 
   out.write("/transients/strain", m.transientStrain);
   out.write("/transients/S2", m.transientS2);
@@ -340,6 +376,13 @@ void addToSummary(nlohmann::json& summary, const DemMeasurement& m) {
                        {"strain_end", io::jsonNumber(m.window.end)},
                        {"frames", m.frames()},
                        {"message", m.window.message}};
+  const auto& ir = m.autocorrelation.initialRate;
+  summary["dr_estimator"] = {{"name", "initial-rate"},
+                             {"measured", ir.measured},
+                             {"window_start", io::jsonNumber(ir.window_start)},
+                             {"window_end", io::jsonNumber(ir.window_end)},
+                             {"truncated", ir.truncated},
+                             {"message", ir.message}};
   summary["autocorrelation_fit"] = {{"fitted", m.autocorrelation.fitted},
                                     {"converged", m.autocorrelation.converged},
                                     {"reduced_chi2", io::jsonNumber(m.autocorrelation.reduced_chi2)},

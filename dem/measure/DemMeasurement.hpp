@@ -11,7 +11,9 @@
 // Where each number comes from:
 //   S2, S4, eta_deg, r, f̃, f̄          dem/measure/OrientationStatistics.hpp (pooled over the window)
 //   omega_tilde, omega_tilde_axis, ω̃(ϑ)  dem/measure/RotationStatistics.hpp
-//   C(Δγ), A_inf, gamma_r, dr          dem/measure/OrientationalAutocorrelation.hpp (errors: jackknife
+//   C(Δγ), dr, dr_exp, A_inf, gamma_r  dem/measure/OrientationalAutocorrelation.hpp: dr from the
+//                                      initial decay rate (docs/rotational-diffusion.md), dr_exp,
+//                                      A_inf, gamma_r from the exponential fit (errors: jackknife
 //                                      over blocks of time origins, i.e. the window split)
 //   phi, mu_eff, Pyy, coordination     means of the time-series columns of the same names over
 //                                      the window (shear-stage samples, "stage" == 2 if present)

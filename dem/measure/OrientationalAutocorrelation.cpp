@@ -8,6 +8,7 @@
 #include "core/Error.hpp"
 #include "stats/AutocorrelationFit.hpp"
 #include "stats/BlockAverage.hpp"
+#include "stats/InitialDecayRate.hpp"
 
 namespace granlc::dem {
 namespace {
@@ -145,10 +146,10 @@ void storeFit(const Fit& main, bool sigmaOk, std::size_t nl, AutocorrelationResu
   res.converged = main.r.converged;
   res.A_inf = main.r.value("A_inf");
   res.gamma_r = main.r.value("gamma_r");
-  res.dr = main.r.value("D_r");
+  res.dr_exp = main.r.value("D_r");
   res.A_inf_fit_err = main.r.error("A_inf");
   res.gamma_r_fit_err = main.r.error("gamma_r");
-  res.dr_fit_err = main.r.error("D_r");
+  res.dr_exp_fit_err = main.r.error("D_r");
   double ss = 0.0, chi2 = 0.0;
   for (std::size_t k = 0; k < res.C.size(); ++k) {
     res.C_fit[k] = stats::AutocorrelationFit::model(res.dgamma[k], res.A_inf, res.gamma_r);
@@ -196,7 +197,103 @@ void jackknife(const Curve& curve, const std::vector<double>& perOrigin, std::si
   if (jD.size() >= 2) {
     res.A_inf_err = jackknifeError(jA);
     res.gamma_r_err = jackknifeError(jG);
-    res.dr_err = jackknifeError(jD);
+    res.dr_exp_err = jackknifeError(jD);
+  }
+}
+
+// D̃_r from the initial decay rate of C (docs/rotational-diffusion.md): the window rule of
+// stats/InitialDecayRate over the lags 1 .. L, each window with its own time origins (every
+// origin from which the window's longest lag stays inside the series, strided to at most
+// maxOrigins), so the estimate does not depend on L unless the window reaches it.
+void initialRate(const SnapshotSeries& s, std::size_t first, std::size_t last, std::size_t L,
+                 const AutocorrelationOptions& opt, AutocorrelationResult& res) {
+  const std::size_t frames = last - first, N = s.grains;
+  InitialRateResult& ir = res.initialRate;
+  if (L < 1) {
+    ir.message = "window too short for the initial decay rate (no lag)";
+    return;
+  }
+  // Unit orientations, normalised on first use (a frame no window uses is never read).
+  std::vector<float> unit(s.orientation.begin() + static_cast<std::ptrdiff_t>(first * N * 3),
+                          s.orientation.begin() + static_cast<std::ptrdiff_t>(last * N * 3));
+  std::vector<char> normalised(frames, 0);
+  auto normalise = [&](std::size_t f) {
+    if (normalised[f]) return;
+    normalised[f] = 1;
+    for (std::size_t i = 0; i < N; ++i) {
+      float* p = &unit[(f * N + i) * 3];
+      const double n = std::sqrt(double(p[0]) * p[0] + double(p[1]) * p[1] + double(p[2]) * p[2]);
+      if (!std::isfinite(n) || n == 0.0)
+        throw InputError("orientational autocorrelation: orientation of grain " + std::to_string(i) + " in frame " +
+                         std::to_string(first + f) + " is zero or not finite");
+      for (int c = 0; c < 3; ++c) p[c] = static_cast<float>(p[c] / n);
+    }
+  };
+  const double spacing = (s.strain[last - 1] - s.strain[first]) / static_cast<double>(frames - 1);
+  std::vector<double> available(L);
+  for (std::size_t l = 1; l <= L; ++l) available[l - 1] = static_cast<double>(l) * spacing;
+  // Window [a, b] of available lags: frame lags a+1 .. b+1 (at most maxLags of them, uniformly).
+  auto data = [&](std::size_t a, std::size_t b) {
+    const std::size_t lo = a + 1, hi = b + 1, count = hi - lo + 1;
+    std::vector<std::size_t> lags;
+    if (count <= opt.maxLags) {
+      for (std::size_t l = lo; l <= hi; ++l) lags.push_back(l);
+    } else {
+      for (std::size_t j = 0; j < opt.maxLags; ++j) {
+        const auto l = lo + static_cast<std::size_t>(std::llround(static_cast<double>(j) * static_cast<double>(count - 1) /
+                                                                 static_cast<double>(opt.maxLags - 1)));
+        if (lags.empty() || l != lags.back()) lags.push_back(l);
+      }
+    }
+    const std::vector<std::size_t> origins = originsOf(frames, hi, opt.maxOrigins);
+    for (std::size_t o : origins) {
+      normalise(o);
+      for (std::size_t l : lags) normalise(o + l);
+    }
+    stats::InitialDecayRate::WindowData d;
+    d.origins = origins.size();
+    d.perOrigin = perOriginValues(unit, N, lags, origins);
+    for (std::size_t l : lags) {
+      double dg = 0.0;
+      for (std::size_t o : origins) dg += s.strain[first + o + l] - s.strain[first + o];
+      d.x.push_back(dg / static_cast<double>(origins.size()));
+    }
+    return d;
+  };
+  stats::InitialDecayRate::Options o;
+  o.jackknifeBlocks = opt.jackknifeBlocks;
+  o.windowFactor = opt.initialRateWindowFactor;
+  try {
+    const auto r = stats::InitialDecayRate::estimate(available, data, o);
+    ir.message = r.message;
+    if (!r.measured) return;
+    ir.measured = true;
+    ir.rate = r.rate;
+    ir.rate_err = r.rate_err;
+    ir.intercept = r.c0;
+    ir.slope = r.slope;
+    ir.delay = r.delay;
+    ir.kappa = r.kappa;
+    ir.rms_residual = r.rms_residual;
+    ir.window_start = r.x_lo;
+    ir.window_end = r.x_hi;
+    ir.lag_first = r.first + 1;
+    ir.lag_last = r.last + 1;
+    ir.points = r.points;
+    ir.origins = r.origins;
+    ir.jackknifeReplicates = r.jackknifeReplicates;
+    ir.iterations = r.iterations;
+    ir.truncated = r.truncated;
+    ir.windowFactor = o.windowFactor;
+    ir.dgamma = r.x;
+    ir.C = r.c;
+    for (double x : r.x) ir.C_local.push_back(stats::InitialDecayRate::model(x, r.c0, r.slope, r.kappa));
+    res.dr = r.rate / 4.0;
+    res.dr_err = r.rate_err / 4.0;
+    if (r.truncated)
+      ir.message = "the window rule reached the largest lag (acf-max-lag-fraction): the window is truncated";
+  } catch (const std::exception& e) {
+    ir.message = std::string("initial decay rate failed: ") + e.what();
   }
 }
 
@@ -207,6 +304,8 @@ void OrientationalAutocorrelation::validate(const AutocorrelationOptions& o) {
     throw ParameterError("acf-max-lag-fraction", "in (0, 1)", std::to_string(o.maxLagFraction));
   if (o.maxLags < 4) throw ParameterError("acf-max-lags", ">= 4", std::to_string(o.maxLags));
   if (o.maxOrigins < 1) throw ParameterError("acf-max-origins", ">= 1", std::to_string(o.maxOrigins));
+  if (!(o.initialRateWindowFactor > 0.0 && o.initialRateWindowFactor <= 10.0))
+    throw ParameterError("initial-rate window factor", "in (0, 10]", std::to_string(o.initialRateWindowFactor));
 }
 
 AutocorrelationResult OrientationalAutocorrelation::compute(const SnapshotSeries& s, std::size_t first,
@@ -217,9 +316,9 @@ AutocorrelationResult OrientationalAutocorrelation::compute(const SnapshotSeries
     throw InputError("orientational autocorrelation: empty or invalid frame range [" + std::to_string(first) +
                      ", " + std::to_string(last) + ") of " + std::to_string(s.frames()) + " frames");
   AutocorrelationResult res;
-  res.A_inf = res.gamma_r = res.dr = kNaN;
-  res.A_inf_err = res.gamma_r_err = res.dr_err = kNaN;
-  res.A_inf_fit_err = res.gamma_r_fit_err = res.dr_fit_err = kNaN;
+  res.A_inf = res.gamma_r = res.dr_exp = res.dr = kNaN;
+  res.A_inf_err = res.gamma_r_err = res.dr_exp_err = res.dr_err = kNaN;
+  res.A_inf_fit_err = res.gamma_r_fit_err = res.dr_exp_fit_err = kNaN;
   res.reduced_chi2 = res.rms_residual = kNaN;
 
   const std::size_t frames = last - first;
@@ -230,6 +329,8 @@ AutocorrelationResult OrientationalAutocorrelation::compute(const SnapshotSeries
   const std::vector<float> unit = unitOrientations(s, first, last, lags, origins);
   const std::vector<double> perOrigin = perOriginValues(unit, s.grains, lags, origins);
   Curve curve = averageOverOrigins(s, first, lags, origins, perOrigin, res);
+
+  initialRate(s, first, last, L, opt, res);
 
   const std::size_t nl = lags.size(), no = origins.size();
   res.C_fit.assign(res.C.size(), kNaN);
@@ -247,10 +348,10 @@ AutocorrelationResult OrientationalAutocorrelation::compute(const SnapshotSeries
   storeFit(main, curve.sigmaOk, nl, res);
   const std::size_t K = std::min(opt.jackknifeBlocks, no);
   if (K >= 2) jackknife(curve, perOrigin, nl, no, K, res);
-  if (!(res.dr_err >= 0.0)) {
+  if (!(res.dr_exp_err >= 0.0)) {
     res.A_inf_err = res.A_inf_fit_err;
     res.gamma_r_err = res.gamma_r_fit_err;
-    res.dr_err = res.dr_fit_err;
+    res.dr_exp_err = res.dr_exp_fit_err;
     res.message = "jackknife unavailable; errors are the fit's own (optimistic)";
   }
   return res;

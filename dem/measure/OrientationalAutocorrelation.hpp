@@ -1,8 +1,14 @@
 #pragma once
-// Orientational autocorrelation of the grains over a window of snapshot frames and its fit
-// (docs/model.md §3 "Measurements"; stats/AutocorrelationFit.hpp):
+// Orientational autocorrelation of the grains over a window of snapshot frames, the
+// rotational diffusivity from its initial decay rate, and the exponential fit kept for
+// comparison (docs/model.md §3 "Measurements", docs/rotational-diffusion.md):
 //   C(Δγ) = ⟨(u_i(γ0 + Δγ)·u_i(γ0))²⟩ over grains i and time origins γ0,
-//   fitted by A∞ + (1 − A∞) e^{−Δγ/γ_r}, D̃_r = (1 − A∞)/(4 γ_r).
+//   dr      D̃_r = s/4, s = −dC/dΔγ at short lags from the local model and window rule of
+//           stats/InitialDecayRate.hpp (each window with its own time origins: every frame
+//           from which the window's longest lag stays in the window, strided to maxOrigins);
+//           error: delete-one-block jackknife over jackknifeBlocks blocks of those origins;
+//   dr_exp  the fit A∞ + (1 − A∞) e^{−Δγ/γ_r}, D̃_r = (1 − A∞)/(4 γ_r) (the paper's; valid
+//           only where C is a single exponential; not converged at high friction).
 // (Free rotational diffusion: C = 1/3 + (2/3) e^{−6 D̃ Δγ}.) Grains are in id order in every
 // frame (dem/measure/SnapshotSeries.hpp), so grain i of one frame is grain i of another.
 //
@@ -26,7 +32,8 @@
 //   independent points; larger values with correlated points are expected, values ≫ 1 flag
 //   a bad model), and the rms residual.
 // If the window is too short for a fit (fewer than 4 lags) or the fit fails, the fitted
-// values are NaN, fitted = false and `message` says why (the measurement continues).
+// values are NaN, fitted = false and `message` says why (the measurement continues); the
+// initial rate is independent of the fit (initialRate.measured, initialRate.message).
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -40,6 +47,24 @@ struct AutocorrelationOptions {
   std::size_t maxLags = 64;       // ≥ 4
   std::size_t maxOrigins = 256;   // ≥ 1
   std::size_t jackknifeBlocks = 8;  // ≥ 2 (0 or 1: no jackknife, fit errors are reported)
+  double initialRateWindowFactor = 0.2;  // window end = factor / κ (docs/rotational-diffusion.md)
+};
+
+// The initial-rate estimate of D̃_r and its window (docs/rotational-diffusion.md).
+struct InitialRateResult {
+  bool measured = false;
+  std::string message;
+  double rate = 0.0, rate_err = 0.0;   // r = 4 D̃_r and its jackknife error
+  double slope = 0.0, delay = 0.0;      // s and δ of the local model
+  double intercept = 0.0, kappa = 0.0;  // c0 and κ of the local model
+  double rms_residual = 0.0;
+  double window_start = 0.0, window_end = 0.0;  // strain lags of the window
+  std::size_t lag_first = 0, lag_last = 0;      // the same in frames
+  std::size_t points = 0, origins = 0, jackknifeReplicates = 0;
+  int iterations = 0;
+  double windowFactor = 0.2;
+  bool truncated = false;  // the window rule wanted lags beyond the largest lag
+  std::vector<double> dgamma, C, C_local;  // the window's mean curve and the local model
 };
 
 struct AutocorrelationResult {
@@ -48,9 +73,12 @@ struct AutocorrelationResult {
   std::size_t origins = 0;
   bool fitted = false;
   std::string message;
-  double A_inf = 0.0, gamma_r = 0.0, dr = 0.0;
-  double A_inf_err = 0.0, gamma_r_err = 0.0, dr_err = 0.0;  // jackknife (see above)
-  double A_inf_fit_err = 0.0, gamma_r_fit_err = 0.0, dr_fit_err = 0.0;
+  double dr = 0.0, dr_err = 0.0;  // D̃_r from the initial rate (initialRate)
+  InitialRateResult initialRate;
+  // The exponential fit (fitted/converged/message/reduced_chi2/rms_residual are its).
+  double A_inf = 0.0, gamma_r = 0.0, dr_exp = 0.0;
+  double A_inf_err = 0.0, gamma_r_err = 0.0, dr_exp_err = 0.0;  // jackknife (see above)
+  double A_inf_fit_err = 0.0, gamma_r_fit_err = 0.0, dr_exp_fit_err = 0.0;
   double reduced_chi2 = 0.0, rms_residual = 0.0;
   bool converged = false;
   std::size_t jackknifeReplicates = 0;  // successful jackknife fits

@@ -1,0 +1,304 @@
+#include "stats/InitialDecayRate.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <set>
+#include <string>
+
+#include "core/Error.hpp"
+
+namespace granlc::stats {
+namespace {
+
+const char* kContext = "initial decay rate";
+
+void requireFiniteVector(const std::vector<double>& v, const char* what) {
+  for (std::size_t i = 0; i < v.size(); ++i)
+    if (!std::isfinite(v[i]))
+      throw InputError(std::string(kContext) + ": " + what + "[" + std::to_string(i) + "] is not finite");
+}
+
+// (c0, s) by least squares for a given κ; the residual sum of squares.
+struct Linear {
+  double c0 = 0.0, s = 0.0, rss = std::numeric_limits<double>::infinity();
+};
+
+Linear solveLinear(const std::vector<double>& x, const std::vector<double>& c, double kappa) {
+  // C = c0 − s b: regress C on (1, b).
+  const double n = static_cast<double>(x.size());
+  double sb = 0.0, sc = 0.0;
+  std::vector<double> b(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    b[i] = InitialDecayRate::basis(kappa, x[i]);
+    sb += b[i];
+    sc += c[i];
+  }
+  const double mb = sb / n, mc = sc / n;
+  double sbb = 0.0, sbc = 0.0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    sbb += (b[i] - mb) * (b[i] - mb);
+    sbc += (b[i] - mb) * (c[i] - mc);
+  }
+  Linear l;
+  if (!(sbb > 0.0)) return l;
+  const double slope = sbc / sbb;  // dC/db = −s
+  l.s = -slope;
+  l.c0 = mc - slope * mb;
+  double rss = 0.0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const double r = c[i] - (l.c0 + slope * b[i]);
+    rss += r * r;
+  }
+  l.rss = rss;
+  return l;
+}
+
+double jackknifeError(const std::vector<double>& v) {
+  double m = 0.0;
+  for (double q : v) m += q;
+  m /= static_cast<double>(v.size());
+  double s2 = 0.0;
+  for (double q : v) s2 += (q - m) * (q - m);
+  const double k = static_cast<double>(v.size());
+  return std::sqrt((k - 1.0) / k * s2);
+}
+
+// The first lag index (0-based) at which the increment of the decay stops growing.
+std::size_t ballisticEnd(const std::vector<double>& c) {
+  double prev = 1.0, lastIncrement = -std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    const double inc = prev - c[i];
+    if (inc < lastIncrement) return i - 1;
+    lastIncrement = inc;
+    prev = c[i];
+  }
+  return c.size() - 1;
+}
+
+}  // namespace
+
+double InitialDecayRate::rateOf(const LocalFit& f) { return f.s - std::max(0.0, f.c0 - 1.0) * f.kappa; }
+
+double InitialDecayRate::delayOf(const LocalFit& f) {
+  if (!(f.c0 > 1.0)) return 0.0;
+  // c0 − s E(κ, δ) = 1.
+  const double e = (f.c0 - 1.0) / f.s;  // E(κ, δ)
+  if (std::abs(f.kappa * e) < 1e-12) return e;
+  const double arg = 1.0 - f.kappa * e;
+  return arg > 0.0 ? -std::log(arg) / f.kappa : std::numeric_limits<double>::infinity();
+}
+
+double InitialDecayRate::basis(double kappa, double x) {
+  const double q = kappa * x;
+  if (std::abs(q) < 1e-8) return x * (1.0 - 0.5 * q);
+  return -std::expm1(-q) / kappa;
+}
+
+std::vector<double> InitialDecayRate::meanCurve(const WindowData& d) {
+  std::vector<double> c(d.x.size(), 0.0);
+  for (std::size_t a = 0; a < d.x.size(); ++a) {
+    double acc = 0.0;
+    for (std::size_t b = 0; b < d.origins; ++b) acc += d.perOrigin[a * d.origins + b];
+    c[a] = acc / static_cast<double>(d.origins);
+  }
+  return c;
+}
+
+InitialDecayRate::LocalFit InitialDecayRate::fitLocal(const std::vector<double>& x, const std::vector<double>& c,
+                                                      const Options& opt) {
+  if (x.size() != c.size())
+    throw InputError(std::string(kContext) + ": lag and C have different lengths (" + std::to_string(x.size()) +
+                     " and " + std::to_string(c.size()) + ")");
+  if (x.size() < 3)
+    throw InputError(std::string(kContext) + ": too few points (" + std::to_string(x.size()) +
+                     ") for (c0, s, kappa); need at least 3");
+  requireFiniteVector(x, "lag");
+  requireFiniteVector(c, "C");
+  for (std::size_t i = 0; i < x.size(); ++i)
+    if (!(x[i] > 0.0) || (i > 0 && !(x[i] > x[i - 1])))
+      throw InputError(std::string(kContext) + ": lags must be positive and increasing (lag[" + std::to_string(i) +
+                       "] = " + std::to_string(x[i]) + ")");
+  const double xh = x.back();
+  // Grid over q = κ x_hi, then golden section in the best cell.
+  const int grid = 341;
+  const double dq = (opt.qMax - opt.qMin) / (grid - 1);
+  int best = 0;
+  double bestRss = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < grid; ++k) {
+    const double r = solveLinear(x, c, (opt.qMin + dq * k) / xh).rss;
+    if (r < bestRss) {
+      bestRss = r;
+      best = k;
+    }
+  }
+  double lo = opt.qMin + dq * std::max(0, best - 1), hi = opt.qMin + dq * std::min(grid - 1, best + 1);
+  const double g = 0.5 * (std::sqrt(5.0) - 1.0);
+  double a = hi - g * (hi - lo), b = lo + g * (hi - lo);
+  double fa = solveLinear(x, c, a / xh).rss, fb = solveLinear(x, c, b / xh).rss;
+  for (int it = 0; it < 80 && hi - lo > 1e-12 * std::max(1.0, std::abs(hi)); ++it) {
+    if (fa <= fb) {
+      hi = b;
+      b = a;
+      fb = fa;
+      a = hi - g * (hi - lo);
+      fa = solveLinear(x, c, a / xh).rss;
+    } else {
+      lo = a;
+      a = b;
+      fa = fb;
+      b = lo + g * (hi - lo);
+      fb = solveLinear(x, c, b / xh).rss;
+    }
+  }
+  double q = 0.5 * (lo + hi);
+  Linear l = solveLinear(x, c, q / xh);
+  const double qGrid = opt.qMin + dq * best;
+  if (solveLinear(x, c, qGrid / xh).rss < l.rss) {
+    q = qGrid;
+    l = solveLinear(x, c, q / xh);
+  }
+  LocalFit f;
+  f.c0 = l.c0;
+  f.s = l.s;
+  f.kappa = q / xh;
+  f.rss = l.rss;
+  f.kappaAtBound = best == 0 || best == grid - 1;
+  return f;
+}
+
+InitialDecayRate::Result InitialDecayRate::estimate(const std::vector<double>& available, const DataFn& data,
+                                                    const Options& opt) {
+  Result res;
+  const std::size_t n = available.size();
+  const std::size_t minPts = std::max<std::size_t>(opt.minPoints, 3);
+  if (n < minPts) {
+    res.message = "too few lags for the initial decay rate (" + std::to_string(n) + "; need at least " +
+                  std::to_string(minPts) + ")";
+    return res;
+  }
+  // Start of the window: the end of the ballistic regime, seen in the first lags.
+  {
+    const std::size_t look = std::min(n, opt.startPoints + minPts) - 1;
+    const WindowData d = data(0, look);
+    res.first = ballisticEnd(meanCurve(d));
+  }
+  if (n - res.first < minPts) {
+    res.message = "too few lags after the ballistic regime for the initial decay rate (" +
+                  std::to_string(n - res.first) + "; need at least " + std::to_string(minPts) + ")";
+    return res;
+  }
+  auto clampLast = [&](std::size_t last, bool& truncated) {
+    truncated = false;
+    if (last < res.first + minPts - 1) last = res.first + minPts - 1;
+    if (last > n - 1) {
+      last = n - 1;
+      truncated = true;
+    }
+    return last;
+  };
+  bool truncated = false;
+  std::size_t last = clampLast(res.first + std::max(opt.startPoints, minPts) - 1, truncated);
+  std::set<std::size_t> seen;
+  std::vector<std::size_t> history;
+  WindowData d;
+  LocalFit f;
+  for (int it = 0; it < opt.maxIterations; ++it) {
+    ++res.iterations;
+    d = data(res.first, last);
+    f = fitLocal(d.x, meanCurve(d), opt);
+    history.push_back(last);
+    seen.insert(last);
+    std::size_t next = n - 1;
+    bool tr = true;
+    if (f.kappa > 0.0) {
+      const double xEnd = available[res.first] + opt.windowFactor / f.kappa;
+      std::size_t k = 0;
+      while (k < n && available[k] <= xEnd) ++k;  // lags up to xEnd
+      next = clampLast(k == 0 ? 0 : k - 1, tr);
+      if (k == n) tr = true;
+    } else {
+      next = clampLast(n - 1, tr);
+      tr = true;
+    }
+    if (next == last) {
+      truncated = tr && last == n - 1;
+      break;
+    }
+    if (seen.count(next)) {
+      // A cycle: its shortest window.
+      std::size_t shortest = next;
+      for (auto h = history.rbegin(); h != history.rend() && *h != next; ++h) shortest = std::min(shortest, *h);
+      last = shortest;
+      d = data(res.first, last);
+      f = fitLocal(d.x, meanCurve(d), opt);
+      res.message = "window rule cycled; its shortest window is used";
+      truncated = false;
+      break;
+    }
+    last = next;
+    if (it + 1 == opt.maxIterations) {
+      d = data(res.first, last);
+      f = fitLocal(d.x, meanCurve(d), opt);
+      res.message = "window rule did not settle in " + std::to_string(opt.maxIterations) + " iterations";
+    }
+  }
+  res.last = last;
+  res.truncated = truncated;
+  res.x = d.x;
+  res.c = meanCurve(d);
+  res.points = d.x.size();
+  res.origins = d.origins;
+  res.x_lo = d.x.front();
+  res.x_hi = d.x.back();
+  res.rate = rateOf(f);
+  res.slope = f.s;
+  res.c0 = f.c0;
+  res.kappa = f.kappa;
+  res.rms_residual = std::sqrt(f.rss / static_cast<double>(d.x.size()));
+  res.delay = delayOf(f);
+  res.measured = std::isfinite(res.rate);
+  if (!res.measured) {
+    res.message = "initial decay rate not finite";
+    return res;
+  }
+  // Jackknife over blocks of origins on the same window.
+  const std::size_t K = std::min(opt.jackknifeBlocks, d.origins);
+  std::vector<double> reps;
+  if (K >= 2) {
+    for (std::size_t g = 0; g < K; ++g) {
+      const std::size_t lo = g * d.origins / K, hi = (g + 1) * d.origins / K;
+      std::vector<double> cj(d.x.size());
+      for (std::size_t a = 0; a < d.x.size(); ++a) {
+        double acc = 0.0;
+        for (std::size_t b = 0; b < d.origins; ++b)
+          if (b < lo || b >= hi) acc += d.perOrigin[a * d.origins + b];
+        cj[a] = acc / static_cast<double>(d.origins - (hi - lo));
+      }
+      const double rj = rateOf(fitLocal(d.x, cj, opt));
+      if (std::isfinite(rj)) reps.push_back(rj);
+    }
+  }
+  res.jackknifeReplicates = reps.size();
+  res.rate_err = reps.size() >= 2 ? jackknifeError(reps) : std::numeric_limits<double>::quiet_NaN();
+  return res;
+}
+
+InitialDecayRate::Result InitialDecayRate::estimate(const std::vector<double>& x, const std::vector<double>& perOrigin,
+                                                    std::size_t origins, const Options& options) {
+  if (origins == 0 || perOrigin.size() != x.size() * origins)
+    throw InputError(std::string(kContext) + ": " + std::to_string(perOrigin.size()) + " per-origin values for " +
+                     std::to_string(x.size()) + " lags of " + std::to_string(origins) + " origins");
+  requireFiniteVector(perOrigin, "C");
+  auto data = [&](std::size_t first, std::size_t last) {
+    WindowData d;
+    d.origins = origins;
+    d.x.assign(x.begin() + static_cast<std::ptrdiff_t>(first), x.begin() + static_cast<std::ptrdiff_t>(last + 1));
+    d.perOrigin.assign(perOrigin.begin() + static_cast<std::ptrdiff_t>(first * origins),
+                       perOrigin.begin() + static_cast<std::ptrdiff_t>((last + 1) * origins));
+    return d;
+  };
+  return estimate(x, data, options);
+}
+
+}  // namespace granlc::stats
