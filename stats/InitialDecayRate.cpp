@@ -3,10 +3,15 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
+#include <utility>
 #include <set>
 #include <string>
 
+#include <Eigen/Dense>
+
 #include "core/Error.hpp"
+#include "stats/BlockAverage.hpp"
 
 namespace granlc::stats {
 namespace {
@@ -74,6 +79,31 @@ std::size_t ballisticEnd(const std::vector<double>& c) {
     prev = c[i];
   }
   return c.size() - 1;
+}
+
+// ∂E/∂κ.
+double basisDerivative(double kappa, double x) {
+  const double q = kappa * x;
+  if (std::abs(q) < 1e-4) return -0.5 * x * x + kappa * x * x * x / 3.0;
+  return (x * std::exp(-q) - InitialDecayRate::basis(kappa, x)) / kappa;
+}
+
+// The linear influence of each lag's mean on the rate: ∂r/∂C_j = ∇_p r · (JᵀJ)⁻¹ Jᵀ at the
+// fit, J_jk = ∂model(x_j)/∂(c0, s, κ)_k (the least-squares solution's first-order response
+// to its data).
+std::vector<double> rateInfluence(const std::vector<double>& x, const InitialDecayRate::LocalFit& f) {
+  const auto m = static_cast<Eigen::Index>(x.size());
+  Eigen::MatrixXd J(m, 3);
+  for (Eigen::Index j = 0; j < m; ++j) {
+    const double xj = x[static_cast<std::size_t>(j)];
+    J(j, 0) = 1.0;
+    J(j, 1) = -InitialDecayRate::basis(f.kappa, xj);
+    J(j, 2) = -f.s * basisDerivative(f.kappa, xj);
+  }
+  Eigen::Vector3d grad(f.c0 > 1.0 ? -f.kappa : 0.0, 1.0, -std::max(f.c0 - 1.0, 0.0));
+  const Eigen::MatrixXd JtJ = J.transpose() * J;
+  const Eigen::VectorXd w = J * JtJ.completeOrthogonalDecomposition().solve(grad);
+  return std::vector<double>(w.data(), w.data() + m);
 }
 
 }  // namespace
@@ -167,8 +197,8 @@ InitialDecayRate::LocalFit InitialDecayRate::fitLocal(const std::vector<double>&
   return f;
 }
 
-InitialDecayRate::Result InitialDecayRate::estimate(const std::vector<double>& available, const DataFn& data,
-                                                    const Options& opt) {
+InitialDecayRate::Result InitialDecayRate::selectAndFit(const std::vector<double>& available, const DataFn& data,
+                                                        const Options& opt, WindowData& d, LocalFit& f) {
   Result res;
   const std::size_t n = available.size();
   const std::size_t minPts = std::max<std::size_t>(opt.minPoints, 3);
@@ -180,8 +210,8 @@ InitialDecayRate::Result InitialDecayRate::estimate(const std::vector<double>& a
   // Start of the window: the end of the ballistic regime, seen in the first lags.
   {
     const std::size_t look = std::min(n, opt.startPoints + minPts) - 1;
-    const WindowData d = data(0, look);
-    res.first = ballisticEnd(meanCurve(d));
+    const WindowData head = data(0, look);
+    res.first = ballisticEnd(meanCurve(head));
   }
   if (n - res.first < minPts) {
     res.message = "too few lags after the ballistic regime for the initial decay rate (" +
@@ -201,8 +231,6 @@ InitialDecayRate::Result InitialDecayRate::estimate(const std::vector<double>& a
   std::size_t last = clampLast(res.first + std::max(opt.startPoints, minPts) - 1, truncated);
   std::set<std::size_t> seen;
   std::vector<std::size_t> history;
-  WindowData d;
-  LocalFit f;
   for (int it = 0; it < opt.maxIterations; ++it) {
     ++res.iterations;
     d = data(res.first, last);
@@ -262,25 +290,72 @@ InitialDecayRate::Result InitialDecayRate::estimate(const std::vector<double>& a
     res.message = "initial decay rate not finite";
     return res;
   }
-  // Jackknife over blocks of origins on the same window.
+  return res;
+}
+
+InitialDecayRate::Result InitialDecayRate::estimate(const std::vector<double>& available, const DataFn& rawData,
+                                                    const Options& opt) {
+  // Every window's data once (the jackknife replicates revisit them).
+  std::map<std::pair<std::size_t, std::size_t>, WindowData> cache;
+  DataFn data = [&](std::size_t a, std::size_t b) -> WindowData {
+    const auto key = std::make_pair(a, b);
+    auto it = cache.find(key);
+    if (it == cache.end()) it = cache.emplace(key, rawData(a, b)).first;
+    return it->second;
+  };
+  WindowData d;
+  LocalFit f;
+  Result res = selectAndFit(available, data, opt, d, f);
+  if (!res.measured) return res;
+  // Blocking error of the rate's linear influence series over the origins.
+  {
+    const std::vector<double> w = rateInfluence(d.x, f);
+    const std::vector<double> cm = meanCurve(d);
+    std::vector<double> psi(d.origins, 0.0);
+    for (std::size_t a = 0; a < d.x.size(); ++a)
+      for (std::size_t b = 0; b < d.origins; ++b) psi[b] += w[a] * (d.perOrigin[a * d.origins + b] - cm[a]);
+    if (d.origins >= 2) {
+      const auto ba = BlockAverage::compute(psi);
+      res.rate_err_blocking = ba.error;
+      res.blockingConverged = ba.converged;
+      res.blockSize = ba.blockSize;
+    } else {
+      res.rate_err_blocking = std::numeric_limits<double>::quiet_NaN();
+    }
+  }
+  // Jackknife over blocks of origins, each replicate choosing its own window by the rule.
   const std::size_t K = std::min(opt.jackknifeBlocks, d.origins);
   std::vector<double> reps;
   if (K >= 2) {
     for (std::size_t g = 0; g < K; ++g) {
-      const std::size_t lo = g * d.origins / K, hi = (g + 1) * d.origins / K;
-      std::vector<double> cj(d.x.size());
-      for (std::size_t a = 0; a < d.x.size(); ++a) {
-        double acc = 0.0;
-        for (std::size_t b = 0; b < d.origins; ++b)
-          if (b < lo || b >= hi) acc += d.perOrigin[a * d.origins + b];
-        cj[a] = acc / static_cast<double>(d.origins - (hi - lo));
-      }
-      const double rj = rateOf(fitLocal(d.x, cj, opt));
-      if (std::isfinite(rj)) reps.push_back(rj);
+      DataFn without = [&](std::size_t a, std::size_t b) {
+        const WindowData full = data(a, b);
+        const std::size_t lo = g * full.origins / K, hi = (g + 1) * full.origins / K;
+        WindowData w;
+        w.x = full.x;
+        w.origins = full.origins - (hi - lo);
+        w.perOrigin.reserve(full.x.size() * w.origins);
+        for (std::size_t l = 0; l < full.x.size(); ++l)
+          for (std::size_t o = 0; o < full.origins; ++o)
+            if (o < lo || o >= hi) w.perOrigin.push_back(full.perOrigin[l * full.origins + o]);
+        return w;
+      };
+      WindowData dj;
+      LocalFit fj;
+      const Result rj = selectAndFit(available, without, opt, dj, fj);
+      if (rj.measured && std::isfinite(rj.rate)) reps.push_back(rj.rate);
     }
   }
   res.jackknifeReplicates = reps.size();
-  res.rate_err = reps.size() >= 2 ? jackknifeError(reps) : std::numeric_limits<double>::quiet_NaN();
+  res.rate_err_jackknife = reps.size() >= 2 ? jackknifeError(reps) : std::numeric_limits<double>::quiet_NaN();
+  // The error: the larger of the two (either alone can be optimistic: the jackknife's blocks
+  // are correlated with their neighbours, blocking can miss correlations longer than its
+  // largest usable block).
+  const bool jOk = std::isfinite(res.rate_err_jackknife), bOk = std::isfinite(res.rate_err_blocking);
+  res.rate_err = jOk && bOk ? std::max(res.rate_err_jackknife, res.rate_err_blocking)
+                 : jOk      ? res.rate_err_jackknife
+                 : bOk      ? res.rate_err_blocking
+                            : std::numeric_limits<double>::quiet_NaN();
   return res;
 }
 

@@ -72,7 +72,10 @@ class InitialDecayRate {
     bool measured = false;
     std::string message;          // why not measured, or a note
     double rate = 0.0;            // r (above)
-    double rate_err = 0.0;        // jackknife
+    double rate_err = 0.0;        // max(rate_err_blocking, rate_err_jackknife)
+    double rate_err_blocking = 0.0, rate_err_jackknife = 0.0;
+    bool blockingConverged = false;
+    std::size_t blockSize = 0;    // origins per block of the blocking error
     double slope = 0.0;           // s
     double delay = 0.0;           // δ (0 when c0 ≤ 1)
     double c0 = 0.0, kappa = 0.0;
@@ -102,6 +105,10 @@ class InitialDecayRate {
   // Convenience: one per-origin matrix (lag, origin) valid for every available lag.
   static Result estimate(const std::vector<double>& x, const std::vector<double>& perOrigin, std::size_t origins,
                          const Options& options);
+
+  // The window rule and the fit without errors (d, f: the final window's data and fit).
+  static Result selectAndFit(const std::vector<double>& available, const DataFn& data, const Options& options,
+                             WindowData& d, LocalFit& f);
 
   // Mean over origins of each lag.
   static std::vector<double> meanCurve(const WindowData& d);

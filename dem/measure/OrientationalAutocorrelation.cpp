@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <cstdint>
 #include <string>
+#include <unordered_map>
 
 #include "core/Error.hpp"
 #include "stats/AutocorrelationFit.hpp"
@@ -232,6 +234,8 @@ void initialRate(const SnapshotSeries& s, std::size_t first, std::size_t last, s
   const double spacing = (s.strain[last - 1] - s.strain[first]) / static_cast<double>(frames - 1);
   std::vector<double> available(L);
   for (std::size_t l = 1; l <= L; ++l) available[l - 1] = static_cast<double>(l) * spacing;
+  // (1/N) Σ_i (u_i(o)·u_i(o + ℓ))² of every (ℓ, o) computed so far (windows share most).
+  std::unordered_map<std::uint64_t, double> computed;
   // Window [a, b] of available lags: frame lags a+1 .. b+1 (at most maxLags of them, uniformly).
   auto data = [&](std::size_t a, std::size_t b) {
     const std::size_t lo = a + 1, hi = b + 1, count = hi - lo + 1;
@@ -252,7 +256,23 @@ void initialRate(const SnapshotSeries& s, std::size_t first, std::size_t last, s
     }
     stats::InitialDecayRate::WindowData d;
     d.origins = origins.size();
-    d.perOrigin = perOriginValues(unit, N, lags, origins);
+    d.perOrigin.resize(lags.size() * origins.size());
+    for (std::size_t j = 0; j < lags.size(); ++j)
+      for (std::size_t k = 0; k < origins.size(); ++k) {
+        const std::uint64_t key = static_cast<std::uint64_t>(lags[j]) * frames + origins[k];
+        auto it = computed.find(key);
+        if (it == computed.end()) {
+          const float* u0 = &unit[origins[k] * N * 3];
+          const float* u1 = &unit[(origins[k] + lags[j]) * N * 3];
+          double acc = 0.0;
+          for (std::size_t i = 0; i < N; ++i) {
+            const float dt = u0[3 * i] * u1[3 * i] + u0[3 * i + 1] * u1[3 * i + 1] + u0[3 * i + 2] * u1[3 * i + 2];
+            acc += static_cast<double>(dt * dt);
+          }
+          it = computed.emplace(key, acc / static_cast<double>(N)).first;
+        }
+        d.perOrigin[j * origins.size() + k] = it->second;
+      }
     for (std::size_t l : lags) {
       double dg = 0.0;
       for (std::size_t o : origins) dg += s.strain[first + o + l] - s.strain[first + o];

@@ -109,7 +109,7 @@ TEST_F(DemCliTest, ShortRunWritesTheDocumentedLayout) {
                         "neighbor_builds", "newton_failures", "S2", "eta_deg", "r"})
     EXPECT_TRUE(in.isDataset(std::string("timeseries/") + c)) << c;
   for (const char* o : {"S2", "S4", "eta_deg", "r", "phi", "mu_eff", "Pyy", "inertial_number", "coordination",
-                        "omega_tilde", "omega_tilde_axis", "dr", "A_inf", "gamma_r"}) {
+                        "omega_tilde", "omega_tilde_axis", "dr", "dr_exp", "A_inf", "gamma_r"}) {
     EXPECT_TRUE(in.isDataset(std::string("observables/") + o)) << o;
     EXPECT_TRUE(in.isDataset(std::string("observables/") + o + "_err")) << o;
   }

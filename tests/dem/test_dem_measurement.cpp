@@ -259,7 +259,7 @@ TEST(OrientationalAutocorrelation, FreeRotationalDiffusionWithinTwoPercent) {
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::printf("free diffusion D = %.4f: D_r = %.5f +- %.5f (fit's own +- %.5f), rel. error %.2f %%; A_inf = %.4f +- "
               "%.4f (1/3), gamma_r = %.4f +- %.4f (%.4f); chi2/dof = %.2f, rms = %.2e, %zu lags x %zu origins, %.3f s\n",
-              D, r.dr, r.dr_err, r.dr_fit_err, 100 * (r.dr / D - 1), r.A_inf, r.A_inf_err, r.gamma_r, r.gamma_r_err,
+              D, r.dr, r.dr_err, r.dr_exp_fit_err, 100 * (r.dr / D - 1), r.A_inf, r.A_inf_err, r.gamma_r, r.gamma_r_err,
               1 / (6 * D), r.reduced_chi2, r.rms_residual, r.C.size() - 1, r.origins, secs);
   ASSERT_TRUE(r.fitted) << r.message;
   EXPECT_LT(std::abs(r.dr / D - 1), 0.02);
@@ -306,7 +306,7 @@ TEST(OrientationalAutocorrelation, JackknifeErrorMatchesReplicateScatter) {
     z2 += std::pow((r.dr - D) / r.dr_err, 2);
     dev2 += std::pow(r.dr - D, 2);
     errSum += r.dr_err;
-    fitErrSum += r.dr_fit_err;
+    fitErrSum += r.dr_exp_fit_err;
   }
   const double rmsDev = std::sqrt(dev2 / replicates), meanErr = errSum / replicates;
   std::printf("D_r over %d replicates (N = %zu, %zu frames): rms deviation %.5f, mean jackknife error %.5f (ratio %.2f), "
@@ -585,7 +585,7 @@ TEST(DemMeasurement, WriterProducesEveryDocumentedDataset) {
   }
   const granlc::io::H5Input in(path);
   const char* scalars[] = {"S2", "S4", "eta_deg", "r", "phi", "mu_eff", "Pyy", "inertial_number", "coordination",
-                           "omega_tilde", "omega_tilde_axis", "dr", "A_inf", "gamma_r"};
+                           "omega_tilde", "omega_tilde_axis", "dr", "dr_exp", "A_inf", "gamma_r"};
   for (const char* x : scalars) {
     EXPECT_TRUE(in.isDataset(std::string("/observables/") + x)) << x;
     EXPECT_TRUE(in.isDataset(std::string("/observables/") + x + "_err")) << x;
@@ -604,6 +604,16 @@ TEST(DemMeasurement, WriterProducesEveryDocumentedDataset) {
   const auto ng = in.dims("/autocorrelation/dgamma");
   ASSERT_EQ(ng.size(), 1u);
   for (const char* d : {"/autocorrelation/C", "/autocorrelation/C_fit"}) EXPECT_EQ(in.dims(d), ng) << d;
+  // The D̃_r estimator's name, window and error (docs/dem.md).
+  const std::string ir = "/autocorrelation/initial_rate";
+  EXPECT_EQ(in.attributeString(ir, "estimator"), "initial-rate");
+  EXPECT_EQ(in.attributeDouble(ir, "window_start"), m.autocorrelation.initialRate.window_start);
+  EXPECT_EQ(in.attributeDouble(ir, "window_end"), m.autocorrelation.initialRate.window_end);
+  EXPECT_EQ(in.readDouble("/observables/dr"), m.autocorrelation.dr);
+  EXPECT_EQ(in.readDouble("/observables/dr_err"), m.autocorrelation.dr_err);
+  EXPECT_EQ(in.readDouble("/observables/dr_exp"), m.autocorrelation.dr_exp);
+  for (const char* d : {"/dgamma", "/C", "/C_local"})
+    EXPECT_EQ(in.dims(ir + d), std::vector<std::size_t>{m.autocorrelation.initialRate.points}) << d;
   const auto nt = in.dims("/transients/strain");
   EXPECT_EQ(nt, std::vector<std::size_t>{3001});
   for (const char* d : {"/transients/S2", "/transients/eta_deg", "/transients/r"}) EXPECT_EQ(in.dims(d), nt) << d;
