@@ -182,6 +182,33 @@ InitialDecayRate::LocalFit InitialDecayRate::fitLocal(const std::vector<double>&
     }
   }
   double q = 0.5 * (lo + hi);
+  // Polish: the root of dRSS/dκ (envelope theorem: ∂RSS/∂κ at the best (c0, s)) by bisection
+  // in the golden section's bracket widened to the grid cells around it. A minimum located
+  // from function values alone is only known to ~√ε; the root of the derivative to ~ε, so
+  // the result does not move with round-off changes of the data.
+  auto dRss = [&](double qq) {
+    const double k = qq / xh;
+    const Linear ll = solveLinear(x, c, k);
+    double d = 0.0;
+    for (std::size_t i = 0; i < x.size(); ++i)
+      d += 2.0 * (c[i] - ll.c0 + ll.s * basis(k, x[i])) * ll.s * basisDerivative(k, x[i]);
+    return d;
+  };
+  {
+    double a0 = opt.qMin + dq * std::max(0, best - 1), b0 = opt.qMin + dq * std::min(grid - 1, best + 1);
+    double da = dRss(a0), db = dRss(b0);
+    if (da < 0.0 && db > 0.0) {
+      for (int it = 0; it < 200; ++it) {
+        const double m = 0.5 * (a0 + b0);
+        if (!(m > a0 && m < b0)) break;
+        const double dm = dRss(m);
+        if (dm < 0.0) a0 = m;
+        else b0 = m;
+      }
+      const double root = 0.5 * (a0 + b0);
+      if (solveLinear(x, c, root / xh).rss <= solveLinear(x, c, q / xh).rss * (1.0 + 1e-12)) q = root;
+    }
+  }
   Linear l = solveLinear(x, c, q / xh);
   const double qGrid = opt.qMin + dq * best;
   if (solveLinear(x, c, qGrid / xh).rss < l.rss) {
