@@ -86,7 +86,7 @@ void Calibrator::check(const std::vector<RunSummary>& runs) {
     need(std::isfinite(r.omega_tilde), "omega_tilde", r.omega_tilde);
     if (!(std::isfinite(r.dr) && r.dr > 0))
       throw InputError(fmt::format("{}: D_r not measured (dr = {}): the statistics window is too short for the "
-                                   "autocorrelation fit; run longer (strain-end - strain-stats) or re-measure with "
+                                   "initial decay rate of the autocorrelation; run longer (strain-end - strain-stats) or re-measure with "
                                    "`granlc analyze` over a longer window",
                                    r.path, r.dr));
     need(std::isfinite(r.alpha) && r.alpha >= 1, "alpha", r.alpha);

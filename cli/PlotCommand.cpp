@@ -114,14 +114,14 @@ void PlotCommand::runWithoutResultFile(granlc::cli::CommandContext& ctx) {
   nlohmann::json warnings = nlohmann::json::array();
   for (const auto& n : result.value("notes", nlohmann::json::array())) warnings.push_back(n);
   if (!warnings.empty()) s["notes"] = warnings;
-  // A run whose window was too short for the autocorrelation fit has D_r = NaN: it is drawn
+  // A run whose window was too short for D_r (docs/rotational-diffusion.md) has dr = NaN: it is drawn
   // without the fit (autocorrelation) or left out (Π, Pe), and said so here.
   if (kind_ == "autocorrelation" || kind_ == "pi-mu" || kind_ == "deviation") {
     nlohmann::json missing = nlohmann::json::array();
     for (const auto& f : files_) {
       granlc::io::H5Input in(f);
       if (in.isDataset("/observables/dr") && !std::isfinite(in.readDouble("/observables/dr")))
-        missing.push_back(f + ": D_r not measured (statistics window too short for the autocorrelation fit): " +
+        missing.push_back(f + ": D_r not measured (statistics window too short for the initial decay rate): " +
                           (kind_ == "autocorrelation" ? "no fit drawn" : "left out"));
     }
     if (!missing.empty()) s["warnings"] = missing;
