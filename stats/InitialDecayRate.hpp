@@ -1,14 +1,15 @@
 #pragma once
 // Initial decay rate of a correlation function C(x) that starts at 1 and decays, measured on
 // a window of short lags chosen by a fixed rule (definition, window rule and derivation:
-// docs/rotational-diffusion.md). Used for the rotational diffusivity D̃_r = s/4 of the
-// orientational autocorrelation (dem/measure/OrientationalAutocorrelation.hpp).
+// docs/rotational-diffusion.md; there the rotational diffusivity D̃_r = r/4 of the
+// orientational autocorrelation).
 //
 // Local model on the window's lags x_lo .. x_hi:
 //     C(x) ≈ c0 − s E(κ, x),   E(κ, x) = (1 − e^{−κx})/κ   (E → x as κ → 0),
 // fitted by unweighted least squares: (c0, s) linear for a given κ, κ by a grid over
-// q = κ x_hi in [qMin, qMax] refined by golden section (RSS(κ) is one-dimensional and
-// smooth; no starting point, no flat direction). Equivalently C ≈ A + (1 − A) e^{−κ(x − δ)}
+// q = κ x_hi in [qMin, qMax] refined by golden section and then by bisection on the root of
+// dRSS/dκ (RSS(κ) is one-dimensional and smooth; no starting point, no flat direction; the
+// result moves by ~1e-13 relative under round-off changes of the data). Equivalently C ≈ A + (1 − A) e^{−κ(x − δ)}
 // with A = c0 − s/κ and the delay δ at which the model reaches 1.
 // The rate:  r = −dC/dx of the model at x = max(δ, 0)  =  s − max(c0 − 1, 0) κ
 // (c0 > 1: the decay starts late, after a ballistic regime; c0 ≤ 1: r = s, the model's
@@ -18,19 +19,23 @@
 //
 // Window rule (`estimate`):
 //   start  ℓ_lo = the first lag at which the increment δ_ℓ = C(x_{ℓ−1}) − C(x_ℓ) (C(x_0) = 1)
-//          stops growing (δ_{ℓ+1} < δ_ℓ): lags before it are in the ballistic regime, where
+//          stops growing (δ_{ℓ+1} < δ_ℓ), among the first startPoints + minPoints lags: lags before it are in the ballistic regime, where
 //          1 − C grows faster than linearly and the model does not apply;
 //   end    x_hi = x_lo + windowFactor / κ (the model's rate falls by e^{−windowFactor} over
 //          the window), iterated from the first startPoints lags after ℓ_lo until
 //          the window repeats (in a cycle: its shortest window); at least minPoints lags,
 //          at most the available ones. κ ≤ 0 (no decay curvature seen): every available lag.
-// The window depends on the data only through lags up to its own end, never on how many
-// lags are available beyond it.
+// The window depends on the data only through lags up to its own end (or the lags the start
+// rule looks at), never on how many lags are available beyond them.
 //
-// Error: delete-one-block jackknife over `jackknifeBlocks` contiguous blocks of time origins
-// (the per-origin values of C on the window), each replicate refitted on the same window;
-// the blocks are long compared with the decorrelation of neighbouring origins when the
-// series is long compared with the window.
+// Error (rate_err): the larger of
+//   * a delete-one-block jackknife over `jackknifeBlocks` contiguous blocks of time origins,
+//     each replicate re-running the whole rule (start, window, fit) without its block, so
+//     that the scatter of the window choice is included, and
+//   * the blocking error (stats/BlockAverage) of the rate's linear influence per origin,
+//     ∇r·(JᵀJ)⁻¹Jᵀ (c_o − c̄), which follows the correlation of neighbouring origins.
+// Both are reported (rate_err_jackknife, rate_err_blocking). The window data of every
+// (first, last) asked for are computed once per estimate (cached).
 //
 // Errors (granlc::InputError): lengths that do not match, non-finite values, lags not
 // positive and increasing.
