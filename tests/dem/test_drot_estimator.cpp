@@ -126,8 +126,8 @@ TEST(DrotEstimator, BrownianRotationRecoversD) {
   // Free rotation (C a single exponential) and a nematic potential (C not one exponential,
   // A∞ > 1/3): the initial rate is 4 D in both.
   const double D = 0.05;
-  for (double U0 : {0.0, 3.0}) {
-    const auto s = brownian(800, 1000, D, U0, 0.05, 20, U0 > 0 ? 200 : 0, 99 + static_cast<std::uint64_t>(U0));
+  for (double U0 : {0.0, 3.0, 8.0}) {
+    const auto s = brownian(600, 600, D, U0, 0.05, 10, U0 > 0 ? 100 : 0, 99 + static_cast<std::uint64_t>(U0));
     const auto r = OrientationalAutocorrelation::compute(s, AutocorrelationOptions{});
     const auto& ir = r.initialRate;
     std::printf("Brownian D = %.3f, U0 = %.0f: D_r = %.5f +- %.5f (%.2f %%; %.1f sigma), window %.2f..%.2f (%zu lags, "
