@@ -68,7 +68,8 @@ def omega_profile(runs, width, height, dpi):
 
 
 def autocorrelation(runs, width, height, dpi):
-    """C(Δγ) = ⟨(u(γ0+Δγ)·u(γ0))²⟩ with the fit A∞ + (1 − A∞) e^{−Δγ/γ_r} (docs/model.md §3)."""
+    """C(Δγ) = ⟨(u(γ0+Δγ)·u(γ0))²⟩ with the fit A∞ + (1 − A∞) e^{−Δγ/γ_r} (docs/model.md §3) and the
+    initial-rate window of D̃_r (docs/rotational-diffusion.md)."""
     p = Plot("autocorrelation", width, height or 2.6, dpi=dpi)
     ax = p.ax()
     norm, cols = _mu_colours(runs)
@@ -83,9 +84,24 @@ def autocorrelation(runs, width, height, dpi):
         ax.plot(dg, fit, "-", color=c, lw=0.8)
         p.add(0, r.name + " C", dg, C)
         p.add(0, r.name + " C_fit", dg, fit)
+        # The initial-rate window of D_r and its local model (docs/rotational-diffusion.md).
+        # Drawn from lag 0 to the window's end: dashed before the window (the extrapolation
+        # to the start of the decay), solid over it.
+        ir = "autocorrelation/initial_rate"
+        if r.has(ir) and int(r.h5[ir].attrs.get("measured", 0)) == 1:
+            a = r.h5[ir].attrs
+            c0, s, k = float(a["intercept"]), float(a["slope"]), float(a["kappa"])
+            lo, hi = float(a["window_start"]), float(a["window_end"])
+            x = np.linspace(0.0, hi, 60)
+            e = x if abs(k) < 1e-12 else -np.expm1(-k * x) / k
+            m = c0 - s * e
+            ax.plot(x[x <= lo], m[x <= lo], "--", color="k", lw=0.8)
+            ax.plot(x[x >= lo], m[x >= lo], "-", color="k", lw=1.6)
+            p.add(0, r.name + " C_local", x, m)
     ax.axhline(1.0 / 3.0, color="0.5", lw=0.5, ls=":")
     p.label(0, r"$\Delta\gamma$", r"$C(\Delta\gamma)$")
-    p.note("markers: measured; lines: fits A_inf + (1 - A_inf) exp(-dgamma/gamma_r); dotted: 1/3 (isotropic)")
+    p.note("markers: measured; thin lines: fits A_inf + (1 - A_inf) exp(-dgamma/gamma_r); black: the local model "
+           "of D_r's initial-rate window, dashed where extrapolated to lag 0 (docs/rotational-diffusion.md); dotted: 1/3 (isotropic)")
     if len(runs) <= 6:
         ax.legend(loc="upper right")
     else:
