@@ -57,6 +57,10 @@ RunSummary RunSummary::read(const std::string& path) {
     throw InputError(path + ": omega_tilde was not measured (the run has no angular velocities); calibrate needs it");
   r.dr = in.readDouble(o + "dr");
   r.dr_err = scalarOr(in, o + "dr_err", NAN);
+  if (in.isGroup("/autocorrelation/initial_rate") && in.hasAttribute("/autocorrelation/initial_rate", "estimator"))
+    r.dr_estimator = in.attributeString("/autocorrelation/initial_rate", "estimator");
+  else if (in.isGroup("/autocorrelation"))
+    r.dr_estimator = "exponential-fit";
   r.profile_theta_deg = in.readDoubles("/profile/theta_deg");
   r.profile_omega = in.readDoubles("/profile/omega_tilde");
   r.profile_err = in.readDoubles("/profile/omega_tilde_err");

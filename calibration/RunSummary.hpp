@@ -23,6 +23,10 @@ struct RunSummary {
   std::string config_toml;
   std::string shape;       // DEM shape: sphere | spheroid | rod
   std::string diameter_convention = "volume";  // of the run's inertial number: volume | authors
+  // How its dr was measured: /autocorrelation/initial_rate's "estimator" ("initial-rate",
+  // docs/rotational-diffusion.md); "exponential-fit" for a run file with /autocorrelation
+  // written before that estimator (its dr is the fit's); empty for files without either.
+  std::string dr_estimator;
   double alpha = 1.0, mu = 0.0;
   double S2 = 0, S2_err = 0, S4 = 0, eta_deg = 0, eta_err = 0, r = 0;
   double phi = 0, phi_err = 0, omega_tilde = 0, omega_tilde_err = 0, dr = 0, dr_err = 0;

@@ -126,6 +126,12 @@ class CalibrateCommand final : public granlc::cli::Command {
                              tc->nu.hi, tc->cd.value);
     }
     s["warnings"] = cal.warnings;
+    // Runs measured before the initial-rate D_r (docs/rotational-diffusion.md) carry the
+    // exponential fit's value as dr: calibrated as they are, and said so.
+    for (const auto& r : runs)
+      if (r.dr_estimator == "exponential-fit")
+        s["warnings"].push_back(r.path + ": its dr is the exponential fit's (the file predates the initial-rate "
+                                         "estimator, docs/rotational-diffusion.md); re-measure it with 'granlc analyze'");
   }
 
  private:

@@ -293,6 +293,30 @@ TEST_F(CalibrateCliTest, CalibratesSyntheticRunsAndSolveUsesTheTable) {
 // the unjittered fit within its standard error — and the joint drive covariance is stored
 // (6 x 6, symmetric, positive diagonal equal to the squared errors of the low/high values).
 // Out of range: exit 2 naming the parameter.
+TEST_F(CalibrateCliTest, WarnsAboutRunsWhoseDrIsTheExponentialFit) {
+  // A run file written before the initial-rate D_r (docs/rotational-diffusion.md) has
+  // /autocorrelation without initial_rate: its dr is the exponential fit's; calibrate uses it
+  // and names the file in a warning. Runs with the estimator's record, or without any
+  // /autocorrelation (synthetic), give none.
+  const std::vector<double> mus{0.0, 0.01, 0.05, 0.2, 1.0, 10.0};
+  const auto files = makeSeries(mus);
+  const granlc::solver::TwoStateSwitch sw{0.1, 1.75};
+  for (std::size_t i : {2u, 4u}) {
+    granlc::testsupport::FakeRun f;
+    f.mu = mus[i];
+    f.c = {sw.interpolate(-0.30, -0.20, mus[i]), sw.interpolate(0.40, 0.30, mus[i]), 0.05};
+    f.dr = sw.interpolate(0.05, 0.03, mus[i]);
+    f.drEstimator = i == 2 ? "exponential-fit" : "initial-rate";
+    fs::remove(dir_ / files[i]);
+    granlc::testsupport::writeFakeRun(dir_ / files[i], f);
+  }
+  const CliRun r = run("calibrate", join(files) + "--kernel none --L 24 --compare-model false --out cal.h5");
+  ASSERT_EQ(r.code, 0) << r.err << r.out;
+  EXPECT_TRUE(contains(r.err, "run2.h5: its dr is the exponential fit's")) << r.err;
+  for (const char* other : {"run0.h5: its dr", "run4.h5: its dr", "run5.h5: its dr"})
+    EXPECT_FALSE(contains(r.err, other)) << r.err;
+}
+
 TEST_F(CalibrateCliTest, StartJitterLeavesWellConditionedFitsAndStoresTheDriveCovariance) {
   const auto files = makeSeries({0.0, 0.01, 0.05, 0.2, 1.0, 10.0});
   ASSERT_EQ(run("calibrate", join(files) + "--kernel none --L 24 --compare-model false --out a.h5").code, 0);

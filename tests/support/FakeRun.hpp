@@ -20,6 +20,9 @@ struct FakeRun {
   granlc::solver::DriveCoefficients c{-0.3, 0.4, 0.05};
   double dr = 0.05;
   std::string command = "dem";
+  // "" : no /autocorrelation; "exponential-fit": /autocorrelation as written before the
+  // initial-rate D_r (no initial_rate group); "initial-rate": with /autocorrelation/initial_rate.
+  std::string drEstimator;
 };
 
 inline void writeFakeRun(const std::filesystem::path& path, const FakeRun& f) {
@@ -60,6 +63,14 @@ inline void writeFakeRun(const std::filesystem::path& path, const FakeRun& f) {
   out.write("/profile/omega_tilde_err", std::vector<double>(o.profile_omega.size(), 0.01));
   out.write("/distribution/theta_deg", o.theta_deg);
   out.write("/distribution/f_tilde", o.f_tilde);
+  if (!f.drEstimator.empty()) {
+    out.write("/autocorrelation/dgamma", std::vector<double>{0.0, 1.0, 2.0});
+    out.write("/autocorrelation/C", std::vector<double>{1.0, 0.9, 0.8});
+  }
+  if (f.drEstimator == "initial-rate") {
+    out.write("/autocorrelation/initial_rate/dgamma", std::vector<double>{1.0, 2.0});
+    out.attribute("/autocorrelation/initial_rate", "estimator", std::string("initial-rate"));
+  }
   out.commit();
 }
 
