@@ -393,7 +393,7 @@ void mixedCalibration(const fs::path& dir_, const std::vector<std::string>& mus)
   for (std::size_t i = 0; i < mus.size(); ++i) {
     const std::string run = fmt::format("/calibration/runs/{:03d}/", i);
     for (const char* q : {"S2", "eta_deg", "omega_tilde", "phi"}) same(run + q, 1e-9);
-    // D_r's fit reproduces to ~1e-7 (its flat A_inf/gamma_r direction), and the drive fits use D_r
+    // D_r (the initial rate) reproduces to round-off, the drive fits that use it to their tolerance
     for (const char* q : {"dr", "c0", "c2", "s2"}) same(run + q, 1e-6);
   }
   for (const char* q : {"c0_low", "c0_high", "c2_low", "c2_high", "s2_low", "s2_high"}) same(std::string("/calibration/closures/") + q, 1e-6);
