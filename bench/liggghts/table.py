@@ -1,0 +1,50 @@
+#!/usr/bin/python3
+"""The side-by-side table of docs/liggghts.md from compact run summaries.
+
+    /usr/bin/python3 bench/liggghts/table.py data/granlc-authors/*.json
+
+Groups the summaries (bench/liggghts/summarize_granlc.py) by (alpha, mu, coulomb-normal) and
+prints, per group, the mean over seeds and its error σ/√n from the seed scatter (n the number
+of seeds; a single seed prints the run's own block-averaged error in brackets).
+"""
+import json
+import math
+import sys
+from collections import defaultdict
+
+KEYS = [("S2", "S2"), ("S4", "S4"), ("eta_deg", "η [°]"), ("r", "r"), ("phi", "φ"), ("omega_tilde", "ω̃"),
+        ("mu_eff", "μ_eff"), ("dr", "D̃_r"), ("sliding_fraction", "sliding")]
+
+
+def value(d, key):
+    if key == "sliding_fraction":
+        return d["window_means"][key], d["window_means"][key + "_err"]
+    a = d["analysis"]
+    return a[key], a.get(key + "_err", float("nan"))
+
+
+def main():
+    groups = defaultdict(list)
+    for path in sys.argv[1:]:
+        with open(path) as fh:
+            d = json.load(fh)
+        c = d["config"]
+        groups[(float(c["alpha"]), float(c["mu"]), c.get("coulomb-normal", "positive"))].append(d)
+    print("| α, μp, F_c | seeds | " + " | ".join(label for _, label in KEYS) + " |")
+    print("|---" * (len(KEYS) + 2) + "|")
+    for (alpha, mu, coul), runs in sorted(groups.items()):
+        cells = []
+        for key, _ in KEYS:
+            xs = [value(r, key)[0] for r in runs]
+            n = len(xs)
+            m = sum(xs) / n
+            if n > 1:
+                sd = math.sqrt(sum((x - m) ** 2 for x in xs) / (n - 1))
+                cells.append(f"{m:.4g} ± {sd / math.sqrt(n):.2g}")
+            else:
+                cells.append(f"{m:.4g} ({value(runs[0], key)[1]:.2g})")
+        print(f"| {alpha:g}, {mu:g}, {coul} | {len(runs)} | " + " | ".join(cells) + " |")
+
+
+if __name__ == "__main__":
+    main()
