@@ -108,6 +108,7 @@ std::unique_ptr<DemSimulation> prepareShapes(Options& o, bool& resumed) {
   c.mode = "stress";
   c.compress_tol = 0.05;
   c.strain_end = 1e4;  // never reached (and within the 1e6 time-series rows at sample-strain 0.01)
+  c.max_grain_steps = 1e18;  // (the cost limit would refuse the never-reached strain-end)
   c.strain_stats = 1e4 - 1;
   c.snapshots = 0;
   resumed = !o.fromRun.empty() || (!o.state.empty() && std::filesystem::exists(o.state));
@@ -145,6 +146,7 @@ std::unique_ptr<DemSimulation> prepareSpheres(int grains, double phi) {
   s.phi = phi;
   s.compress_rate = 0.1;
   s.strain_end = 1e4;  // never reached (and within the 1e6 time-series rows at sample-strain 0.01)
+  s.max_grain_steps = 1e18;
   s.strain_stats = 1e4 - 1;
   s.snapshots = 0;
   auto sph = std::make_unique<DemSimulation>(s);

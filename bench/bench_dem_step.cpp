@@ -37,6 +37,7 @@ DemConfig denseConfig() {
   c.dt = 5e-4;
   c.compress_rate = 0.05;
   c.strain_end = 1e4;  // never reached (and within the 1e6 time-series rows at sample-strain 0.01)
+  c.max_grain_steps = 1e18;  // (the cost limit would refuse the never-reached strain-end)
   c.strain_stats = 1e4 - 1;
   c.snapshots = 0;
   c.sample_strain = 0.01;
