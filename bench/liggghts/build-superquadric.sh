@@ -1,0 +1,101 @@
+#!/usr/bin/env bash
+# Build a serial LIGGGHTS-PUBLIC 3.8.0 executable with superquadric particles
+# (SUPERQUADRIC_ACTIVE_FLAG + NONSPHERICAL_ACTIVE_FLAG), from the Debian source.
+#
+# usage: bench/liggghts/build-superquadric.sh SCRATCH_DIR [JOBS]
+#   SCRATCH_DIR  where the source is unpacked and built (NOT in the repository)
+#   JOBS         make -j value, default 1
+# Result: SCRATCH_DIR/LIGGGHTS-PUBLIC-3.8.0/src/lmp_auto   (also symlinked as SCRATCH_DIR/lmp_sq)
+#
+# Idempotent: re-running reuses the unpacked tree and the object files.
+#
+# How superquadrics are switched on: src/MAKE/Makefile.auto adds
+#   -DSUPERQUADRIC_ACTIVE_FLAG -DNONSPHERICAL_ACTIVE_FLAG
+# when USE_SUPERQUADRICS = "ON" in src/MAKE/Makefile.user (it needs a beta
+# function: std::beta of C++17 here, otherwise boost/math/special_functions/beta.hpp).
+# We write that Makefile.user ourselves (serial: MPI stubs; VTK, JPG, GZIP off).
+set -euo pipefail
+SCRATCH=${1:?usage: $0 SCRATCH_DIR [JOBS]}
+JOBS=${2:-1}
+VER=3.8.0
+TARBALL=liggghts_${VER}+repack1.orig.tar.xz
+mkdir -p "$SCRATCH"
+SCRATCH=$(cd "$SCRATCH" && pwd)
+cd "$SCRATCH"
+
+# 1. Debian build dependencies we actually need (g++, make, eigen, boost headers).
+need=()
+for p in g++ make libeigen3-dev libboost-dev; do
+  dpkg -s "$p" >/dev/null 2>&1 || need+=("$p")
+done
+if ((${#need[@]})); then
+  echo "installing: ${need[*]}"
+  if [ "$(id -u)" = 0 ]; then apt-get install -y "${need[@]}"; else sudo apt-get install -y "${need[@]}"; fi
+fi
+
+# 2. Source: existing tarball in SCRATCH, else /tmp/lsrc, else apt-get source.
+if [ ! -d LIGGGHTS-PUBLIC-$VER/src ]; then
+  if [ ! -f "$TARBALL" ]; then
+    if [ -f /tmp/lsrc/$TARBALL ]; then cp /tmp/lsrc/$TARBALL .;
+    else apt-get source --download-only liggghts || true; fi
+  fi
+  [ -f "$TARBALL" ] || { echo "no $TARBALL (apt-get source liggghts failed?)" >&2; exit 1; }
+  tar xf "$TARBALL"
+fi
+cd LIGGGHTS-PUBLIC-$VER/src
+test -f atom_vec_superquadric.cpp
+
+# 3a. GNU make >= 4.3 keeps the backslash of '\#' inside $(shell ...), so every
+#     compile probe of Makefile.auto fails ("stray '\' in program"); and its
+#     ECHO (bash's echo) does not expand '\n'.  Patch both (idempotent).
+sed -i -e 's/\\#/#/g' -e 's/^ECHO := echo$/ECHO := echo -e/' MAKE/Makefile.auto
+
+# 3b. Contact-model whitelist.  Make.sh generates all combinations only below
+#     1200; above it (3240 here) it keeps a filtered list WITHOUT any
+#     hertz + superquadric model.  LIGGGHTS_MODELS=minimal (default) compiles
+#     only the models below (much faster pair_gran/fix_wall_gran);
+#     LIGGGHTS_MODELS=default keeps the generated list and adds these.
+MODELS='GRAN_MODEL(HERTZ, TANGENTIAL_HISTORY, COHESION_OFF, ROLLING_OFF, SURFACE_SUPERQUADRIC)
+GRAN_MODEL(HERTZ, TANGENTIAL_HISTORY, COHESION_OFF, ROLLING_EPSD2, SURFACE_SUPERQUADRIC)
+GRAN_MODEL(HERTZ, TANGENTIAL_NO_HISTORY, COHESION_OFF, ROLLING_OFF, SURFACE_SUPERQUADRIC)
+GRAN_MODEL(HERTZ, TANGENTIAL_HISTORY, COHESION_OFF, ROLLING_OFF, SURFACE_DEFAULT)
+GRAN_MODEL(HOOKE, TANGENTIAL_HISTORY, COHESION_OFF, ROLLING_OFF, SURFACE_DEFAULT)'
+printf '%s\n' "$MODELS" > style_contact_model_user.whitelist
+if [ "${LIGGGHTS_MODELS:-minimal}" = minimal ]; then
+  printf '%s\n' "$MODELS" > style_contact_model.whitelist
+fi
+
+# 3. Makefile.user for Makefile.auto.
+cat > MAKE/Makefile.user.new <<'MK'
+USE_MPI = "OFF"
+USE_CATALYST = "OFF"
+USE_VTK = "OFF"
+USE_SUPERQUADRICS = "ON"
+USE_JPG = "OFF"
+USE_FPIC = "OFF"
+USE_DEBUG = "OFF"
+USE_PROFILE = "OFF"
+USE_CONVEX = "OFF"
+USE_GZIP = "OFF"
+USE_XDR = "OFF"
+USE_MFEM = "OFF"
+BUILD_LIBRARIES = "NONE"
+CXX_USR = g++
+CCFLAGS_USR = -funroll-loops -fstrict-aliasing -Wno-unused-result -Wno-register -Wno-deprecated-declarations
+LDFLAGS_USR =
+MAKEFILE_USER_VERSION = "1.4"
+MK
+if ! cmp -s MAKE/Makefile.user.new MAKE/Makefile.user 2>/dev/null; then
+  mv MAKE/Makefile.user.new MAKE/Makefile.user
+  make clean-auto >/dev/null 2>&1 || true
+else
+  rm MAKE/Makefile.user.new
+fi
+
+# 4. MPI stubs, then LIGGGHTS itself (niced; one job unless asked).
+[ -f STUBS/libmpi_stubs.a ] || (cd STUBS && nice -n 10 make)
+nice -n 10 make -j"$JOBS" auto
+test -x lmp_auto
+ln -sf "$PWD/lmp_auto" "$SCRATCH/lmp_sq"
+grep -q SUPERQUADRIC_ACTIVE_FLAG Obj_auto/Makefile* 2>/dev/null || true
+echo "built $PWD/lmp_auto"
