@@ -50,6 +50,22 @@ test -f atom_vec_superquadric.cpp
 #     ECHO (bash's echo) does not expand '\n'.  Patch both (idempotent).
 sed -i -e 's/\\#/#/g' -e 's/^ECHO := echo$/ECHO := echo -e/' MAKE/Makefile.auto
 
+# 3a'. utils.h: int_to_string static_casts an ostringstream rvalue, an error in C++11+
+#      (g++ 12 -std=c++17): use a named stream (idempotent).
+sed -i 's|return static_cast< std::ostringstream & >(( std::ostringstream() << std::dec << a ) ).str();|std::ostringstream ss; ss << std::dec << a; return ss.str();|' utils.h
+
+# 3a-finish. finish.cpp compares a pointer with 0 by '>', an error in g++ 12.
+sed -i 's|if (neighbor->lists\[m\]->numneigh > 0) {|if (neighbor->lists[m]->numneigh != NULL) {|' finish.cpp
+
+# 3a''. dump_mesh_vtk.{cpp,h} include VTK headers without the LAMMPS_VTK guard the other
+#       VTK dumps have; with VTK off, move them out of src (Make.sh style then drops
+#       the mesh/vtk dump style from style_dump.h).
+mkdir -p ../src-disabled-vtk
+for f in dump_mesh_vtk.cpp dump_mesh_vtk.h; do
+  [ -f "$f" ] && mv "$f" ../src-disabled-vtk/
+done
+rm -f Obj_auto/dump_mesh_vtk.d Obj_auto/dump_mesh_vtk.o
+
 # 3b. Contact-model whitelist.  Make.sh generates all combinations only below
 #     1200; above it (3240 here) it keeps a filtered list WITHOUT any
 #     hertz + superquadric model.  LIGGGHTS_MODELS=minimal (default) compiles
