@@ -65,6 +65,8 @@ for f in dump_mesh_vtk.cpp dump_mesh_vtk.h; do
   [ -f "$f" ] && mv "$f" ../src-disabled-vtk/
 done
 rm -f Obj_auto/dump_mesh_vtk.d Obj_auto/dump_mesh_vtk.o
+# dependency files of an earlier build that still name the moved header
+grep -l 'dump_mesh_vtk' Obj_auto/*.d 2>/dev/null | while read -r d; do rm -f "$d" "${d%.d}.o"; done
 
 # 3b. Contact-model whitelist.  Make.sh generates all combinations only below
 #     1200; above it (3240 here) it keeps a filtered list WITHOUT any
