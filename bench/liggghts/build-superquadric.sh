@@ -57,16 +57,22 @@ sed -i 's|return static_cast< std::ostringstream & >(( std::ostringstream() << s
 # 3a-finish. finish.cpp compares a pointer with 0 by '>', an error in g++ 12.
 sed -i 's|if (neighbor->lists\[m\]->numneigh > 0) {|if (neighbor->lists[m]->numneigh != NULL) {|' finish.cpp
 
+# 3a-lamda. domain.cpp initialises prd_lamda = 0 and prd_half_lamda = 0 (LAMMPS: 1 and 0.5),
+#    so in a triclinic box Domain::pbc() never wraps (lamda coordinates) and every grain that
+#    crosses a boundary is deleted by Comm::exchange ("Lost atoms"). Found with this deck.
+sed -i -e 's|prd_lamda\[0\] = prd_lamda\[1\] = prd_lamda\[2\] = 0.0;|prd_lamda[0] = prd_lamda[1] = prd_lamda[2] = 1.0;|' \
+       -e 's|prd_half_lamda\[0\] = prd_half_lamda\[1\] = prd_half_lamda\[2\] = 0.0;|prd_half_lamda[0] = prd_half_lamda[1] = prd_half_lamda[2] = 0.5;|' domain.cpp
+
 # 3a''. dump_mesh_vtk.{cpp,h} include VTK headers without the LAMMPS_VTK guard the other
 #       VTK dumps have; with VTK off, move them out of src (Make.sh style then drops
 #       the mesh/vtk dump style from style_dump.h).
 mkdir -p ../src-disabled-vtk
 for f in dump_mesh_vtk.cpp dump_mesh_vtk.h; do
-  [ -f "$f" ] && mv "$f" ../src-disabled-vtk/
+  if [ -f "$f" ]; then mv "$f" ../src-disabled-vtk/; fi
 done
 rm -f Obj_auto/dump_mesh_vtk.d Obj_auto/dump_mesh_vtk.o
 # dependency files of an earlier build that still name the moved header
-grep -l 'dump_mesh_vtk' Obj_auto/*.d 2>/dev/null | while read -r d; do rm -f "$d" "${d%.d}.o"; done
+for d in $(grep -l 'dump_mesh_vtk' Obj_auto/*.d 2>/dev/null || true); do rm -f "$d" "${d%.d}.o"; done
 
 # 3b. Contact-model whitelist.  Make.sh generates all combinations only below
 #     1200; above it (3240 here) it keeps a filtered list WITHOUT any
@@ -115,5 +121,4 @@ fi
 nice -n 10 make -j"$JOBS" auto
 test -x lmp_auto
 ln -sf "$PWD/lmp_auto" "$SCRATCH/lmp_sq"
-grep -q SUPERQUADRIC_ACTIVE_FLAG Obj_auto/Makefile* 2>/dev/null || true
 echo "built $PWD/lmp_auto"
