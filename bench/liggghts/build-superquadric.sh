@@ -63,6 +63,14 @@ sed -i 's|if (neighbor->lists\[m\]->numneigh > 0) {|if (neighbor->lists[m]->numn
 sed -i -e 's|prd_lamda\[0\] = prd_lamda\[1\] = prd_lamda\[2\] = 0.0;|prd_lamda[0] = prd_lamda[1] = prd_lamda[2] = 1.0;|' \
        -e 's|prd_half_lamda\[0\] = prd_half_lamda\[1\] = prd_half_lamda\[2\] = 0.0;|prd_half_lamda[0] = prd_half_lamda[1] = prd_half_lamda[2] = 0.5;|' domain.cpp
 
+# 3a-virial. pair_gran_base.h tallies the pair virial with sidata.delta, which the
+#    superquadric surface model overwrites with the OVERLAP vector (contact point B - A,
+#    length delta) instead of the centre-to-centre vector x_i - x_j: compute pressure then
+#    gives ~1e-3 of the stress for superquadrics (spheres are unaffected).  Tally with the
+#    centre difference delx, dely, delz computed for the neighbour check.  Found with this deck
+#    (P_yy stayed ~0.01 at phi 0.64, Z 6.5).
+sed -i 's|i_forces.delta_F\[2\],sidata.delta\[0\],sidata.delta\[1\],sidata.delta\[2\]);|i_forces.delta_F[2],delx,dely,delz);|' pair_gran_base.h
+
 # 3a''. dump_mesh_vtk.{cpp,h} include VTK headers without the LAMMPS_VTK guard the other
 #       VTK dumps have; with VTK off, move them out of src (Make.sh style then drops
 #       the mesh/vtk dump style from style_dump.h).

@@ -24,12 +24,13 @@ N=${N:-500}
 mkdir -p "$OUT"
 OUT=$(cd "$OUT" && pwd)
 
-cmd=(nice -n 10 "$LMP" -in "$HERE/in.shear_superquadric" -log "$OUT/log.liggghts" -screen none
+cmd=(nice -n 10 "$LMP" -in "$HERE/in.shear_superquadric" -log "$OUT/log.liggghts"
      -var alpha "$ALPHA" -var mu "$MU" -var seed "$SEED" -var N "$N"
      -var strain_end "$STRAIN_END" -var strain_stats "$STRAIN_STATS" -var outdir "$OUT" "$@")
 rm -f "$OUT/dump.sq" "$OUT/contacts.sq" "$OUT/thermo.txt"
 t0=$(date +%s.%N)
-( cd "$OUT" && OMP_NUM_THREADS=1 "${cmd[@]}" )
+# (-screen none segfaults in LIGGGHTS 3.8: the screen output goes to screen.txt)
+( cd "$OUT" && OMP_NUM_THREADS=1 "${cmd[@]}" > "$OUT/screen.txt" 2>&1 )
 t1=$(date +%s.%N)
 wall=$(python3 -c "print(f'{$t1-$t0:.1f}')")
 echo "$wall" > "$OUT/wall.txt"
