@@ -28,6 +28,9 @@ const std::string kFixture =
     std::string(GRANLC_SOURCE_DIR) + "/tests/data/liggghts_superquadric_a3_mu0.01.dump.gz";
 // the run's shear rate (SETUP shear_rate of the run's log, tests/data/README.md)
 constexpr double kShearRate = 0.0865349742184448;
+// its time step (SETUP dt): the frames are 0.5 strain apart, more than half a box flip, so the
+// strain comes from the time (timestep x step) and not from the tilt
+constexpr double kTimestep = 0.000976054795576272;
 
 struct Frame {
   long step = 0;
@@ -140,8 +143,12 @@ TEST(LiggghtsSuperquadricFixture, ShapeAxisS2PhiAndOmegaFromTheDumpItself) {
   ImportConfig cfg;
   cfg.format = "liggghts";
   cfg.shear_rate = kShearRate;
+  cfg.timestep = kTimestep;
   const ImportedRun run = importTrajectory({kFixture}, cfg);
   ASSERT_EQ(run.snapshots.frames(), frames.size());
+  EXPECT_EQ(run.strainFrom, "time");
+  for (std::size_t k = 0; k < frames.size(); ++k)
+    EXPECT_NEAR(run.snapshots.strain[k], kShearRate * kTimestep * static_cast<double>(frames[k].step - frames[0].step), 1e-9);
   EXPECT_EQ(run.shape, "spheroid");
   EXPECT_EQ(run.longAxis, "z");
   EXPECT_NEAR(run.alpha, 0.5 * (alphaMin + alphaMax), 1e-9);
