@@ -59,6 +59,11 @@ def read_thermo(path):
     return cols, rows
 
 
+# |F_t| >= t mu |F_n| for these t as well: with 6-digit contact dumps (runs before the deck's
+# 17-digit contacts format) the ratio is uncertain by ~1e-6/mu
+THRESHOLDS = (1 - 1e-4, 1 - 1e-3, 0.99)
+
+
 def read_contacts(path, mu, natoms):
     frames = []
     with open(path) as f:
@@ -75,6 +80,7 @@ def read_contacts(path, mu, natoms):
             nslide = 0
             ncont = 0
             ratios = []
+            nthr = [0] * len(THRESHOLDS)
             for _ in range(n):
                 w = [float(x) for x in next(lines).split()]
                 fx, fy, fz = w[3:6]
@@ -87,11 +93,12 @@ def read_contacts(path, mu, natoms):
                 s = math.sqrt(sx * sx + sy * sy + sz * sz)
                 ft = abs(fx * sx + fy * sy + fz * sz) / s if s > 0 else 0.0
                 fn = math.sqrt(max(f2 - ft * ft, 0.0))
-                if fn > 0:
-                    ratios.append(ft / (mu * fn) if mu > 0 else float("inf"))
                 if s > 0 and ft >= (1 - 1e-6) * mu * fn:
                     nslide += 1
-            frames.append((step, ncont, nslide))
+                for k, t in enumerate(THRESHOLDS):
+                    if s > 0 and ft >= t * mu * fn:
+                        nthr[k] += 1
+            frames.append((step, ncont, nslide, nthr))
     return frames
 
 
@@ -132,15 +139,26 @@ def main():
     cpath = os.path.join(a.outdir, "contacts.sq")
     if os.path.exists(cpath):
         frames = read_contacts(cpath, a.mu, natoms)
+        with open(cpath) as f:
+            for line in f:
+                if not line.startswith("ITEM") and len(line.split()) == 17:
+                    digits = max(len(w.replace("-", "").replace(".", "").split("e")[0].lstrip("0")) for w in line.split()[3:])
+                    break
         fr = [x for x in frames]
         if fr and natoms:
-            z = [2.0 * nc / natoms for _, nc, _ in fr]
-            sl = [ns / nc for _, nc, ns in fr if nc > 0]
+            z = [2.0 * nc / natoms for _, nc, _, _ in fr]
+            sl = [ns / nc for _, nc, ns, _ in fr if nc > 0]
+            thr = {}
+            for k, t in enumerate(THRESHOLDS):
+                m_, e_ = block_mean([nt[k] / nc for _, nc, _, nt in fr if nc > 0])
+                thr[f"{t:.6g}"] = [m_, e_]
             zm, ze = block_mean(z)
             sm, se = block_mean(sl)
             out["contacts"] = {"frames": len(fr), "Z": zm, "Z_err": ze,
                                "sliding_fraction": sm, "sliding_fraction_err": se,
-                               "criterion": "|F_t| >= (1-1e-6) mu |F_n|, F_t = F.s/|s| (s the Mindlin spring)"}
+                               "criterion": "|F_t| >= (1-1e-6) mu |F_n|, F_t = F.s/|s| (s the Mindlin spring)",
+                               "sliding_fraction_at_threshold": thr,
+                               "digits": digits}
     ip = os.path.join(a.outdir, "import.json")
     if os.path.exists(ip):
         with open(ip) as f:
