@@ -5,6 +5,7 @@
 # usage: bench/liggghts/build-superquadric.sh SCRATCH_DIR [JOBS]
 #   SCRATCH_DIR  where the source is unpacked and built (NOT in the repository)
 #   JOBS         make -j value, default 1
+# env: NO_MAKE=1 unpacks and patches only; LIGGGHTS_MODELS=minimal|default (see 3b)
 # Result: SCRATCH_DIR/LIGGGHTS-PUBLIC-3.8.0/src/lmp_auto   (also symlinked as SCRATCH_DIR/lmp_sq)
 #
 # Idempotent: re-running reuses the unpacked tree and the object files.
@@ -123,6 +124,8 @@ if ! cmp -s MAKE/Makefile.user.new MAKE/Makefile.user 2>/dev/null; then
 else
   rm MAKE/Makefile.user.new
 fi
+
+if [ -n "${NO_MAKE:-}" ]; then echo "patched $PWD (NO_MAKE: not compiled)"; exit 0; fi
 
 # 4. MPI stubs, then LIGGGHTS itself (niced; one job unless asked).
 [ -f STUBS/libmpi_stubs.a ] || (cd STUBS && nice -n 10 make)
