@@ -3,7 +3,8 @@
 
     /usr/bin/python3 bench/liggghts/table.py data/granlc-authors/*.json
 
-Groups the summaries (bench/liggghts/summarize_granlc.py) by (alpha, mu, coulomb-normal) and
+Groups the summaries (bench/liggghts/summarize_granlc.py) by (alpha, mu, coulomb-normal,
+dt-fraction) and
 prints, per group, the mean over seeds and its error σ/√n from the seed scatter (n the number
 of seeds; a single seed prints the run's own block-averaged error in brackets). Of several
 summaries of one seed (a rerun) the last one named on the command line counts.
@@ -34,13 +35,16 @@ def main():
         with open(path) as fh:
             d = json.load(fh)
         c = d["config"]
-        bySeed[(float(c["alpha"]), float(c["mu"]), c.get("coulomb-normal", "positive"), int(c["seed"]))] = d
+        variant = c.get("coulomb-normal", "positive")
+        if float(c["dt-fraction"]) != 0.12:
+            variant += f", dt-fraction {float(c['dt-fraction']):g}"
+        bySeed[(float(c["alpha"]), float(c["mu"]), variant, int(c["seed"]))] = d
     groups = defaultdict(list)
-    for (alpha, mu, coul, _), d in bySeed.items():
-        groups[(alpha, mu, coul)].append(d)
-    print("| α, μp, F_c | seeds | " + " | ".join(label for _, label in KEYS) + " |")
+    for (alpha, mu, variant, _), d in bySeed.items():
+        groups[(alpha, mu, variant)].append(d)
+    print("| α, μp, variant | seeds | " + " | ".join(label for _, label in KEYS) + " |")
     print("|---" * (len(KEYS) + 2) + "|")
-    for (alpha, mu, coul), runs in sorted(groups.items()):
+    for (alpha, mu, variant), runs in sorted(groups.items()):
         cells = []
         for key, _ in KEYS:
             with_value = [r for r in runs if value(r, key)[0] is not None]
@@ -55,7 +59,7 @@ def main():
                 cells.append(f"{m:.4g} ± {sd / math.sqrt(n):.2g}")
             else:
                 cells.append(f"{m:.4g} ({value(with_value[0], key)[1]:.2g})" + ("" if n == len(runs) else f" [{n} seed]"))
-        print(f"| {alpha:g}, {mu:g}, {coul} | {len(runs)} | " + " | ".join(cells) + " |")
+        print(f"| {alpha:g}, {mu:g}, {variant} | {len(runs)} | " + " | ".join(cells) + " |")
 
 
 if __name__ == "__main__":
