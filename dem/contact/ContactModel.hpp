@@ -138,7 +138,7 @@ class ContactModel {
     const double fcoul = lp.coulombAbsolute != 0.0 ? fabsn : fpos;
     c.ktOut = Tangential::stiffnessLane(c.kt, sqrtD);
     double ftx, fty, ftz;
-    (void)Tangential::updateLane(lp.friction, lp.dampingRatio, c.sx, c.sy, c.sz, c.nx, c.ny, c.nz, vtx, vty, vtz,
+    Tangential::updateLane(lp.friction, lp.dampingRatio, c.sx, c.sy, c.sz, c.nx, c.ny, c.nz, vtx, vty, vtz,
                                  c.ktOut, etaN, fcoul, dt, ftx, fty, ftz);
     // sliding: |F_t| ≥ (1 − 1e-6) μp |F_n| (docs/dem.md "Contact law")
     const double slideAt = (1.0 - 1e-6) * lp.friction * fabsn;

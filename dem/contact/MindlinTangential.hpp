@@ -48,13 +48,13 @@ class MindlinTangential {
     return kt * sqrtDelta;  // 8 G* √(R* δ)
   }
 
-  // One step of the spring on plain scalars: updates ξ = (sx, sy, sz) in place and returns
-  // "sliding". n unit normal (i → j), vt tangential contact-point velocity of j relative to i
+  // One step of the spring on plain scalars: updates ξ = (sx, sy, sz) in place and sets the
+  // tangential force (fx, fy, fz) (the sliding statistic is ContactModel::computeLane's). n unit normal (i → j), vt tangential contact-point velocity of j relative to i
   // (vt·n = 0), kt = k_t, etaN the normal damping coefficient, fnCoulomb = F_c ≥ 0.
   // Without data-dependent branches (selects only), so a SIMD loop over many contacts can
   // inline it (SpherePairs).
   // (Static, with μp and the damping ratio as values: no member load inside a SIMD loop.)
-  [[gnu::always_inline]] static inline bool updateLane(double friction, double dampingRatio, double& sx, double& sy, double& sz, double nx, double ny, double nz, double vtx, double vty,
+  [[gnu::always_inline]] static inline void updateLane(double friction, double dampingRatio, double& sx, double& sy, double& sz, double nx, double ny, double nz, double vtx, double vty,
                   double vtz, double kt, double etaN, double fnCoulomb, double dt, double& fx, double& fy,
                   double& fz) {
     // 1. rotate into the tangent plane, keeping |ξ|.
@@ -94,7 +94,6 @@ class MindlinTangential {
     sx = sliding ? rx : sx;
     sy = sliding ? ry : sy;
     sz = sliding ? rz : sz;
-    return sliding;
   }
 
  private:

@@ -117,9 +117,9 @@ void NeighborList::buildFrom(const std::vector<Vec3>& x, const std::vector<doubl
   maxRadius_ = 0.0;
   for (double r : radius) maxRadius_ = std::max(maxRadius_, r);
   const Vec3& L = box.lengths();
-  cutoff_ = 2.0 * maxRadius_ + skin_;
-  const CellGrid grid = makeGrid(L, cutoff_);
-  explicit_ = L.minCoeff() < 2.0 * cutoff_;
+  const double cutoff = 2.0 * maxRadius_ + skin_;
+  const CellGrid grid = makeGrid(L, cutoff);
+  explicit_ = L.minCoeff() < 2.0 * cutoff;
   sortIntoCells(x, grid, cellOf_, cellStart_, cellItems_);
   if (image.size() == n)
     imageAtBuild_ = image;

@@ -58,9 +58,6 @@ class NeighborList {
   PairListView view(const Particles& p, const LeesEdwardsBox& box);
   // True when the last build listed images explicitly (a box length < 2 × cutoff).
   bool explicitImages() const { return explicit_; }
-  double cutoff() const { return cutoff_; }
-  const std::vector<std::uint32_t>& imageCodes() const { return codes_; }
-  const std::vector<Lattice3>& imageKeys() const { return keys_; }
 
   const std::vector<std::uint32_t>& offsets() const { return offsets_; }
   const std::vector<std::uint32_t>& neighbors() const { return neighbors_; }
@@ -91,7 +88,6 @@ class NeighborList {
   std::vector<Lattice3> keys_;        // image key of each slot
   std::vector<Lattice3> imageAtBuild_;
   bool explicit_ = false;
-  double cutoff_ = 0.0;
   std::int64_t turnsAtBuild_ = 0;
   // per step (explicit images only): positions shifted back over the wraps, their y lattice
   std::vector<Vec3> stepX_;
